@@ -1,0 +1,1 @@
+# control: filled by later issues

@@ -1,0 +1,9 @@
+add_library(hil_can
+  can_bus.cpp
+  can_frame.cpp
+  candump_format.cpp
+  loopback_bus.cpp
+)
+target_include_directories(hil_can PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_can PUBLIC Threads::Threads)
+add_library(hil::can ALIAS hil_can)

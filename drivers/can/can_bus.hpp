@@ -1,0 +1,109 @@
+// The one interface every protocol stack in drivers/ talks to.
+//
+// Implementations: SocketCanBus (Linux CAN_RAW, real or virtual interface)
+// and LoopbackBus (in-process, several endpoints on one virtual bus, for unit
+// tests). Both deliver frames in send order, never busy-wait, and report
+// controller errors as typed events instead of frames.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <variant>
+
+#include "drivers/can/can_frame.hpp"
+
+namespace hil::can {
+
+/// Failures of the bus itself (interface missing, socket error, transmit
+/// queue stuck full). The message names the interface and how to fix it.
+class CanBusError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Acceptance filter with CAN_RAW_FILTER semantics: a frame passes when
+/// (frame_id & mask) == (id & mask); `extended` and `match_frame_format`
+/// restrict by ID format like CAN_EFF_FLAG in the mask; `invert` negates.
+struct CanFilter {
+  std::uint32_t id = 0;
+  std::uint32_t mask = 0;
+  bool extended = false;
+  bool match_frame_format = false;
+  bool invert = false;
+
+  static CanFilter exact(std::uint32_t id, bool extended = false) {
+    return {id, extended ? kMaxExtendedId : kMaxStandardId, extended, true, false};
+  }
+  bool matches(const CanFrame& f) const;
+};
+
+/// A frame as received, with the time it was received.
+struct ReceivedFrame {
+  CanFrame frame;
+  /// Kernel receive timestamp (SO_TIMESTAMPNS, CLOCK_REALTIME) for
+  /// SocketCAN, or the loopback's send time; wall-clock, never used by the
+  /// plant's physics.
+  std::chrono::nanoseconds timestamp{0};
+};
+
+enum class BusErrorKind {
+  kBusOff,
+  kErrorPassive,
+  kErrorWarning,
+  kControllerProblem,   ///< CAN_ERR_CRTL other than passive/warning
+  kProtocolViolation,
+  kTransceiverProblem,
+  kNoAck,
+  kLostArbitration,
+  kBusError,
+  kRestarted,
+  kTxTimeout,
+};
+
+const char* to_string(BusErrorKind kind);
+
+/// An error frame from the CAN controller (CAN_ERR_FLAG), decoded.
+struct BusErrorEvent {
+  BusErrorKind kind = BusErrorKind::kBusError;
+  std::uint32_t raw_error_class = 0;        ///< can_id & CAN_ERR_MASK
+  std::array<std::uint8_t, 8> raw_data{};   ///< error frame payload
+  std::chrono::nanoseconds timestamp{0};
+  std::string description;                  ///< human-readable summary
+};
+
+using BusEvent = std::variant<ReceivedFrame, BusErrorEvent>;
+
+class CanBus {
+ public:
+  virtual ~CanBus() = default;
+
+  /// Queue one frame for transmission. Throws CanFrameError for an invalid
+  /// frame (or an FD frame on a bus without FD enabled) and CanBusError when
+  /// the interface fails or the transmit queue stays full past the bounded
+  /// wait. Safe to call from the cycle; it never blocks longer than that wait.
+  virtual void send(const CanFrame& frame) = 0;
+
+  /// Wait up to `timeout` for the next frame or error event. Returns
+  /// std::nullopt on timeout. A zero timeout polls. Throws CanBusError when
+  /// the interface fails (e.g. went down).
+  virtual std::optional<BusEvent> receive(std::chrono::microseconds timeout) = 0;
+
+  /// Replace the receive filters (an empty list receives nothing; call
+  /// accept_all() to receive everything again).
+  virtual void set_filters(std::span<const CanFilter> filters) = 0;
+  virtual void accept_all() = 0;
+
+  /// Interface name ("vcan0", "loopback:name").
+  virtual std::string name() const = 0;
+
+  /// Convenience: receive the next *frame*, skipping error events (which are
+  /// returned through `error` if given). std::nullopt on timeout.
+  std::optional<ReceivedFrame> receive_frame(std::chrono::microseconds timeout,
+                                             BusErrorEvent* error = nullptr);
+};
+
+}  // namespace hil::can

@@ -1,0 +1,97 @@
+#include "drivers/can/loopback_bus.hpp"
+
+#include <algorithm>
+
+namespace hil::can {
+
+std::shared_ptr<LoopbackNetwork> LoopbackNetwork::create(std::string name) {
+  return std::shared_ptr<LoopbackNetwork>(new LoopbackNetwork(std::move(name)));
+}
+
+std::unique_ptr<LoopbackBus> LoopbackNetwork::endpoint(bool receive_own) {
+  auto bus = std::unique_ptr<LoopbackBus>(new LoopbackBus(shared_from_this(), receive_own));
+  attach(bus.get());
+  return bus;
+}
+
+void LoopbackNetwork::attach(LoopbackBus* bus) {
+  std::lock_guard lock(mutex_);
+  endpoints_.push_back(bus);
+}
+
+void LoopbackNetwork::detach(LoopbackBus* bus) {
+  std::lock_guard lock(mutex_);
+  endpoints_.erase(std::remove(endpoints_.begin(), endpoints_.end(), bus), endpoints_.end());
+}
+
+void LoopbackNetwork::broadcast(const LoopbackBus* sender, const CanFrame& frame) {
+  std::lock_guard lock(mutex_);
+  history_.push_back(frame);
+  const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::system_clock::now().time_since_epoch());
+  for (auto* ep : endpoints_) {
+    if (ep == sender && !ep->receive_own_) continue;
+    ep->deliver(ReceivedFrame{frame, now});
+  }
+}
+
+void LoopbackNetwork::inject_error(const BusErrorEvent& event) {
+  std::lock_guard lock(mutex_);
+  for (auto* ep : endpoints_) ep->deliver(event);
+}
+
+std::vector<CanFrame> LoopbackNetwork::history() const {
+  std::lock_guard lock(mutex_);
+  return history_;
+}
+
+LoopbackBus::LoopbackBus(std::shared_ptr<LoopbackNetwork> network, bool receive_own)
+    : network_(std::move(network)), receive_own_(receive_own) {}
+
+LoopbackBus::~LoopbackBus() { network_->detach(this); }
+
+void LoopbackBus::send(const CanFrame& frame) {
+  frame.validate();
+  network_->broadcast(this, frame);
+}
+
+void LoopbackBus::deliver(const BusEvent& event) {
+  std::lock_guard lock(mutex_);
+  if (const auto* rf = std::get_if<ReceivedFrame>(&event)) {
+    if (!accept_all_ &&
+        std::none_of(filters_.begin(), filters_.end(),
+                     [&](const CanFilter& f) { return f.matches(rf->frame); }))
+      return;
+  }
+  queue_.push_back(event);
+  cv_.notify_one();
+}
+
+std::optional<BusEvent> LoopbackBus::receive(std::chrono::microseconds timeout) {
+  std::unique_lock lock(mutex_);
+  if (!cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); })) return std::nullopt;
+  BusEvent e = std::move(queue_.front());
+  queue_.pop_front();
+  return e;
+}
+
+void LoopbackBus::set_filters(std::span<const CanFilter> filters) {
+  std::lock_guard lock(mutex_);
+  filters_.assign(filters.begin(), filters.end());
+  accept_all_ = false;
+}
+
+void LoopbackBus::accept_all() {
+  std::lock_guard lock(mutex_);
+  filters_.clear();
+  accept_all_ = true;
+}
+
+std::string LoopbackBus::name() const { return "loopback:" + network_->name(); }
+
+std::size_t LoopbackBus::pending() const {
+  std::lock_guard lock(mutex_);
+  return queue_.size();
+}
+
+}  // namespace hil::can

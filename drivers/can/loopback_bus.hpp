@@ -1,0 +1,74 @@
+// In-process virtual CAN bus: several endpoints on one LoopbackNetwork see
+// each other's frames in send order, like nodes on one wire. Thread-safe, so
+// a device emulator and a master can run in separate threads of one test.
+#pragma once
+
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "drivers/can/can_bus.hpp"
+
+namespace hil::can {
+
+class LoopbackBus;
+
+/// The shared "wire". Create one per test, then endpoints with endpoint().
+class LoopbackNetwork : public std::enable_shared_from_this<LoopbackNetwork> {
+ public:
+  static std::shared_ptr<LoopbackNetwork> create(std::string name = "loopback");
+
+  /// A new endpoint. Like a SocketCAN socket with default options, an
+  /// endpoint does not receive its own frames unless `receive_own` is set.
+  std::unique_ptr<LoopbackBus> endpoint(bool receive_own = false);
+
+  /// Deliver an error event to every endpoint (tests of error handling).
+  void inject_error(const BusErrorEvent& event);
+
+  /// Every frame ever sent on this network, in order (for assertions).
+  std::vector<CanFrame> history() const;
+
+  const std::string& name() const { return name_; }
+
+ private:
+  friend class LoopbackBus;
+  explicit LoopbackNetwork(std::string name) : name_(std::move(name)) {}
+  void attach(LoopbackBus* bus);
+  void detach(LoopbackBus* bus);
+  void broadcast(const LoopbackBus* sender, const CanFrame& frame);
+
+  std::string name_;
+  mutable std::mutex mutex_;
+  std::vector<LoopbackBus*> endpoints_;
+  std::vector<CanFrame> history_;
+};
+
+class LoopbackBus final : public CanBus {
+ public:
+  ~LoopbackBus() override;
+  void send(const CanFrame& frame) override;
+  std::optional<BusEvent> receive(std::chrono::microseconds timeout) override;
+  void set_filters(std::span<const CanFilter> filters) override;
+  void accept_all() override;
+  std::string name() const override;
+
+  /// Frames waiting to be received (tests).
+  std::size_t pending() const;
+
+ private:
+  friend class LoopbackNetwork;
+  LoopbackBus(std::shared_ptr<LoopbackNetwork> network, bool receive_own);
+  void deliver(const BusEvent& event);  // called with the network locked
+
+  std::shared_ptr<LoopbackNetwork> network_;
+  bool receive_own_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<BusEvent> queue_;
+  std::vector<CanFilter> filters_;
+  bool accept_all_ = true;
+};
+
+}  // namespace hil::can

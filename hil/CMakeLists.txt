@@ -1,0 +1,1 @@
+# hil: filled by later issues

@@ -1,0 +1,1 @@
+# plant: filled by later issues

@@ -1,0 +1,90 @@
+#include "drivers/can/loopback_bus.hpp"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+using namespace hil::can;
+using namespace std::chrono_literals;
+
+TEST(LoopbackBus, EveryOtherEndpointReceivesInSendOrder) {
+  auto net = LoopbackNetwork::create();
+  auto a = net->endpoint(), b = net->endpoint(), c = net->endpoint();
+  a->send(CanFrame::classic(0x1, {1}));
+  a->send(CanFrame::classic(0x2, {2}));
+  for (auto* bus : {b.get(), c.get()}) {
+    EXPECT_EQ(bus->receive_frame(10ms)->frame.id, 0x1u);
+    EXPECT_EQ(bus->receive_frame(10ms)->frame.id, 0x2u);
+  }
+  EXPECT_EQ(a->pending(), 0u);  // no own frames by default
+  EXPECT_EQ(net->history().size(), 2u);
+}
+
+TEST(LoopbackBus, ReceiveOwnWhenAsked) {
+  auto net = LoopbackNetwork::create();
+  auto a = net->endpoint(true);
+  a->send(CanFrame::classic(0x5, {}));
+  EXPECT_TRUE(a->receive_frame(1ms).has_value());
+}
+
+TEST(LoopbackBus, ReceiveTimesOutEmpty) {
+  auto net = LoopbackNetwork::create();
+  auto a = net->endpoint();
+  EXPECT_FALSE(a->receive(0us).has_value());
+  EXPECT_FALSE(a->receive(2ms).has_value());
+}
+
+TEST(LoopbackBus, FiltersPassOnlyMatchingFrames) {
+  auto net = LoopbackNetwork::create();
+  auto tx = net->endpoint(), rx = net->endpoint();
+  const CanFilter f[] = {{0x180, 0x780}, CanFilter::exact(0x000)};
+  rx->set_filters(f);
+  for (std::uint32_t id : {0x000u, 0x080u, 0x181u, 0x1FFu, 0x201u}) tx->send(CanFrame::classic(id, {}));
+  EXPECT_EQ(rx->receive_frame(1ms)->frame.id, 0x000u);
+  EXPECT_EQ(rx->receive_frame(1ms)->frame.id, 0x181u);
+  EXPECT_EQ(rx->receive_frame(1ms)->frame.id, 0x1FFu);
+  EXPECT_FALSE(rx->receive_frame(1ms).has_value());
+  rx->accept_all();
+  tx->send(CanFrame::classic(0x201, {}));
+  EXPECT_TRUE(rx->receive_frame(1ms).has_value());
+}
+
+TEST(LoopbackBus, InvertAndFormatFilters) {
+  CanFilter not_sync{0x080, 0x7FF, false, false, true};
+  EXPECT_FALSE(not_sync.matches(CanFrame::classic(0x080, {})));
+  EXPECT_TRUE(not_sync.matches(CanFrame::classic(0x081, {})));
+  auto ext = CanFilter::exact(0x123, true);
+  EXPECT_TRUE(ext.matches(CanFrame::classic(0x123, {}, true)));
+  EXPECT_FALSE(ext.matches(CanFrame::classic(0x123, {})));
+}
+
+TEST(LoopbackBus, ErrorEventsAreTyped) {
+  auto net = LoopbackNetwork::create();
+  auto a = net->endpoint();
+  net->inject_error(BusErrorEvent{BusErrorKind::kBusOff, 0x40, {}, {}, "bus-off"});
+  auto e = a->receive(1ms);
+  ASSERT_TRUE(e.has_value());
+  ASSERT_TRUE(std::holds_alternative<BusErrorEvent>(*e));
+  EXPECT_EQ(std::get<BusErrorEvent>(*e).kind, BusErrorKind::kBusOff);
+}
+
+TEST(LoopbackBus, InvalidFrameIsRefused) {
+  auto net = LoopbackNetwork::create();
+  auto a = net->endpoint();
+  CanFrame f;
+  f.length = 9;
+  EXPECT_THROW(a->send(f), CanFrameError);
+}
+
+TEST(LoopbackBus, BlockingReceiveWakesOnSendFromAnotherThread) {
+  auto net = LoopbackNetwork::create();
+  auto a = net->endpoint(), b = net->endpoint();
+  std::thread t([&] {
+    std::this_thread::sleep_for(5ms);
+    a->send(CanFrame::classic(0x42, {}));
+  });
+  auto f = b->receive_frame(2s);
+  t.join();
+  ASSERT_TRUE(f.has_value());
+  EXPECT_EQ(f->frame.id, 0x42u);
+}
