@@ -1,6 +1,13 @@
 # hil::drivers is the union of the bus layer and the protocol stacks on it.
-add_subdirectory(can)
+add_subdirectory(can)      # CanBus, SocketCAN, loopback, candump text form
+add_subdirectory(canopen)  # CiA 301 services: OD, NMT, SYNC, SDO, PDO, heartbeat, EMCY
+add_subdirectory(cia402)   # CiA 402 drive profile (CST), device and master side
+add_subdirectory(ati)      # ATI Net CAN OEM F/T sensor protocol, device and master side
 
 add_library(hil_drivers INTERFACE)
-target_link_libraries(hil_drivers INTERFACE hil_can)
+foreach(module can canopen cia402 ati)
+  if(TARGET hil_${module})
+    target_link_libraries(hil_drivers INTERFACE hil_${module})
+  endif()
+endforeach()
 add_library(hil::drivers ALIAS hil_drivers)

@@ -1,4 +1,8 @@
 # Tests mirror the source tree. Unit tests need no kernel CAN; tests that
 # need real SocketCAN carry the CTest label `vcan` (tools/test runs them in
-# the vcan VM where the kernel has no CAN).
+# the vcan VM where the kernel has no CAN). Benchmarks (Google Benchmark)
+# are built next to the tests as build/bin/bench_*; they are not tests.
 add_subdirectory(drivers)
+add_subdirectory(control)
+add_subdirectory(plant)
+add_subdirectory(hil)

@@ -1,0 +1,1 @@
+# hil_ati: see drivers/CMakeLists.txt

@@ -1,0 +1,1 @@
+# hil_canopen: see drivers/CMakeLists.txt

@@ -1,0 +1,1 @@
+# hil_cia402: see drivers/CMakeLists.txt
