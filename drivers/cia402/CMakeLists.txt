@@ -1,1 +1,8 @@
-# hil_cia402: see drivers/CMakeLists.txt
+# hil_cia402: CiA 402 drive profile (CST), device side (Cia402Drive) and
+# master side (Cia402Master), on the CiA 301 services of hil::canopen.
+add_library(hil_cia402
+  power_state_machine.cpp
+)
+target_include_directories(hil_cia402 PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_cia402 PUBLIC hil::can)
+add_library(hil::cia402 ALIAS hil_cia402)
