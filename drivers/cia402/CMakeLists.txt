@@ -2,6 +2,7 @@
 # master side (Cia402Master), on the CiA 301 services of hil::canopen.
 add_library(hil_cia402
   power_state_machine.cpp
+  scaling.cpp
 )
 target_include_directories(hil_cia402 PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_cia402 PUBLIC hil::can)

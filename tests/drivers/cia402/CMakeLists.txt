@@ -1,6 +1,7 @@
 # tests for drivers/cia402
 add_executable(cia402_unit_tests
   power_state_machine_test.cpp
+  scaling_test.cpp
 )
 target_link_libraries(cia402_unit_tests PRIVATE hil::cia402 GTest::gtest_main)
 gtest_discover_tests(cia402_unit_tests DISCOVERY_MODE PRE_TEST)
