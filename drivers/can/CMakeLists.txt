@@ -1,8 +1,10 @@
 add_library(hil_can
+  bus_factory.cpp
   can_bus.cpp
   can_frame.cpp
   candump_format.cpp
   loopback_bus.cpp
+  socketcan_bus.cpp
 )
 target_include_directories(hil_can PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_can PUBLIC Threads::Threads)
