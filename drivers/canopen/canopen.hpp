@@ -1,0 +1,20 @@
+// Umbrella header for hil::canopen (CiA 301 both sides).
+#pragma once
+
+#include "drivers/canopen/common.hpp"
+#include "drivers/canopen/communication_objects.hpp"
+#include "drivers/canopen/eds.hpp"
+#include "drivers/canopen/emcy.hpp"
+#include "drivers/canopen/frame_router.hpp"
+#include "drivers/canopen/heartbeat.hpp"
+#include "drivers/canopen/local_node.hpp"
+#include "drivers/canopen/nmt.hpp"
+#include "drivers/canopen/object_dictionary.hpp"
+#include "drivers/canopen/pdo.hpp"
+#include "drivers/canopen/pdo_config.hpp"
+#include "drivers/canopen/pdo_mapping.hpp"
+#include "drivers/canopen/sdo_abort.hpp"
+#include "drivers/canopen/sdo_client.hpp"
+#include "drivers/canopen/sdo_server.hpp"
+#include "drivers/canopen/sync.hpp"
+#include "drivers/canopen/wall_clock.hpp"
