@@ -1,1 +1,24 @@
-# hil: filled by later issues
+# hil::runner: scenarios, child processes, bus recording, metrics, reports.
+add_library(hil_runner
+  lib/bus_load.cpp
+  lib/bus_recorder.cpp
+  lib/child_process.cpp
+  lib/csv_table.cpp
+  lib/metrics.cpp
+  lib/scenario.cpp
+  runner/paper_tables.cpp
+  runner/run_command.cpp
+  runner/sweep_command.cpp
+)
+target_include_directories(hil_runner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_runner PUBLIC hil::drivers spdlog::spdlog tomlplusplus::tomlplusplus)
+target_compile_definitions(hil_runner PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_library(hil::runner ALIAS hil_runner)
+
+add_executable(hil runner/main.cpp)
+target_link_libraries(hil PRIVATE hil::runner CLI11::CLI11)
+target_compile_definitions(hil PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/controller/CMakeLists.txt)
+  add_subdirectory(controller)
+endif()

@@ -1,0 +1,44 @@
+#include "hil/lib/bus_load.hpp"
+
+#include <algorithm>
+
+namespace hil::runner {
+
+std::size_t worst_case_frame_bits(const hil::can::CanFrame& f) {
+  const std::size_t n = f.rtr ? 0 : f.length;
+  if (f.extended) return 8 * n + 67 + (54 + 8 * n - 1) / 4;
+  return 8 * n + 47 + (34 + 8 * n - 1) / 4;
+}
+
+BusLoad compute_bus_load(std::span<const hil::can::CanFrame> frames, double period_s,
+                         double bitrate_bps, double max_utilisation) {
+  BusLoad load;
+  double current = 0.0, total = 0.0;
+  bool in_cycle = false;
+  auto close_cycle = [&] {
+    if (!in_cycle) return;
+    ++load.cycles;
+    total += current;
+    load.bits_per_cycle_worst = std::max(load.bits_per_cycle_worst, current);
+  };
+  for (const auto& f : frames) {
+    const bool is_sync = !f.extended && f.id == 0x080;
+    if (is_sync) {
+      close_cycle();
+      in_cycle = true;
+      current = 0.0;
+    }
+    if (in_cycle) current += static_cast<double>(worst_case_frame_bits(f));
+  }
+  // The last cycle may be cut short by the end of the recording: count it
+  // only if it is the only one.
+  if (load.cycles == 0) close_cycle();
+  if (load.cycles > 0) load.bits_per_cycle_mean = total / static_cast<double>(load.cycles);
+  if (load.bits_per_cycle_worst > 0) {
+    load.max_rate_hz = max_utilisation * bitrate_bps / load.bits_per_cycle_worst;
+    load.utilisation_at_period = load.bits_per_cycle_worst / (bitrate_bps * period_s);
+  }
+  return load;
+}
+
+}  // namespace hil::runner

@@ -1,0 +1,35 @@
+// Worst-case bit time of CAN frames and the bus load of a control cycle.
+//
+// Worst-case stuffing (Tindell/Davis), including the 3-bit interframe space:
+//   standard (11-bit) data frame, n bytes:  8n + 47 + floor((34 + 8n − 1) / 4)
+//   extended (29-bit) data frame, n bytes:  8n + 67 + floor((54 + 8n − 1) / 4)
+// e.g. SYNC (n = 0) 55 bits, a 4-byte RPDO 95, an 8-byte TPDO 135.
+// CAN FD frames are counted at the nominal rate with the same formula over
+// their payload (a conservative upper bound without bit-rate switching).
+#pragma once
+
+#include <cstddef>
+#include <span>
+
+#include "drivers/can/can_frame.hpp"
+
+namespace hil::runner {
+
+/// Worst-case length in bits of one frame on the wire (with stuffing and IFS).
+std::size_t worst_case_frame_bits(const hil::can::CanFrame& frame);
+
+struct BusLoad {
+  std::size_t cycles = 0;               ///< control cycles (SYNC frames) seen
+  double bits_per_cycle_worst = 0.0;    ///< largest sum over one cycle
+  double bits_per_cycle_mean = 0.0;
+  double max_rate_hz = 0.0;             ///< highest cycle rate under `max_utilisation`
+  double utilisation_at_period = 0.0;   ///< worst cycle's bits / (bitrate · period)
+};
+
+/// Bus load of a recorded run: frames are grouped into cycles that start at
+/// each SYNC (COB-ID 0x080); frames before the first SYNC (bring-up) are not
+/// counted. `period_s` is the control period, `bitrate_bps` the nominal rate.
+BusLoad compute_bus_load(std::span<const hil::can::CanFrame> frames, double period_s,
+                         double bitrate_bps = 1e6, double max_utilisation = 0.7);
+
+}  // namespace hil::runner

@@ -1,0 +1,47 @@
+// Records every frame on an interface to a `candump -l` compatible log, on a
+// background thread, from its own socket (it sees what every process sends).
+#pragma once
+
+#include <atomic>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "drivers/can/can_bus.hpp"
+
+namespace hil::runner {
+
+class BusRecorder {
+ public:
+  /// Opens `interface` and starts recording into `log_path`. Throws
+  /// hil::can::CanBusError when the interface cannot be opened and
+  /// std::runtime_error when the file cannot be written.
+  BusRecorder(const std::string& interface, const std::string& log_path);
+  ~BusRecorder();
+
+  /// Stops recording after draining what the socket holds; idempotent.
+  void stop();
+
+  std::size_t frame_count() const { return count_.load(); }
+  std::size_t sync_count() const { return syncs_.load(); }
+  std::size_t error_events() const { return errors_.load(); }
+  /// Copy of every recorded frame (after stop(), for the bus-load metric).
+  std::vector<hil::can::CanFrame> frames() const;
+
+ private:
+  void run();
+
+  std::string interface_;
+  std::unique_ptr<hil::can::CanBus> bus_;
+  std::ofstream log_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::size_t> count_{0}, syncs_{0}, errors_{0};
+  mutable std::mutex mutex_;
+  std::vector<hil::can::CanFrame> frames_;
+  std::thread thread_;
+};
+
+}  // namespace hil::runner

@@ -1,0 +1,72 @@
+// build/bin/hil: run HIL scenarios (plant + controller over CAN) and sweeps.
+#include <signal.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "hil/runner/run_command.hpp"
+#include "hil/runner/sweep_command.hpp"
+
+namespace {
+void on_signal(int) { hil::runner::request_stop(); }
+
+std::filesystem::path self_dir() {
+  std::error_code ec;
+  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::current_path() : p.parent_path();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"HIL runner for robotic surface finishing: starts the plant (emulated drives and "
+               "F/T sensor) and the controller as separate processes on one CAN interface, "
+               "records the bus, computes the metrics and writes a report."};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+
+  hil::runner::RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "Run one scenario and write DIR/summary.json, plots and index.html");
+  run_cmd->add_option("scenario", run.scenario_path, "Scenario file (TOML), e.g. hil/scenarios/finishing_mode2.toml")
+      ->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--can", run.interface, "CAN interface both processes use (vcan0, can0)")->capture_default_str();
+  run_cmd->add_option("--pacing", run.pacing, "Override [pacing] mode: lockstep (SYNC as soon as the torques are out; "
+                      "deterministic) or realtime (SYNC every period on the monotonic clock)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  run_cmd->add_option("--out", run.out_dir, "Output folder (default out/<scenario name>)");
+  run_cmd->add_option("--set", run.overrides, "Override a scenario value, section.key=value in TOML syntax "
+                      "(e.g. --set workpiece.zeta_m=0.0025 --set 'workpiece.rigidity=\"high\"'); repeatable");
+  bool no_report = false, no_progress = false;
+  run_cmd->add_flag("--no-report", no_report, "Do not make plots and index.html");
+  run_cmd->add_flag("--no-progress", no_progress, "Do not show task time and phase while running");
+
+  hil::runner::SweepOptions sweep;
+  auto* sweep_cmd = app.add_subcommand("sweep", "Run a grid of scenario variants and write results.md "
+                                       "(and table1.md/table2.md for the Pagilla & Yu grid)");
+  sweep_cmd->add_option("sweep", sweep.sweep_path, "Sweep file (TOML: [sweep] base/out/jobs/interfaces, [grid])")
+      ->required()->check(CLI::ExistingFile);
+  sweep_cmd->add_option("--out", sweep.out_dir, "Output folder (default: the sweep file's sweep.out)");
+  sweep_cmd->add_option("-j,--jobs", sweep.jobs, "Runs at once, each on its own interface (default: sweep.jobs)");
+
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("[hil] %^%l%$ %v");
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  const auto bin = self_dir();
+  if (*run_cmd) {
+    run.report = !no_report;
+    run.progress = !no_progress;
+    run.bin_dir = bin.string();
+    run.source_dir = HIL_SOURCE_DIR;
+    return hil::runner::run_scenario(run);
+  }
+  sweep.hil_bin = (bin / "hil").string();
+  return hil::runner::run_sweep(sweep);
+}

@@ -1,0 +1,113 @@
+#include "hil/runner/paper_tables.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+
+namespace hil::runner {
+namespace {
+
+struct Column { double speed; const char* rigidity; const char* label; };
+constexpr Column kColumns[] = {{0.14, "normal", "v=0.14 normal"},
+                               {0.07, "normal", "v=0.07 normal"},
+                               {0.07, "high", "v=0.07 high"}};
+constexpr double kZeta[] = {0.0, 0.0025, 0.005, 0.0075};
+
+// Digest of the paper (seeds/README.md): [zeta][column] = {direct, transition}; "" = not reported.
+const char* kTable1[4][3][2] = {
+    {{"62.3", "56.1"}, {"73.73", "56.4"}, {"67.1", "62.5"}},
+    {{"101.5", "63.5"}, {"136.9", "52.4"}, {"270.6", "81.5"}},
+    {{"293.8", "101.3"}, {"282.8", "67.9"}, {"639.5", "105.7"}},
+    {{"", "104.0"}, {"", "65.5"}, {"", ""}}};
+const char* kTable2[4][3][2] = {
+    {{"0", "0"}, {"0", "0"}, {"0", "0"}},
+    {{"2", "0"}, {"2-3", "0"}, {">=5", "1"}},
+    {{"4-15", "1"}, {"4", "0"}, {">=5", "1"}},
+    {{"", "1"}, {"", "0"}, {"", ""}}};
+
+bool near(const std::string& s, double v) {
+  if (s.empty()) return false;
+  return std::abs(std::stod(s) - v) < 1e-9;
+}
+
+std::optional<std::string> find(const std::vector<CellResult>& cells, double zeta, const Column& col,
+                                const std::string& law, const std::string& metric) {
+  for (const auto& c : cells) {
+    auto get = [&](const std::string& k) {
+      auto it = c.settings.find(k);
+      return it == c.settings.end() ? std::string() : it->second;
+    };
+    std::string rig = get("workpiece.rigidity");
+    std::string l = get("controller.law");
+    auto strip = [](std::string s) {
+      if (s.size() >= 2 && s.front() == '"') s = s.substr(1, s.size() - 2);
+      return s;
+    };
+    if (near(get("workpiece.zeta_m"), zeta) && near(get("trajectory.feed_speed_m_s"), col.speed) &&
+        strip(rig) == col.rigidity && strip(l) == law) {
+      if (!c.ok) return std::string("failed");
+      auto it = c.metrics.find(metric);
+      return it == c.metrics.end() ? std::string("?") : it->second;
+    }
+  }
+  return std::nullopt;
+}
+
+std::string fmt_value(const std::optional<std::string>& v, bool integer) {
+  if (!v) return "not run";
+  if (*v == "failed" || *v == "?" || v->empty()) return *v;
+  char b[32];
+  std::snprintf(b, sizeof b, integer ? "%.0f" : "%.1f", std::stod(*v));
+  return b;
+}
+
+void write_table(const std::vector<CellResult>& cells, const std::string& path, const char* title,
+                 const char* table[4][3][2], const std::string& metric, bool integer) {
+  std::ofstream md(path);
+  md << "# " << title << "\n\n"
+     << "Each cell: **ours** direct switch / transition control, then (paper: direct / transition).\n"
+     << "Ours are measured by `hil sweep` with the plant's ground truth and the controller's log; "
+        "the paper's are from Pagilla & Yu (2001). \"–\" means the paper reports no value.\n\n";
+  md << "| ζ [mm] |";
+  for (const auto& c : kColumns) md << " " << c.label << " |";
+  md << "\n|---|---|---|---|\n";
+  std::string notes;
+  for (int z = 0; z < 4; ++z) {
+    char zs[16];
+    std::snprintf(zs, sizeof zs, "%.1f", kZeta[z] * 1e3);
+    md << "| " << zs << " |";
+    for (int c = 0; c < 3; ++c) {
+      const auto d = find(cells, kZeta[z], kColumns[c], "direct", metric);
+      const auto t = find(cells, kZeta[z], kColumns[c], "transition", metric);
+      auto paper = [&](int law) { return std::string(*table[z][c][law] ? table[z][c][law] : "–"); };
+      md << " **" << fmt_value(d, integer) << " / " << fmt_value(t, integer) << "** (" << paper(0)
+         << " / " << paper(1) << ") |";
+      // Name the qualitative differences: the paper's claim is transition < direct for ζ >= 2.5 mm.
+      if (d && t && *d != "failed" && *t != "failed" && !d->empty() && !t->empty() && kZeta[z] >= 0.0025) {
+        const double dv = std::stod(*d), tv = std::stod(*t);
+        if (!(tv < dv) && !(integer && dv == 0 && tv == 0))
+          notes += std::string("- ζ = ") + zs + " mm, " + kColumns[c].label +
+                   ": transition control does not lower " + metric + " here (" +
+                   fmt_value(d, integer) + " vs " + fmt_value(t, integer) + "), unlike the paper.\n";
+      }
+    }
+    md << "\n";
+  }
+  md << "\n## Differences from the paper\n\n"
+     << (notes.empty() ? "- In every cell with ζ ≥ 2.5 mm transition control gives a lower value "
+                         "than direct switching, as in the paper.\n"
+                       : notes)
+     << "- Absolute values differ: the plant's contact stiffness and restitution are calibrated once "
+        "(docs/plant.md) against the direct-switch column, not fitted cell by cell.\n";
+}
+
+}  // namespace
+
+void write_pagilla_tables(const std::vector<CellResult>& cells, const std::string& out_dir) {
+  write_table(cells, out_dir + "/table1.md", "Table 1: peak normal force [N]", kTable1,
+              "peak_normal_force_n", false);
+  write_table(cells, out_dir + "/table2.md", "Table 2: bounces", kTable2, "bounces", true);
+}
+
+}  // namespace hil::runner

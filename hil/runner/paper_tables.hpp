@@ -1,0 +1,22 @@
+// Pagilla & Yu (2001) Tables 1 (peak normal force) and 2 (bounces), with
+// our measured values beside the paper's, cell by cell.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace hil::runner {
+
+struct CellResult {
+  std::map<std::string, std::string> settings;  ///< "workpiece.zeta_m" -> "0.0025"
+  std::map<std::string, std::string> metrics;   ///< "peak_normal_force_n" -> "101.2"
+  bool ok = false;
+};
+
+/// Writes OUT/table1.md and OUT/table2.md. Grid keys used:
+/// workpiece.zeta_m, trajectory.feed_speed_m_s, workpiece.rigidity,
+/// controller.law ("direct" | "transition").
+void write_pagilla_tables(const std::vector<CellResult>& cells, const std::string& out_dir);
+
+}  // namespace hil::runner
