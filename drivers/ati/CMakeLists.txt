@@ -1,1 +1,12 @@
-# hil_ati: see drivers/CMakeLists.txt
+# hil_ati: ATI Net CAN OEM F/T sensor protocol, device (emulator) and master side.
+add_library(hil_ati
+  protocol.cpp
+  status_word.cpp
+  id_collision.cpp
+  gauge_model.cpp
+  ft_sensor_device.cpp
+  ft_sensor_master.cpp
+)
+target_include_directories(hil_ati PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_ati PUBLIC hil::can Eigen3::Eigen PRIVATE spdlog::spdlog)
+add_library(hil::ati ALIAS hil_ati)
