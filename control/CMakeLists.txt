@@ -1,1 +1,19 @@
-# control: filled by later issues
+# hil::control — pure control math (Pagilla & Yu 2001): kinematics, dynamics,
+# constraint, trajectory, laws, supervisor, controller. No I/O, no clocks;
+# links Eigen only (nothing of ours).
+add_library(hil_control
+  adaptive_free_motion_law.cpp
+  arm2link_dynamics.cpp
+  arm2link_kinematics.cpp
+  constrained_motion_law.cpp
+  gain_checks.cpp
+  phase_supervisor.cpp
+  straight_constraint.cpp
+  surface_finishing_controller.cpp
+  task_trajectory.cpp
+  transition_law.cpp
+)
+target_include_directories(hil_control PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_control PUBLIC Eigen3::Eigen)
+target_compile_features(hil_control PUBLIC cxx_std_20)
+add_library(hil::control ALIAS hil_control)

@@ -1,0 +1,112 @@
+#include "control/phase_supervisor.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "control/gain_checks.hpp"
+
+namespace hil::control {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}
+
+const char* to_string(Phase phase) noexcept {
+  switch (phase) {
+    case Phase::kFree: return "free";
+    case Phase::kTransition: return "transition";
+    case Phase::kConstrained: return "constrained";
+  }
+  return "unknown";
+}
+
+void SupervisorParams::validate() const {
+  detail::require_positive("SupervisorParams.impact_force_threshold_n", impact_force_threshold_n,
+                           "N");
+  detail::require_positive("SupervisorParams.normal_speed_threshold_m_s",
+                           normal_speed_threshold_m_s, "m/s");
+  detail::require_positive("SupervisorParams.dwell_s", dwell_s, "s", true);
+}
+
+PhaseSupervisor::PhaseSupervisor(const SupervisorParams& params) : params_(params) {
+  params_.validate();
+  reset();
+}
+
+void PhaseSupervisor::reset() noexcept {
+  phase_ = Phase::kFree;
+  impact_seen_ = false;
+  left_surface_ = false;
+  first_impact_t_s_ = kNaN;
+  settled_since_s_ = kNaN;
+  n_events_ = 0;
+  n_dropped_ = 0;
+}
+
+PhaseEvent PhaseSupervisor::make_event(double t_s, Phase to, const char* fmt, double a,
+                                       double b) noexcept {
+  PhaseEvent ev;
+  ev.t_s = t_s;
+  ev.from = phase_;
+  ev.to = to;
+  std::snprintf(ev.cause_text.data(), ev.cause_text.size(), fmt, a, b);
+  if (n_events_ < kEventCapacity) {
+    events_[n_events_++] = ev;
+  } else {
+    ++n_dropped_;
+  }
+  phase_ = to;
+  return ev;
+}
+
+std::optional<PhaseEvent> PhaseSupervisor::update(const SupervisorInput& in) noexcept {
+  const bool past_B = in.segment == Segment::kRetreatBC || in.segment == Segment::kDone;
+  if (past_B) left_surface_ = true;
+
+  switch (phase_) {
+    case Phase::kFree: {
+      if (left_surface_ || impact_seen_) return std::nullopt;
+      if (std::isfinite(in.f_n_n) && in.f_n_n > params_.impact_force_threshold_n) {
+        impact_seen_ = true;
+        first_impact_t_s_ = in.t_s;
+        settled_since_s_ = kNaN;
+        const Phase to = params_.strategy == SwitchingStrategy::kDirectSwitch
+                             ? Phase::kConstrained
+                             : Phase::kTransition;
+        return make_event(in.t_s, to, "first impact: f_n %.2f N > %.2f N", in.f_n_n,
+                          params_.impact_force_threshold_n);
+      }
+      return std::nullopt;
+    }
+    case Phase::kTransition: {
+      if (left_surface_) {
+        return make_event(in.t_s, Phase::kFree,
+                          "trajectory reached B (t %.3f s) before contact settled, f_n %.2f N",
+                          in.t_s, in.f_n_n);
+      }
+      const double vn = std::fabs(in.normal_velocity_m_s);
+      if (std::isfinite(vn) && vn < params_.normal_speed_threshold_m_s) {
+        if (std::isnan(settled_since_s_)) settled_since_s_ = in.t_s;
+        if (in.t_s - settled_since_s_ >= params_.dwell_s - 1e-9) {
+          return make_event(in.t_s, Phase::kConstrained,
+                            "normal velocity below %.4f m/s for %.3f s",
+                            params_.normal_speed_threshold_m_s, params_.dwell_s);
+        }
+      } else {
+        settled_since_s_ = kNaN;
+      }
+      return std::nullopt;
+    }
+    case Phase::kConstrained: {
+      if (left_surface_) {
+        return make_event(in.t_s, Phase::kFree, "trajectory reached B (t %.3f s), f_n %.2f N",
+                          in.t_s, in.f_n_n);
+      }
+      return std::nullopt;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace hil::control

@@ -1,0 +1,107 @@
+#pragma once
+// Phase switching of the three-phase task, Pagilla & Yu (2001), Sec. 3 / 3.6:
+//   free → transition   on the first impact: f_n > impact_force_threshold_n
+//                        while the trajectory is before B (C→D, D→A, A→B);
+//   transition → constrained when |normal velocity| has stayed below
+//                        normal_speed_threshold_m_s for dwell_s ("the
+//                        transition phase dies down, P_φ q̇ → 0", Sec. 3.4);
+//   constrained → free  when the trajectory reaches B (segment B→C starts);
+//   transition → free   likewise at B (contact never settled).
+// SwitchingStrategy::kDirectSwitch is the paper's baseline: free →
+// constrained at the first impact, no transition phase.
+// After B the task never re-enters contact control. Every switch is one
+// PhaseEvent, kept in a fixed-capacity log. No allocation; cycle-safe.
+
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <string_view>
+
+#include "control/task_trajectory.hpp"
+
+namespace hil::control {
+
+enum class Phase {
+  kFree = 0,     ///< free motion (Eq. 22–23)
+  kTransition,   ///< transition with impacts (Eq. 25)
+  kConstrained,  ///< force/motion control on the surface (Eq. 32–33)
+};
+
+/// "free", "transition", "constrained" (static storage). Cycle-safe.
+const char* to_string(Phase phase) noexcept;
+
+enum class SwitchingStrategy {
+  kTransitionControl,  ///< free → transition → constrained (the paper's method)
+  kDirectSwitch,       ///< free → constrained at the first impact (baseline)
+};
+
+struct SupervisorParams {
+  SwitchingStrategy strategy = SwitchingStrategy::kTransitionControl;
+  double impact_force_threshold_n = 5.0;     ///< first impact when f_n exceeds this [N]
+  double normal_speed_threshold_m_s = 0.005; ///< "normal velocity zero" band [m/s]
+  double dwell_s = 0.1;                      ///< time inside the band before constrained [s]
+
+  /// Throws ConfigError unless thresholds > 0 and dwell >= 0, finite.
+  void validate() const;
+};
+
+/// One phase switch. cause is a short human-readable reason with the values
+/// that triggered it, e.g. "first impact: f_n 7.31 N > 5.00 N".
+struct PhaseEvent {
+  double t_s = 0.0;
+  Phase from = Phase::kFree;
+  Phase to = Phase::kFree;
+  std::array<char, 96> cause_text{};  ///< NUL-terminated
+  std::string_view cause() const noexcept { return std::string_view(cause_text.data()); }
+};
+
+/// What the supervisor looks at each cycle.
+struct SupervisorInput {
+  double t_s = 0.0;
+  double f_n_n = 0.0;              ///< measured normal force [N]
+  double normal_velocity_m_s = 0.0;///< nᵀ J q̇ [m/s]
+  Segment segment = Segment::kHomeToD;  ///< trajectory segment at t_s
+};
+
+class PhaseSupervisor {
+ public:
+  static constexpr std::size_t kEventCapacity = 32;
+
+  /// Throws ConfigError on invalid params.
+  explicit PhaseSupervisor(const SupervisorParams& params = {});
+
+  /// Advances the phase logic by one cycle; returns the switch that happened
+  /// in this cycle, if any. Cycle-safe, noexcept, no allocation.
+  std::optional<PhaseEvent> update(const SupervisorInput& in) noexcept;
+
+  Phase phase() const noexcept { return phase_; }
+  /// True once the first impact has been detected.
+  bool impact_seen() const noexcept { return impact_seen_; }
+  /// Time of the first impact [s] (NaN before).
+  double first_impact_t_s() const noexcept { return first_impact_t_s_; }
+  /// True once the trajectory has passed B (no further contact phases).
+  bool task_left_surface() const noexcept { return left_surface_; }
+  /// All switches so far, oldest first (at most kEventCapacity).
+  const PhaseEvent* events_begin() const noexcept { return events_.data(); }
+  std::size_t event_count() const noexcept { return n_events_; }
+  const PhaseEvent& event(std::size_t i) const noexcept { return events_[i]; }
+  /// Switches that did not fit in the log.
+  std::size_t events_dropped() const noexcept { return n_dropped_; }
+  const SupervisorParams& params() const noexcept { return params_; }
+  void reset() noexcept;
+
+ private:
+  PhaseEvent make_event(double t_s, Phase to, const char* fmt, double a, double b) noexcept;
+
+  SupervisorParams params_;
+  Phase phase_ = Phase::kFree;
+  bool impact_seen_ = false;
+  bool left_surface_ = false;
+  double first_impact_t_s_;
+  double settled_since_s_;  // NaN when outside the band
+  std::array<PhaseEvent, kEventCapacity> events_{};
+  std::size_t n_events_ = 0;
+  std::size_t n_dropped_ = 0;
+};
+
+}  // namespace hil::control

@@ -1,0 +1,199 @@
+#include "control/surface_finishing_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "control/control_error.hpp"
+
+namespace hil::control {
+
+namespace {
+
+StraightConstraintParams nominal_surface(const TrajectoryParams& p) {
+  StraightConstraintParams c;
+  c.surface_point_m = Vector2(0.0, p.surface_y_m);
+  c.normal = Vector2(0.0, -1.0);  // CELL.md
+  return c;
+}
+
+bool finite_measurement(const Measurement& m) noexcept {
+  return std::isfinite(m.t_s) && std::isfinite(m.period_s) && m.period_s > 0.0 &&
+         m.q_rad.allFinite() && m.qdot_rad_s.allFinite() && std::isfinite(m.f_n_n) &&
+         std::isfinite(m.f_t_n);
+}
+
+}  // namespace
+
+const char* to_string(StepStatus status) noexcept {
+  switch (status) {
+    case StepStatus::kOk: return "ok";
+    case StepStatus::kInvalidMeasurement: return "invalid_measurement";
+    case StepStatus::kReferenceUnreachable: return "reference_unreachable";
+  }
+  return "unknown";
+}
+
+void ControllerConfig::validate() const {
+  geometry.validate();
+  trajectory.validate();
+  free_motion.validate();
+  transition.validate();
+  constrained.validate();
+  supervisor.validate();
+  for (int i = 0; i < 2; ++i) {
+    if (!std::isfinite(torque_limit_nm(i)) || torque_limit_nm(i) <= 0.0) {
+      throw ConfigError("ControllerConfig.torque_limit_nm[" + std::to_string(i) +
+                        "] = " + std::to_string(torque_limit_nm(i)) +
+                        " N·m is invalid: it must be finite and > 0 (CELL.md: 245, 40)");
+    }
+  }
+}
+
+SurfaceFinishingController::SurfaceFinishingController(const ControllerConfig& config)
+    : config_((config.validate(), config)),
+      kin_(config_.geometry),
+      trajectory_(config_.trajectory, config_.geometry),
+      constraint_(kin_, nominal_surface(config_.trajectory)),
+      free_law_(config_.free_motion),
+      transition_law_(config_.transition),
+      constrained_law_(config_.constrained),
+      supervisor_(config_.supervisor) {}
+
+void SurfaceFinishingController::reset() noexcept {
+  free_law_.reset();
+  constrained_law_.set_xi_hat(config_.constrained.xi_hat_0);
+  constrained_law_.reset_force_integral();
+  supervisor_.reset();
+  constraint_.set_surface_point(nominal_surface(config_.trajectory).surface_point_m);
+  have_ref_ = false;
+}
+
+Vector2 SurfaceFinishingController::home_joint_position_rad() const noexcept {
+  Vector2 q = Vector2::Zero();
+  kin_.inverse(trajectory_.point_C(), config_.trajectory.elbow, q);  // checked at construction
+  return q;
+}
+
+TaskSample SurfaceFinishingController::adjusted_sample(const TaskSample& s) const noexcept {
+  if (!supervisor_.impact_seen()) return s;
+  TaskSample out = s;
+  const Vector2& n = constraint_.n();
+  switch (s.segment) {
+    case Segment::kHomeToD:
+    case Segment::kApproachDA:
+    case Segment::kFeedAB:
+      // Sec. 3.2: desired trajectory projected into the tangent of the
+      // relocated constraint (P_φ q̇_d = 0), position held on the surface.
+      out.x_d_m = constraint_.project_point(s.x_d_m);
+      out.xdot_d_m_s = constraint_.tangential_part(s.xdot_d_m_s);
+      out.xddot_d_m_s2 = constraint_.tangential_part(s.xddot_d_m_s2);
+      break;
+    case Segment::kRetreatBC: {
+      const double T = config_.trajectory.t_BC_s;
+      const double tau = std::clamp(s.segment_time_s / T, 0.0, 1.0);
+      const double tau2 = tau * tau, tau3 = tau2 * tau;
+      const double w = 1.0 - tau3 * (10.0 - 15.0 * tau + 6.0 * tau2);
+      const double w_d = -(30.0 * tau2 - 60.0 * tau3 + 30.0 * tau2 * tau2) / T;
+      const double w_dd = -(60.0 * tau - 180.0 * tau2 + 120.0 * tau3) / (T * T);
+      const double delta = constraint_.offset_from_nominal_m();
+      out.x_d_m += delta * w * n;
+      out.xdot_d_m_s += delta * w_d * n;
+      out.xddot_d_m_s2 += delta * w_dd * n;
+      break;
+    }
+    case Segment::kDone:
+      break;
+  }
+  return out;
+}
+
+Output SurfaceFinishingController::step(const Measurement& m) noexcept {
+  Output out;
+  out.phase = supervisor_.phase();
+  out.beta_hat = free_law_.beta_hat();
+  out.xi_hat = constrained_law_.xi_hat();
+  out.surface_offset_m = constraint_.offset_from_nominal_m();
+  if (!finite_measurement(m)) {
+    out.status = StepStatus::kInvalidMeasurement;
+    return out;
+  }
+
+  const Vector2 x = kin_.forward(m.q_rad);
+  const double v_n = constraint_.normal_velocity(m.q_rad, m.qdot_rad_s);
+  const TaskSample nominal = trajectory_.sample(m.t_s);
+
+  // Phase logic, with the entry actions of each switch.
+  out.event = supervisor_.update({m.t_s, m.f_n_n, v_n, nominal.segment});
+  if (out.event) {
+    if (out.event->from == Phase::kFree && out.event->to != Phase::kFree) {
+      // First impact: the actual location of the constraint (Sec. 3.2).
+      constraint_.set_surface_point(x);
+    }
+    if (out.event->to == Phase::kConstrained) constrained_law_.reset_force_integral();
+  }
+  const Phase phase = supervisor_.phase();
+
+  // Reference.
+  const TaskSample s = adjusted_sample(nominal);
+  JointReference ref;
+  if (trajectory_.joint_reference(s, ref)) {
+    last_ref_ = ref;
+    have_ref_ = true;
+  } else {
+    out.status = StepStatus::kReferenceUnreachable;
+    if (have_ref_) {
+      ref = last_ref_;
+      ref.qdot_d_rad_s.setZero();
+      ref.qddot_d_rad_s2.setZero();
+    } else {
+      ref.q_d_rad = m.q_rad;  // hold where we are
+    }
+  }
+
+  // Active law.
+  LawOutput law;
+  switch (phase) {
+    case Phase::kFree:
+      law = free_law_.compute(m, ref);
+      break;
+    case Phase::kTransition:
+      law = transition_law_.compute(m, ref, free_law_.beta_hat(), constraint_);
+      break;
+    case Phase::kConstrained:
+      law = constrained_law_.compute(m, ref, free_law_.beta_hat(), constraint_);
+      break;
+  }
+
+  // Clamp.
+  Vector2 tau = law.tau_nm;
+  for (int i = 0; i < 2; ++i) {
+    const double lim = config_.torque_limit_nm(i);
+    if (!(std::fabs(tau(i)) <= lim)) {
+      out.tau_saturated = true;
+      tau(i) = std::isfinite(tau(i)) ? std::copysign(lim, tau(i)) : 0.0;
+    }
+  }
+
+  out.tau_nm = tau;
+  out.phase = phase;
+  out.segment = nominal.segment;
+  out.q_d_rad = ref.q_d_rad;
+  out.qdot_d_rad_s = ref.qdot_d_rad_s;
+  out.x_d_m = s.x_d_m;
+  out.xdot_d_m_s = s.xdot_d_m_s;
+  out.x_m = x;
+  out.e_rad = law.e_rad;
+  out.e_v_rad_s = law.e_v_rad_s;
+  out.e_normal_m = constraint_.n().dot(x - s.x_d_m);
+  out.e_tangential_m = constraint_.t().dot(x - s.x_d_m);
+  out.normal_velocity_m_s = v_n;
+  out.e_fn_n = law.e_fn_n;
+  out.e_vfn_n_s = law.e_vfn_n_s;
+  out.beta_hat = free_law_.beta_hat();
+  out.xi_hat = constrained_law_.xi_hat();
+  out.surface_offset_m = constraint_.offset_from_nominal_m();
+  return out;
+}
+
+}  // namespace hil::control

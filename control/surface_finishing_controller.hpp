@@ -1,0 +1,125 @@
+#pragma once
+// The complete surface-finishing controller of Pagilla & Yu (2001): desired
+// trajectory C–D–A–B–C + phase supervisor + the three laws. This is the one
+// object the controller program calls every cycle:
+//
+//   SurfaceFinishingController ctl(config);        // setup: may throw ConfigError
+//   Output out = ctl.step(measurement);            // cycle: noexcept, no allocation
+//   write out.tau_nm to the drives
+//
+// Reference handling (Sec. 3.2 and 3.6): before the first impact the nominal
+// trajectory is tracked. At the first impact the constraint is relocated to
+// pass through the measured tool position, and from then on, until B, the
+// desired trajectory is projected onto the relocated surface (normal
+// position on the surface, normal velocity and acceleration zero, so
+// P_φ q̇_d = 0). On B→C the desired path starts on the relocated surface and
+// blends back to the nominal path with a quintic weight
+// w = 1 − (10τ³ − 15τ⁴ + 6τ⁵), τ = (t − t_B)/T_BC, so it stays C².
+// Parameter estimates: β̂ adapts in free motion only (frozen in transition
+// and constrained motion, Sec. 3.2/3.4); ξ̂ adapts in constrained motion only.
+// Torques are clamped to torque_limit_nm (CELL.md: 245, 40 N·m).
+
+#include <cstddef>
+#include <optional>
+
+#include "control/adaptive_free_motion_law.hpp"
+#include "control/arm2link_kinematics.hpp"
+#include "control/constrained_motion_law.hpp"
+#include "control/phase_supervisor.hpp"
+#include "control/straight_constraint.hpp"
+#include "control/task_trajectory.hpp"
+#include "control/transition_law.hpp"
+#include "control/types.hpp"
+
+namespace hil::control {
+
+/// Everything the controller needs; all defaults documented in the member
+/// structs (paper gains, CELL.md geometry, 12 s task).
+struct ControllerConfig {
+  Arm2LinkGeometry geometry;
+  TrajectoryParams trajectory;     ///< also defines the nominal surface y_s
+  FreeMotionGains free_motion;
+  TransitionGains transition;
+  ConstrainedGains constrained;
+  SupervisorParams supervisor;
+  Vector2 torque_limit_nm = Vector2(245.0, 40.0);  ///< |τ_i| clamp [N·m]
+
+  /// Validates every member; throws ConfigError naming the first bad value.
+  void validate() const;
+};
+
+enum class StepStatus {
+  kOk = 0,
+  kInvalidMeasurement,    ///< non-finite q/q̇/f or period <= 0: τ = 0, state untouched
+  kReferenceUnreachable,  ///< IK failed: previous reference reused
+};
+
+const char* to_string(StepStatus status) noexcept;
+
+/// One cycle's result. Angles rad, positions m, forces N, torques N·m.
+struct Output {
+  StepStatus status = StepStatus::kOk;
+  Vector2 tau_nm = Vector2::Zero();  ///< torque to command (clamped)
+  bool tau_saturated = false;        ///< the law asked for more than the limit
+  Phase phase = Phase::kFree;        ///< phase whose law produced tau_nm
+  Segment segment = Segment::kDone;  ///< trajectory segment at t_s
+  Vector2 q_d_rad = Vector2::Zero();
+  Vector2 qdot_d_rad_s = Vector2::Zero();
+  Vector2 x_d_m = Vector2::Zero();       ///< desired tool position (possibly projected)
+  Vector2 xdot_d_m_s = Vector2::Zero();
+  Vector2 x_m = Vector2::Zero();         ///< measured tool position x(q)
+  Vector2 e_rad = Vector2::Zero();       ///< e = q − q_d
+  Vector2 e_v_rad_s = Vector2::Zero();   ///< e_v of the active law
+  double e_normal_m = 0.0;      ///< nᵀ(x − x_d) (> 0: on the free side of x_d)
+  double e_tangential_m = 0.0;  ///< tᵀ(x − x_d)
+  double normal_velocity_m_s = 0.0;  ///< nᵀ J q̇ (> 0 leaving the surface)
+  double e_fn_n = 0.0;          ///< f_n − f_nd (constrained phase, else 0)
+  double e_vfn_n_s = 0.0;       ///< ∫ e_fn (constrained phase, else 0)
+  Vector3 beta_hat = Vector3::Zero();  ///< p̂ = (p̂1, p̂2, p̂3) [kg·m²]
+  double xi_hat = 0.0;                 ///< ξ̂
+  double surface_offset_m = 0.0;       ///< relocated − nominal surface along n (ζ estimate)
+  std::optional<PhaseEvent> event;     ///< switch that happened in this cycle
+};
+
+class SurfaceFinishingController {
+ public:
+  /// Validates config and builds the trajectory; throws ConfigError.
+  explicit SurfaceFinishingController(const ControllerConfig& config = {});
+
+  /// One control cycle at m.t_s (task time, 0 at home C). Cycle-safe,
+  /// noexcept, no allocation, no clock.
+  Output step(const Measurement& m) noexcept;
+
+  /// Back to the start of the task (phase free, β̂ = β_0, ξ̂ = ξ̂_0, nominal
+  /// surface, empty event log). Cycle-safe.
+  void reset() noexcept;
+
+  /// Joint position at home C (for initialising a plant) [rad].
+  Vector2 home_joint_position_rad() const noexcept;
+
+  Phase phase() const noexcept { return supervisor_.phase(); }
+  const PhaseSupervisor& supervisor() const noexcept { return supervisor_; }
+  const TaskTrajectory& trajectory() const noexcept { return trajectory_; }
+  const StraightConstraint& constraint() const noexcept { return constraint_; }
+  const ControllerConfig& config() const noexcept { return config_; }
+  const Vector3& beta_hat() const noexcept { return free_law_.beta_hat(); }
+  double xi_hat() const noexcept { return constrained_law_.xi_hat(); }
+  /// Desired normal force [N] of the constrained law; cycle-safe.
+  void set_f_nd_n(double f_nd_n) noexcept { constrained_law_.set_f_nd_n(f_nd_n); }
+
+ private:
+  TaskSample adjusted_sample(const TaskSample& nominal) const noexcept;
+
+  ControllerConfig config_;
+  Arm2LinkKinematics kin_;
+  TaskTrajectory trajectory_;
+  StraightConstraint constraint_;
+  AdaptiveFreeMotionLaw free_law_;
+  TransitionLaw transition_law_;
+  ConstrainedMotionLaw constrained_law_;
+  PhaseSupervisor supervisor_;
+  JointReference last_ref_;
+  bool have_ref_ = false;
+};
+
+}  // namespace hil::control
