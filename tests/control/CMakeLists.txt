@@ -1,1 +1,10 @@
-# tests for control/
+# Unit tests of hil::control against an in-test rigid model (rigid_arm_sim.hpp):
+# no CAN, no ODE.
+add_executable(control_unit_tests
+  arm2link_dynamics_test.cpp
+  arm2link_kinematics_test.cpp
+  straight_constraint_test.cpp
+  task_trajectory_test.cpp
+)
+target_link_libraries(control_unit_tests PRIVATE hil::control GTest::gtest_main)
+gtest_discover_tests(control_unit_tests DISCOVERY_MODE PRE_TEST)
