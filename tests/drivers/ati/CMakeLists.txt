@@ -9,3 +9,10 @@ add_executable(ati_unit_tests
 )
 target_link_libraries(ati_unit_tests PRIVATE hil::ati GTest::gtest_main)
 gtest_discover_tests(ati_unit_tests DISCOVERY_MODE PRE_TEST)
+
+# ft-emu's script reader (tools/ft-emu) is tested here too.
+if(TARGET ft_emu_script)
+  add_executable(ft_emu_script_tests wrench_script_test.cpp)
+  target_link_libraries(ft_emu_script_tests PRIVATE ft_emu_script GTest::gtest_main)
+  gtest_discover_tests(ft_emu_script_tests DISCOVERY_MODE PRE_TEST)
+endif()

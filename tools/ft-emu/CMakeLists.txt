@@ -1,0 +1,7 @@
+# ft-emu: one emulated ATI Net CAN OEM F/T board on a CAN bus.
+add_library(ft_emu_script STATIC wrench_script.cpp)
+target_include_directories(ft_emu_script PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ft_emu_script PUBLIC hil::ati)
+
+add_executable(ft-emu main.cpp)
+target_link_libraries(ft-emu PRIVATE ft_emu_script hil::ati hil::can CLI11::CLI11 spdlog::spdlog)
