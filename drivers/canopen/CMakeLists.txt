@@ -1,8 +1,23 @@
 # hil_canopen: CiA 301 services (OD, EDS, NMT, SYNC, SDO, PDO, heartbeat,
 # EMCY) for both the device side and the master side, over hil::can.
-# (Headers first; the sources are being added. Until then this is an
-# interface target so dependants can compile against the headers.)
-add_library(hil_canopen INTERFACE)
-target_include_directories(hil_canopen INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_canopen INTERFACE hil::can)
+add_library(hil_canopen
+  common.cpp
+  communication_objects.cpp
+  eds.cpp
+  emcy.cpp
+  frame_router.cpp
+  heartbeat.cpp
+  local_node.cpp
+  nmt.cpp
+  object_dictionary.cpp
+  pdo.cpp
+  pdo_config.cpp
+  pdo_mapping.cpp
+  sdo_abort.cpp
+  sdo_client.cpp
+  sdo_server.cpp
+  sync.cpp
+)
+target_include_directories(hil_canopen PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_canopen PUBLIC hil::can)
 add_library(hil::canopen ALIAS hil_canopen)

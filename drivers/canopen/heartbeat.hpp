@@ -34,6 +34,9 @@ class HeartbeatProducer {
   /// true if one was sent. Never throws (a failed send counts in
   /// send_errors()); may run in the cycle.
   bool process(std::uint64_t now_us, NmtState state);
+  /// Arms the producer: the first heartbeat goes out one period after
+  /// `now_us` (used after the boot-up message). Never throws.
+  void start(std::uint64_t now_us);
   /// Sends one heartbeat now and restarts the period. Never throws.
   bool send_now(std::uint64_t now_us, NmtState state);
 

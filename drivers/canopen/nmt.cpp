@@ -1,0 +1,104 @@
+#include "drivers/canopen/nmt.hpp"
+
+namespace hil::canopen {
+
+const char* to_string(NmtState state) noexcept {
+  switch (state) {
+    case NmtState::kInitialising: return "Initialising";
+    case NmtState::kStopped: return "Stopped";
+    case NmtState::kOperational: return "Operational";
+    case NmtState::kPreOperational: return "Pre-operational";
+  }
+  return "unknown NMT state";
+}
+
+std::optional<NmtState> nmt_state_from_byte(std::uint8_t byte) noexcept {
+  switch (byte & 0x7F) {
+    case 0x00: return NmtState::kInitialising;
+    case 0x04: return NmtState::kStopped;
+    case 0x05: return NmtState::kOperational;
+    case 0x7F: return NmtState::kPreOperational;
+    default: return std::nullopt;
+  }
+}
+
+const char* to_string(NmtCommand command) noexcept {
+  switch (command) {
+    case NmtCommand::kStart: return "start remote node";
+    case NmtCommand::kStop: return "stop remote node";
+    case NmtCommand::kEnterPreOperational: return "enter pre-operational";
+    case NmtCommand::kResetNode: return "reset node";
+    case NmtCommand::kResetCommunication: return "reset communication";
+  }
+  return "unknown NMT command";
+}
+
+NmtSlave::NmtSlave(can::CanBus& bus, NodeId node_id) : bus_(bus), node_id_(node_id) {
+  validate_node_id(node_id, "NMT slave node ID");
+}
+
+void NmtSlave::enter(NmtState s) {
+  const NmtState previous = state_;
+  state_ = s;
+  if (previous != s && on_state_) on_state_(previous, s);
+}
+
+bool NmtSlave::boot() {
+  if (state_ != NmtState::kInitialising) enter(NmtState::kInitialising);
+  const std::uint8_t bootup = 0x00;
+  bool ok = false;
+  try {
+    ok = try_send(bus_, can::CanFrame::classic(cob::heartbeat(node_id_), {&bootup, 1}));
+  } catch (...) {
+  }
+  enter(NmtState::kPreOperational);
+  return ok;
+}
+
+void NmtSlave::apply(NmtCommand command) {
+  switch (command) {
+    case NmtCommand::kStart: enter(NmtState::kOperational); break;
+    case NmtCommand::kStop: enter(NmtState::kStopped); break;
+    case NmtCommand::kEnterPreOperational: enter(NmtState::kPreOperational); break;
+    case NmtCommand::kResetNode:
+    case NmtCommand::kResetCommunication:
+      enter(NmtState::kInitialising);
+      if (on_reset_) {
+        on_reset_(command == NmtCommand::kResetNode ? NmtReset::kNode : NmtReset::kCommunication);
+      }
+      boot();
+      break;
+  }
+}
+
+bool NmtSlave::handle(const can::CanFrame& frame) {
+  if (frame.id != cob::kNmt || frame.extended || frame.rtr) return false;
+  if (frame.length != 2) {
+    ++bad_frames_;
+    return true;
+  }
+  const std::uint8_t cs = frame.data[0];
+  const std::uint8_t node = frame.data[1];
+  if (node != 0 && node != node_id_) return false;
+  switch (cs) {
+    case 0x01: apply(NmtCommand::kStart); break;
+    case 0x02: apply(NmtCommand::kStop); break;
+    case 0x80: apply(NmtCommand::kEnterPreOperational); break;
+    case 0x81: apply(NmtCommand::kResetNode); break;
+    case 0x82: apply(NmtCommand::kResetCommunication); break;
+    default: ++bad_frames_; break;
+  }
+  return true;
+}
+
+can::CanFrame make_nmt_frame(NmtCommand command, std::uint8_t node) {
+  if (node > kMaxNodeId) {
+    throw CanopenError("NMT command to node " + std::to_string(node) +
+                       ": node must be 0 (all) or 1..127");
+  }
+  return can::CanFrame::classic(cob::kNmt, {static_cast<std::uint8_t>(command), node});
+}
+
+void NmtMaster::send(NmtCommand command, std::uint8_t node) { bus_.send(make_nmt_frame(command, node)); }
+
+}  // namespace hil::canopen

@@ -1,0 +1,88 @@
+#include "drivers/canopen/sync.hpp"
+
+namespace hil::canopen {
+
+SyncProducer::SyncProducer(can::CanBus& bus, std::uint8_t counter_overflow, std::uint32_t cob_id)
+    : bus_(bus), overflow_(counter_overflow), cob_id_(cob_id) {
+  if (counter_overflow > 240) {
+    throw CanopenError("SYNC counter overflow " + std::to_string(counter_overflow) +
+                       " is invalid: use 0 (no counter) or 2..240");
+  }
+  if (cob_id > can::kMaxStandardId) {
+    throw CanopenError("SYNC COB-ID " + std::to_string(cob_id) + " is not an 11-bit identifier");
+  }
+}
+
+std::optional<SyncEvent> SyncProducer::send(std::uint64_t now_us) {
+  SyncEvent e{0, now_us};
+  bool ok = false;
+  try {
+    if (overflow_ > 1) {
+      e.counter = counter_;
+      ok = try_send(bus_, can::CanFrame::classic(cob_id_, {&counter_, 1}));
+    } else {
+      ok = try_send(bus_, can::CanFrame::classic(cob_id_, std::span<const std::uint8_t>{}));
+    }
+  } catch (...) {
+  }
+  if (!ok) {
+    ++send_errors_;
+    return std::nullopt;
+  }
+  if (overflow_ > 1) counter_ = counter_ >= overflow_ ? 1 : static_cast<std::uint8_t>(counter_ + 1);
+  return e;
+}
+
+void SyncProducer::set_period_us(std::uint64_t period_us) {
+  period_us_ = period_us;
+  next_due_us_.reset();
+}
+
+std::optional<SyncEvent> SyncProducer::process(std::uint64_t now_us) {
+  if (period_us_ == 0) return std::nullopt;
+  if (next_due_us_ && now_us < *next_due_us_) return std::nullopt;
+  // Absolute schedule: the next SYNC is one period after the due time, not
+  // after the (possibly late) call, so the rate does not drift.
+  next_due_us_ = next_due_us_ ? *next_due_us_ + period_us_ : now_us + period_us_;
+  if (*next_due_us_ <= now_us) next_due_us_ = now_us + period_us_;  // fell behind: resync
+  return send(now_us);
+}
+
+bool SyncConsumer::handle(const can::CanFrame& frame, std::uint64_t now_us) {
+  if (frame.id != cob_id_ || frame.extended || frame.rtr || frame.fd) return false;
+  if (frame.length > 1) {
+    ++bad_frames_;
+    return true;
+  }
+  SyncEvent e{frame.length == 1 ? frame.data[0] : std::uint8_t{0}, now_us};
+  last_ = e;
+  lost_ = false;
+  ++count_;
+  if (on_sync_) {
+    try {
+      on_sync_(e);
+    } catch (...) {
+    }
+  }
+  return true;
+}
+
+void SyncConsumer::process(std::uint64_t now_us) {
+  if (loss_timeout_us_ == 0 || !last_ || lost_) return;
+  if (now_us > last_->time_us + loss_timeout_us_) {
+    lost_ = true;
+    if (on_loss_) {
+      try {
+        on_loss_(now_us, last_->time_us);
+      } catch (...) {
+      }
+    }
+  }
+}
+
+void SyncConsumer::reset() noexcept {
+  last_.reset();
+  lost_ = false;
+}
+
+}  // namespace hil::canopen
