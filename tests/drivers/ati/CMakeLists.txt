@@ -16,3 +16,12 @@ if(TARGET ft_emu_script)
   target_link_libraries(ft_emu_script_tests PRIVATE ft_emu_script GTest::gtest_main)
   gtest_discover_tests(ft_emu_script_tests DISCOVERY_MODE PRE_TEST)
 endif()
+
+# Integration over kernel SocketCAN: the master against an ft-emu process.
+if(TARGET ft-emu)
+  add_executable(ft_emu_vcan_tests ft_emu_vcan_test.cpp)
+  target_link_libraries(ft_emu_vcan_tests PRIVATE hil::ati hil::can GTest::gtest_main)
+  target_compile_definitions(ft_emu_vcan_tests PRIVATE FT_EMU_PATH="$<TARGET_FILE:ft-emu>")
+  add_dependencies(ft_emu_vcan_tests ft-emu)
+  gtest_discover_tests(ft_emu_vcan_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS vcan)
+endif()
