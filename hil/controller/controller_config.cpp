@@ -1,0 +1,205 @@
+#include "hil/controller/controller_config.hpp"
+
+#include <set>
+#include <stdexcept>
+
+#include <toml++/toml.h>
+
+namespace hil::controller {
+namespace {
+
+// Reads one [section]; with strict = true every key must be consumed.
+class Section {
+ public:
+  Section(const toml::table& root, std::string name, std::string file, bool strict)
+      : name_(std::move(name)), file_(std::move(file)), strict_(strict) {
+    if (const auto* n = root.get(name_)) {
+      table_ = n->as_table();
+      if (!table_) fail("", "must be a [section]");
+    }
+  }
+
+  double number(const std::string& key, double fallback) {
+    const auto* n = find(key);
+    if (!n) return fallback;
+    if (auto v = n->value<double>()) return *v;
+    fail(key, "must be a number");
+  }
+  bool boolean(const std::string& key, bool fallback) {
+    const auto* n = find(key);
+    if (!n) return fallback;
+    if (auto v = n->value<bool>()) return *v;
+    fail(key, "must be true or false");
+  }
+  std::string text(const std::string& key, const std::string& fallback,
+                   const std::set<std::string>& allowed) {
+    const auto* n = find(key);
+    if (!n) return fallback;
+    auto v = n->value<std::string>();
+    if (!v) fail(key, "must be a string");
+    if (!allowed.empty() && !allowed.count(*v)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
+      fail(key, "= \"" + *v + "\" is not one of " + list);
+    }
+    return *v;
+  }
+  template <int N>
+  Eigen::Matrix<double, N, 1> vector(const std::string& key, const Eigen::Matrix<double, N, 1>& fallback) {
+    const auto* n = find(key);
+    if (!n) return fallback;
+    const auto* arr = n->as_array();
+    if (!arr || arr->size() != static_cast<std::size_t>(N))
+      fail(key, "must be an array of " + std::to_string(N) + " numbers");
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i) {
+      auto x = (*arr)[static_cast<std::size_t>(i)].value<double>();
+      if (!x) fail(key, "must be an array of " + std::to_string(N) + " numbers");
+      v[i] = *x;
+    }
+    return v;
+  }
+  long integer(const std::string& key, long fallback, long lo, long hi) {
+    const auto* n = find(key);
+    if (!n) return fallback;
+    auto v = n->value<long long>();
+    if (!v || !n->is_integer()) fail(key, "must be an integer");
+    if (*v < lo || *v > hi)
+      fail(key, "= " + std::to_string(*v) + " is out of range [" + std::to_string(lo) + ", " +
+                    std::to_string(hi) + "]");
+    return static_cast<long>(*v);
+  }
+  void positive(const std::string& key, double v) {
+    if (!(v > 0.0)) fail(key, "must be > 0");
+  }
+  /// Throws on the first key that was never read (strict sections only).
+  void finish() const {
+    if (!table_ || !strict_) return;
+    for (const auto& [k, v] : *table_) {
+      const std::string key(k.str());
+      if (!used_.count(key)) {
+        std::string list;
+        for (const auto& u : known_) list += (list.empty() ? "" : ", ") + u;
+        throw std::runtime_error(file_ + ": unknown key " + name_ + "." + key + " (known: " + list + ")");
+      }
+    }
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw std::runtime_error(file_ + ": " + name_ + (key.empty() ? "" : "." + key) + " " + what);
+  }
+
+ private:
+  const toml::node* find(const std::string& key) {
+    known_.insert(key);
+    if (!table_) return nullptr;
+    const auto* n = table_->get(key);
+    if (n) used_.insert(key);
+    return n;
+  }
+  std::string name_, file_;
+  bool strict_;
+  const toml::table* table_ = nullptr;
+  std::set<std::string> used_, known_;
+};
+
+hil::control::Matrix2 diag(const hil::control::Vector2& v) { return v.asDiagonal(); }
+
+}  // namespace
+
+ControllerProgramConfig load_controller_config(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw std::runtime_error(path + ":" + std::to_string(e.source().begin.line) + ": " +
+                             std::string(e.description()));
+  }
+  ControllerProgramConfig cfg;
+  auto& c = cfg.control;
+  using hil::control::Vector2;
+  using hil::control::Vector3;
+
+  Section robot(root, "robot", path, false);
+  c.geometry.l1_m = robot.number("link1_length_m", c.geometry.l1_m);
+  c.geometry.l2_m = robot.number("link2_length_m", c.geometry.l2_m);
+
+  Section workpiece(root, "workpiece", path, false);
+  c.trajectory.surface_y_m = workpiece.number("surface_y_m", c.trajectory.surface_y_m);
+
+  Section traj(root, "trajectory", path, true);
+  auto& t = c.trajectory;
+  t.home_C_m = traj.vector<2>("home_m", t.home_C_m);
+  t.start_A_x_m = traj.number("start_x_m", t.start_A_x_m);
+  t.standoff_D_m = traj.number("standoff_m", t.standoff_D_m);
+  t.feed_speed_m_s = traj.number("feed_speed_m_s", t.feed_speed_m_s);
+  t.t_CD_s = traj.number("t_cd_s", t.t_CD_s);
+  t.t_DA_s = traj.number("t_da_s", t.t_DA_s);
+  t.t_AB_s = traj.number("t_ab_s", t.t_AB_s);
+  t.t_BC_s = traj.number("t_bc_s", t.t_BC_s);
+  t.elbow = traj.text("elbow", "positive", {"positive", "negative"}) == "positive"
+                ? hil::control::Elbow::kPositive
+                : hil::control::Elbow::kNegative;
+  traj.finish();
+
+  Section ctl(root, "controller", path, true);
+  const std::string law = ctl.text("law", "transition", {"transition", "direct"});
+  c.supervisor.strategy = law == "transition" ? hil::control::SwitchingStrategy::kTransitionControl
+                                              : hil::control::SwitchingStrategy::kDirectSwitch;
+  const Vector2 F_v = ctl.vector<2>("f_v_nms_per_rad", Vector2(10, 10));
+  const Vector2 Lambda_p = ctl.vector<2>("lambda_p_per_s", Vector2(20, 15));
+  c.free_motion.F_v = c.transition.F_v = c.constrained.F_v = diag(F_v);
+  c.free_motion.Lambda_p = c.constrained.Lambda_p = diag(Lambda_p);
+  c.free_motion.Gamma = ctl.vector<3>("gamma", Vector3(2.0, 0.2, 0.2)).asDiagonal();
+  c.free_motion.beta_0 = ctl.vector<3>("p_hat0_kgm2", c.free_motion.beta_0);
+  c.free_motion.adapt = ctl.boolean("adapt_parameters", true);
+  c.transition.lambda_in = ctl.number("lambda_in_nm", c.transition.lambda_in);
+  c.transition.lambda_p = ctl.number("lambda_p_transition_per_s", c.transition.lambda_p);
+  c.constrained.beta_f = ctl.number("beta_f", c.constrained.beta_f);
+  c.constrained.f_nd_n = ctl.number("f_nd_n", c.constrained.f_nd_n);
+  c.constrained.Gamma_f = ctl.number("gamma_f", c.constrained.Gamma_f);
+  c.constrained.xi_hat_0 = ctl.number("xi_hat0", c.constrained.xi_hat_0);
+  c.constrained.adapt_xi = ctl.boolean("adapt_xi", true);
+  c.supervisor.impact_force_threshold_n =
+      ctl.number("impact_force_threshold_n", c.supervisor.impact_force_threshold_n);
+  c.supervisor.normal_speed_threshold_m_s =
+      ctl.number("normal_speed_threshold_m_s", c.supervisor.normal_speed_threshold_m_s);
+  c.supervisor.dwell_s = ctl.number("dwell_s", c.supervisor.dwell_s);
+  c.torque_limit_nm = ctl.vector<2>("torque_limit_nm", c.torque_limit_nm);
+  cfg.devices.tare_samples = static_cast<int>(ctl.integer("tare_samples", cfg.devices.tare_samples, 0, 10000));
+  ctl.finish();
+
+  Section pacing(root, "pacing", path, true);
+  cfg.pacing.realtime = pacing.text("mode", "lockstep", {"lockstep", "realtime"}) == "realtime";
+  cfg.pacing.period_s = pacing.number("period_s", cfg.pacing.period_s);
+  pacing.positive("period_s", cfg.pacing.period_s);
+  cfg.pacing.deadline_fraction = pacing.number("deadline_fraction", cfg.pacing.deadline_fraction);
+  if (!(cfg.pacing.deadline_fraction > 0.0 && cfg.pacing.deadline_fraction <= 1.0))
+    pacing.fail("deadline_fraction", "must be in (0, 1]");
+  cfg.pacing.lockstep_timeout_s = pacing.number("lockstep_timeout_s", cfg.pacing.lockstep_timeout_s);
+  pacing.positive("lockstep_timeout_s", cfg.pacing.lockstep_timeout_s);
+  cfg.pacing.extra_time_s = pacing.number("extra_time_s", cfg.pacing.extra_time_s);
+  pacing.finish();
+
+  Section dev(root, "devices", path, false);
+  cfg.devices.drive_node_ids[0] = static_cast<std::uint8_t>(dev.integer("drive1_node_id", 1, 1, 127));
+  cfg.devices.drive_node_ids[1] = static_cast<std::uint8_t>(dev.integer("drive2_node_id", 2, 1, 127));
+  if (cfg.devices.drive_node_ids[0] == cfg.devices.drive_node_ids[1])
+    dev.fail("drive2_node_id", "must differ from drive1_node_id");
+  cfg.devices.master_node_id = static_cast<std::uint8_t>(dev.integer("master_node_id", 0x7F, 1, 127));
+  cfg.devices.sensor_base = static_cast<std::uint8_t>(dev.integer("sensor_base", 0x01, 0, 0x7F));
+  cfg.devices.sensor_streaming = dev.boolean("sensor_streaming", false);
+  cfg.devices.sensor_mount_angle_rad = dev.number("sensor_mount_angle_rad", 0.0);
+  cfg.devices.master_heartbeat_ms = static_cast<std::uint16_t>(dev.integer("master_heartbeat_ms", 20, 1, 65535));
+  cfg.devices.drive_heartbeat_ms = static_cast<std::uint16_t>(dev.integer("drive_heartbeat_ms", 50, 0, 65535));
+  cfg.devices.heartbeat_consumer_ms =
+      static_cast<std::uint16_t>(dev.integer("heartbeat_consumer_ms", 200, 0, 65535));
+
+  try {
+    c.validate();
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  return cfg;
+}
+
+}  // namespace hil::controller
