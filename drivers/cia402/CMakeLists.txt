@@ -1,9 +1,12 @@
 # hil_cia402: CiA 402 drive profile (CST), device side (Cia402Drive) and
-# master side (Cia402Master), on the CiA 301 services of hil::canopen.
+# master side (Cia402Master, Cia402Group), on the CiA 301 services of
+# hil::canopen.
 add_library(hil_cia402
+  cia402_drive.cpp
+  drive_object_dictionary.cpp
   power_state_machine.cpp
   scaling.cpp
 )
 target_include_directories(hil_cia402 PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_cia402 PUBLIC hil::can)
+target_link_libraries(hil_cia402 PUBLIC hil::canopen hil::can)
 add_library(hil::cia402 ALIAS hil_cia402)

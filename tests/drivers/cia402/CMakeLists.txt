@@ -1,5 +1,6 @@
 # tests for drivers/cia402
 add_executable(cia402_unit_tests
+  cia402_drive_test.cpp
   power_state_machine_test.cpp
   scaling_test.cpp
 )

@@ -1,0 +1,184 @@
+// Device side: one emulated CiA 402 servo drive in Cyclic Synchronous
+// Torque mode, on a hil::canopen::LocalNode (SDO server, PDOs, NMT,
+// heartbeat, SYNC, EMCY) with the object dictionary of
+// drive_object_dictionary.hpp. Used by the plant's emulated drives and by
+// the `drive-emu` program.
+//
+// Application interface (ros2_control-style read/write at the cycle
+// boundary). At every SYNC k, inside handle(SYNC, t_us):
+//   1. the synchronous RPDO received after SYNC k-1 is written into the OD
+//      (0x6040 runs the power state machine, 0x6071 is the new target);
+//   2. the drive latches the target torque (clamped to ±0x6072, statusword
+//      bit 11 while clamped) and completes a fault reaction / quick stop
+//      (one period at zero torque);
+//   3. the cycle callback runs: the physics owner reads applied_torque_nm()
+//      (the torque to apply during [t_k, t_k+T]) and reports the state at
+//      t_k with set_feedback(position, velocity, torque actual);
+//   4. TPDO1 (position, velocity) goes out, then TPDO2 (statusword, torque
+//      actual) if it changed.
+// The physics owner integrates one 0x1006 period per SYNC: it never needs a
+// clock.
+//
+// Time and safety supervision. Every `t_us` / `now_us` argument is the
+// host's supervision time base in microseconds, the same for handle() and
+// process(). SYNC loss cannot be detected by code that only runs when a
+// SYNC arrives, so the host must call process(now_us) between SYNCs from a
+// time source: the plant calls it from a wall-clock watchdog thread or
+// timer, drive-emu from its receive loop (1 ms receive timeout). The
+// *safety supervision* runs on that wall clock; the *physics* never does.
+// While the drive may produce torque (Operation enabled, Quick stop
+// active) each of these sends it into fault reaction (torque zero at once,
+// then Fault after one period) with an EMCY:
+//   - a heartbeat-consumer timeout (0x1016, e.g. the master 0x7F): 0x8130;
+//   - the SYNC stream lost: no SYNC for 0x2000 × 0x1006 (default 3 × 4 ms;
+//     off when either is 0): 0x8100, manufacturer byte 0 = 1;
+//   - NMT stop / pre-operational / reset communication (PDOs stop): 0x8100,
+//     manufacturer byte 0 = 2.
+// raise_fault() injects plant faults (over-current 0x2310, encoder 0x7305,
+// ...). A fault is cleared only by a fault reset (rising edge of
+// controlword bit 7) once its cause is gone; the reset clears 0x603F and
+// sends the EMCY error-reset message.
+//
+// Thread safety: every public method locks one internal (recursive) mutex,
+// so a bus thread calling handle() and a watchdog thread calling process()
+// may run concurrently. The callbacks run with that mutex held and may call
+// the drive's methods.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+
+#include "drivers/can/can_bus.hpp"
+#include "drivers/canopen/local_node.hpp"
+#include "drivers/cia402/drive_object_dictionary.hpp"
+#include "drivers/cia402/power_state_machine.hpp"
+#include "drivers/cia402/scaling.hpp"
+
+namespace hil::cia402 {
+
+/// CiA 402 / CiA 301 error codes a drive reports (0x603F and EMCY).
+namespace fault_code {
+inline constexpr std::uint16_t kOverCurrent = 0x2310;        ///< continuous over-current
+inline constexpr std::uint16_t kEncoder = 0x7305;            ///< incremental sensor 1 fault
+inline constexpr std::uint16_t kCommunication = 0x8100;      ///< SYNC loss, NMT stop while enabled
+inline constexpr std::uint16_t kHeartbeat = 0x8130;          ///< life guard / heartbeat error
+inline constexpr std::uint16_t kGeneric = 0x1000;
+}  // namespace fault_code
+
+/// Why a communication fault (0x8100) happened: EMCY manufacturer byte 0.
+enum class CommFaultReason : std::uint8_t { kSyncLoss = 1, kNmtLeftOperational = 2 };
+
+/// Counters for tests and logs.
+struct DriveStatistics {
+  std::uint64_t syncs = 0;
+  std::uint32_t faults = 0;
+  std::uint32_t fault_resets = 0;
+  std::uint32_t clamped_cycles = 0;  ///< SYNCs at which the target exceeded 0x6072
+  std::uint32_t ignored_controlwords = 0;  ///< commands illegal in the current state
+};
+
+class Cia402Drive {
+ public:
+  /// Called at each SYNC (step 3 above) with the drive locked.
+  using CycleCallback = std::function<void(Cia402Drive&, const canopen::SyncEvent&)>;
+  /// Called on every power state change (for logs).
+  using StateCallback = std::function<void(PowerState from, PowerState to, int transition)>;
+  /// Called when a fault is raised (code) - for logs.
+  using FaultCallback = std::function<void(std::uint16_t code, PowerState state_before)>;
+
+  /// Builds the OD from `params` and the LocalNode on `bus`. Sends nothing
+  /// (call start()). Throws canopen::CanopenError / OdError on bad
+  /// parameters (message names the value). Setup path.
+  Cia402Drive(can::CanBus& bus, const DriveParameters& params = {});
+  ~Cia402Drive();
+  Cia402Drive(const Cia402Drive&) = delete;
+  Cia402Drive& operator=(const Cia402Drive&) = delete;
+
+  /// Boot: boot-up message, NMT Pre-operational, power state machine
+  /// transitions 0 and 1 (Switch on disabled). Never throws.
+  void start(std::uint64_t t_us);
+
+  /// Processes one received frame at time `t_us`. True if it concerned this
+  /// node. Never throws; cycle-safe.
+  bool handle(const can::CanFrame& frame, std::uint64_t t_us);
+  /// Timers and supervision (heartbeat producer/consumer, SYNC loss, fault
+  /// reaction completion without SYNC, event TPDOs). Call between SYNCs,
+  /// e.g. every 1 ms. Never throws.
+  void process(std::uint64_t now_us);
+
+  // ---- application interface (physics owner) ----
+
+  /// The torque to apply during the next period, N·m: the target torque
+  /// latched at the last SYNC, clamped to ±0x6072, zero unless Operation
+  /// enabled (zero in fault reaction and quick stop). Cycle-safe.
+  double applied_torque_nm() const;
+  /// Reports the state at this SYNC edge; converted to increments (0x6064),
+  /// increments/s (0x606C) and per mille of 0x6076 (0x6077). Cycle-safe.
+  void set_feedback(double position_rad, double velocity_rad_s, double torque_actual_nm);
+  /// Injects a fault (over-current 0x2310, encoder 0x7305, ...): EMCY,
+  /// 0x603F = code, fault reaction → Fault. `cause_persists`: the fault
+  /// reset is refused until clear_fault_cause(). Never throws.
+  void raise_fault(std::uint16_t code, bool cause_persists = false);
+  /// The persistent cause of a fault is gone. Never throws.
+  void clear_fault_cause();
+  /// Sets statusword bit 7 (warning). Never throws.
+  void set_warning(bool warning);
+
+  void set_cycle_callback(CycleCallback cb);
+  void set_state_callback(StateCallback cb);
+  void set_fault_callback(FaultCallback cb);
+
+  // ---- observation ----
+  PowerState state() const;
+  std::uint16_t statusword() const;
+  /// 0x603F: the code of the active fault, 0 when none.
+  std::uint16_t error_code() const;
+  canopen::NmtState nmt_state() const;
+  /// Scaling from 0x6076 and 0x608F.
+  DriveScaling scaling() const;
+  DriveStatistics statistics() const;
+  canopen::NodeId node_id() const;
+
+  /// Direct access for tests and tools (lock with mutex() if other threads run).
+  canopen::LocalNode& node() { return *node_; }
+  canopen::ObjectDictionary& od() { return node_->od(); }
+  std::recursive_mutex& mutex() const { return mutex_; }
+
+ private:
+  void on_controlword(std::uint16_t cw);
+  void on_sync(const canopen::SyncEvent& sync);
+  void on_nmt_state(canopen::NmtState previous, canopen::NmtState current);
+  void on_nmt_reset(canopen::NmtReset kind);
+  void on_heartbeat(const canopen::HeartbeatEvent& event);
+  void enter_fault(std::uint16_t code, bool persists, std::uint8_t reason = 0);
+  void note_transition(PowerState from, const TransitionResult& r);
+  void latch_target();
+  void update_outputs();  // statusword, torque actual when disabled, mode display
+  bool torque_producing() const;
+  std::uint64_t sync_timeout_us() const;
+  std::uint64_t period_us() const;
+
+  mutable std::recursive_mutex mutex_;
+  DriveParameters params_;
+  std::unique_ptr<canopen::LocalNode> node_;
+  PowerStateMachine psm_;
+  std::int16_t latched_target_permille_ = 0;
+  bool clamped_ = false;
+  bool halt_ = false;
+  bool warning_ = false;
+  std::uint16_t active_fault_ = 0;
+  std::uint64_t last_sync_us_ = 0;
+  std::uint64_t fault_reaction_start_us_ = 0;
+  std::uint64_t last_now_us_ = 0;
+  std::uint64_t sync_index_ = 0;                // SYNC frames seen (counted before the RPDO latch)
+  std::uint64_t state_entered_sync_index_ = 0;  // sync_index_ at the last state change
+  std::uint16_t last_controlword_ = 0;
+  DriveStatistics stats_;
+  CycleCallback on_cycle_;
+  StateCallback on_state_;
+  FaultCallback on_fault_;
+};
+
+}  // namespace hil::cia402
