@@ -16,3 +16,10 @@ add_executable(can_vcan_tests
 )
 target_link_libraries(can_vcan_tests PRIVATE hil::can GTest::gtest_main Threads::Threads)
 gtest_discover_tests(can_vcan_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS vcan)
+
+# Benchmarks (not tests): build/bin/bench_can_frame (text form speed) and
+# build/bin/bench_socketcan (latency through vcan; run in tools/vcan-vm).
+add_executable(bench_can_frame bench_can_frame.cpp)
+target_link_libraries(bench_can_frame PRIVATE hil::can benchmark::benchmark)
+add_executable(bench_socketcan bench_socketcan.cpp)
+target_link_libraries(bench_socketcan PRIVATE hil::can benchmark::benchmark Threads::Threads)
