@@ -3,6 +3,7 @@
 #include <string>
 
 #include "drivers/canopen/communication_objects.hpp"
+#include "drivers/canopen/eds.hpp"
 
 namespace hil::cia402 {
 
@@ -119,6 +120,18 @@ canopen::ObjectDictionary make_drive_object_dictionary(const DriveParameters& p)
                             DataType::kUnsigned32, Access::kRo,
                             std::int64_t{kSupportedModeCstBit}, false));
   return od;
+}
+
+std::string generate_drive_eds(const DriveParameters& params) {
+  const canopen::ObjectDictionary od = make_drive_object_dictionary(params);
+  canopen::EdsFileInfo info;
+  info.file_name = "drive.eds";
+  info.description = "Emulated CiA 402 servo drive, Cyclic Synchronous Torque (generated from "
+                     "drivers/cia402/drive_object_dictionary.cpp; do not edit)";
+  info.created_by = "hil::cia402 generate_drive_eds";
+  info.vendor_name = "hil (emulator)";
+  info.product_name = params.device_name;
+  return canopen::generate_eds(od, info);
 }
 
 }  // namespace hil::cia402

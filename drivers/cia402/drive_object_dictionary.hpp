@@ -97,4 +97,9 @@ struct DriveParameters {
 /// canopen::OdError. Setup path.
 canopen::ObjectDictionary make_drive_object_dictionary(const DriveParameters& params = {});
 
+/// The EDS text (CiA 306) of the drive with `params`; drive.eds in this
+/// folder is this text for the default parameters (a test checks it;
+/// `drive-emu --print-eds` prints it). Throws as make_drive_object_dictionary.
+std::string generate_drive_eds(const DriveParameters& params = {});
+
 }  // namespace hil::cia402

@@ -1,0 +1,57 @@
+// The committed EDS file equals the text generated from the drive's OD,
+// and describes every object of it.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "drivers/canopen/eds.hpp"
+#include "drivers/cia402/drive_object_dictionary.hpp"
+
+namespace hil::cia402 {
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(DriveEds, CommittedFileEqualsTheTextGeneratedFromTheObjectDictionary) {
+  const std::string path = std::string(HIL_SOURCE_DIR) + "/drivers/cia402/drive.eds";
+  const std::string committed = read_file(path);
+  ASSERT_FALSE(committed.empty()) << path << " missing; regenerate with "
+                                  << "build/bin/drive-emu --print-eds > drivers/cia402/drive.eds";
+  EXPECT_EQ(committed, generate_drive_eds())
+      << "drive.eds is stale; regenerate with build/bin/drive-emu --print-eds > " << path;
+}
+
+TEST(DriveEds, CommittedFileAgreesWithTheObjectDictionaryEntryByEntry) {
+  const std::string committed =
+      read_file(std::string(HIL_SOURCE_DIR) + "/drivers/cia402/drive.eds");
+  const canopen::ObjectDictionary od = make_drive_object_dictionary();
+  const auto differences = canopen::compare_eds(od, committed);
+  for (const auto& d : differences) ADD_FAILURE() << d;
+  const canopen::IniFile ini = canopen::parse_ini(committed);
+  ASSERT_TRUE(ini.count("6502"));
+  EXPECT_EQ(ini.at("1000").at("DefaultValue").find("0x00020192") != std::string::npos ||
+                ini.at("1000").at("DefaultValue") == "131474",
+            true)
+      << ini.at("1000").at("DefaultValue");
+  // The default CST mapping is written in the EDS.
+  EXPECT_TRUE(ini.count("1600SUB1"));
+  EXPECT_TRUE(ini.count("1A01SUB2"));
+}
+
+TEST(DriveEds, MissingModeOrMappingIsDetectedAsADifference) {
+  const canopen::ObjectDictionary od = make_drive_object_dictionary();
+  std::string text = generate_drive_eds();
+  const auto pos = text.find("[6502]");
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, 6, "[6503]");
+  EXPECT_FALSE(canopen::compare_eds(od, text).empty());
+}
+
+}  // namespace
+}  // namespace hil::cia402

@@ -1,0 +1,180 @@
+// drive-emu: one emulated CiA 402 servo drive (Cyclic Synchronous Torque)
+// with a simple load J q̈ = τ − B q̇, on a CAN bus, so any CANopen master
+// can be tried against it.
+//
+// Physics: one 0x1006 period is integrated per SYNC received, with the
+// torque latched at that SYNC (tools/drive-emu/load_model.hpp); no clock is
+// used for it. Safety supervision (master heartbeat 0x1016, SYNC loss,
+// inhibit/heartbeat timers) runs on the wall clock: the receive loop wakes
+// at least every millisecond and calls Cia402Drive::process(now).
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "drivers/can/bus_factory.hpp"
+#include "drivers/canopen/wall_clock.hpp"
+#include "drivers/cia402/cia402_drive.hpp"
+#include "tools/drive-emu/load_model.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace hil;
+  CLI::App app{
+      "drive-emu: one emulated CiA 402 servo drive in Cyclic Synchronous Torque mode (CST, mode 10)\n"
+      "driving an inertia with viscous friction (J q'' = tau - B q'). CANopen node: boot-up, NMT,\n"
+      "SDO server, RPDO1 {0x6040 controlword, 0x6071 target torque}, TPDO1 {0x6064 position,\n"
+      "0x606C velocity} every SYNC, TPDO2 {0x6041 statusword, 0x6077 torque actual} on change,\n"
+      "heartbeat, EMCY. One 0x1006 period is integrated per SYNC received. The drive faults\n"
+      "(torque zero, EMCY) on a master heartbeat timeout (0x1016), on NMT stop, or when no SYNC\n"
+      "arrives for 0x2000 x 0x1006 while enabled. Object dictionary: drivers/cia402/drive.eds."};
+  std::string can_spec;
+  unsigned node_id = 1;
+  double period_s = 0.004;
+  double inertia = 0.01, viscous = 0.001;
+  double rated_torque_nm = 100.0;
+  unsigned max_torque_permille = 1000;
+  unsigned counts_per_rev = 156400;
+  unsigned sync_timeout_factor = 3;
+  unsigned heartbeat_ms = 0;
+  double initial_position_rad = 0.0;
+  std::string log_level = "info";
+  bool print_eds = false;
+
+  app.add_option("--can", can_spec,
+                 "CAN bus: a SocketCAN interface (vcan0, can0; options as vcan0,own) or "
+                 "loopback:NAME (in-process; only useful in tests)");
+  app.add_option("--node-id", node_id, "CANopen node ID of this drive, 1..127")
+      ->check(CLI::Range(1u, 127u))
+      ->capture_default_str();
+  app.add_option("--period-s", period_s,
+                 "default communication cycle period 0x1006 in seconds (a master may write "
+                 "0x1006; the physics integrates 0x1006 per SYNC)")
+      ->check(CLI::Range(1e-4, 4000.0))
+      ->capture_default_str();
+  app.add_option("--inertia-kgm2", inertia, "load inertia J in kg·m² (> 0)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--viscous-nms", viscous, "viscous friction B in N·m·s/rad (>= 0)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--rated-torque-nm", rated_torque_nm,
+                 "motor rated torque 0x6076 in N·m (stored as mN·m); torques on the bus are "
+                 "per mille of it")
+      ->check(CLI::Range(0.001, 4.0e6))
+      ->capture_default_str();
+  app.add_option("--max-torque-permille", max_torque_permille,
+                 "max torque 0x6072 in per mille of the rated torque (target torques above are "
+                 "clamped and flagged in statusword bit 11)")
+      ->check(CLI::Range(0u, 32767u))
+      ->capture_default_str();
+  app.add_option("--counts-per-rev", counts_per_rev,
+                 "encoder increments per revolution 0x608F:01 (position 0x6064 and velocity "
+                 "0x606C are in these increments)")
+      ->check(CLI::Range(1u, 0x7FFFFFFFu))
+      ->capture_default_str();
+  app.add_option("--sync-timeout-factor", sync_timeout_factor,
+                 "0x2000: fault when no SYNC for this many 0x1006 periods while enabled (0 = off)")
+      ->check(CLI::Range(0u, 255u))
+      ->capture_default_str();
+  app.add_option("--heartbeat-ms", heartbeat_ms,
+                 "default producer heartbeat time 0x1017 in ms (0 = off until a master sets it)")
+      ->check(CLI::Range(0u, 65535u))
+      ->capture_default_str();
+  app.add_option("--initial-position-rad", initial_position_rad, "load position at start, rad")
+      ->capture_default_str();
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
+      ->capture_default_str();
+  app.add_flag("--print-eds", print_eds,
+               "print the EDS of the drive with these parameters to stdout and exit (with the "
+               "defaults this is drivers/cia402/drive.eds)");
+  CLI11_PARSE(app, argc, argv);
+
+  cia402::DriveParameters params;
+  params.node_id = static_cast<canopen::NodeId>(node_id);
+  params.communication_cycle_period_us = static_cast<std::uint32_t>(std::lround(period_s * 1e6));
+  params.rated_torque_mnm = static_cast<std::uint32_t>(std::lround(rated_torque_nm * 1000.0));
+  params.max_torque_permille = static_cast<std::uint16_t>(max_torque_permille);
+  params.encoder_increments = counts_per_rev;
+  params.sync_timeout_factor = static_cast<std::uint8_t>(sync_timeout_factor);
+  params.producer_heartbeat_ms = static_cast<std::uint16_t>(heartbeat_ms);
+
+  try {
+    if (print_eds) {
+      std::cout << cia402::generate_drive_eds(params);
+      return 0;
+    }
+    if (can_spec.empty()) {
+      std::cerr << "drive-emu: --can IFACE is required (e.g. --can vcan0); see --help\n";
+      return 2;
+    }
+    spdlog::set_level(spdlog::level::from_str(log_level));
+    spdlog::set_pattern("[%H:%M:%S.%e] [drive-emu " + std::to_string(node_id) + "] [%l] %v");
+
+    drive_emu::Load load{inertia, viscous};
+    load.validate();
+    drive_emu::LoadState x{initial_position_rad, 0.0};
+
+    std::unique_ptr<can::CanBus> bus = can::open_bus(can_spec);
+    cia402::Cia402Drive drive(*bus, params);
+    drive.set_state_callback([](cia402::PowerState from, cia402::PowerState to, int transition) {
+      spdlog::info("power state {} -> {} (transition {})", cia402::to_string(from),
+                   cia402::to_string(to), transition);
+    });
+    drive.set_fault_callback([](std::uint16_t code, cia402::PowerState before) {
+      spdlog::warn("fault 0x{:04X} in state '{}': torque zero, EMCY sent", code,
+                   cia402::to_string(before));
+    });
+    std::uint64_t cycles = 0;
+    drive.set_cycle_callback([&](cia402::Cia402Drive& d, const canopen::SyncEvent&) {
+      const double tau = d.applied_torque_nm();
+      d.set_feedback(x.position_rad, x.velocity_rad_s, tau);  // state at t_k
+      const double T =
+          d.od().get<std::uint32_t>(canopen::od::kCommunicationCyclePeriod, 0) * 1e-6;
+      if (T > 0.0) x = load.advance(x, tau, T);  // [t_k, t_k + T] with tau
+      if (++cycles % 1000 == 0) {
+        spdlog::debug("cycle {}: q = {:.6f} rad, qd = {:.6f} rad/s, tau = {:.4f} N·m", cycles,
+                      x.position_rad, x.velocity_rad_s, tau);
+      }
+    });
+
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    canopen::WallClock clock;
+    drive.start(clock.now_us());
+    spdlog::info("node {} on {}: rated {} N·m, max {} per mille, {} counts/rev, J = {} kg·m², "
+                 "B = {} N·m·s/rad, 0x1006 = {} us",
+                 node_id, bus->name(), rated_torque_nm, max_torque_permille, counts_per_rev,
+                 inertia, viscous, params.communication_cycle_period_us);
+    canopen::NmtState last_nmt = drive.nmt_state();
+    while (!g_stop) {
+      can::BusErrorEvent error;
+      const auto rf = bus->receive_frame(std::chrono::microseconds(1000), &error);
+      if (rf) drive.handle(rf->frame, clock.now_us());
+      if (!error.description.empty()) spdlog::warn("bus error: {}", error.description);
+      drive.process(clock.now_us());
+      if (drive.nmt_state() != last_nmt) {
+        spdlog::info("NMT {} -> {}", canopen::to_string(last_nmt),
+                     canopen::to_string(drive.nmt_state()));
+        last_nmt = drive.nmt_state();
+      }
+    }
+    spdlog::info("stopping after {} SYNCs (signal)", drive.statistics().syncs);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "drive-emu: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
