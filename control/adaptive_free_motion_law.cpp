@@ -18,7 +18,7 @@ void FreeMotionGains::validate() const {
 
 AdaptiveFreeMotionLaw::AdaptiveFreeMotionLaw(const FreeMotionGains& gains) : gains_(gains) {
   gains_.validate();
-  Gamma_inv_T_ = gains_.Gamma.inverse().transpose();
+  rate_ = gains_.Gamma_is_rate ? gains_.Gamma : Matrix3(gains_.Gamma.inverse().transpose());
   beta_hat_ = gains_.beta_0;
 }
 
@@ -43,7 +43,7 @@ LawOutput AdaptiveFreeMotionLaw::compute(const Measurement& m,
   out.qddot_r_rad_s2 = qddot_r;
 
   if (gains_.adapt && m.period_s > 0.0 && std::isfinite(m.period_s)) {
-    beta_hat_ -= m.period_s * (Gamma_inv_T_ * (Y.transpose() * e_v));  // Eq. 23 (Euler)
+    beta_hat_ -= m.period_s * (rate_ * (Y.transpose() * e_v));  // Eq. 23 (Euler)
   }
   return out;
 }

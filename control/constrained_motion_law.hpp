@@ -32,9 +32,11 @@ struct ConstrainedGains {
   Matrix2 Lambda_p = Vector2(20.0, 15.0).asDiagonal();  ///< [1/s]
   double beta_f = 0.01;    ///< force feedback gain β_f [m/(N·s)·m] (paper 0.01)
   double f_nd_n = 45.0;    ///< desired normal force f_nd [N] (45 following, 15 finishing)
-  /// Γ_f of Eq. 33 [J] (ξ̂̇ = Γ_f⁻¹ v'ᵀ e_v f_n). Not given in the paper;
-  /// chosen so that ξ̂ settles in about a second at f_nd = 15 N (docs/control.md).
-  double Gamma_f = 0.5;
+  /// Γ_f of Eq. 33 [J] (ξ̂̇ = Γ_f⁻¹ v'ᵀ e_v f_n). Not given in the paper.
+  /// The adaptation rate scales with f_n²: 5 J gives a time constant of
+  /// about 1 s at 15 N and 0.1 s at 45 N; 0.5 J oscillates at 45 N with
+  /// the free-motion estimates (docs/control.md).
+  double Gamma_f = 5.0;
   double xi_hat_0 = 0.0;   ///< ξ̂ at the start of the first constrained phase
   bool adapt_xi = true;    ///< false: ξ̂ stays at xi_hat_0
   /// |e_vfn| is clamped to this [N·s] (anti-windup while not in contact);

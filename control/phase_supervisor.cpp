@@ -21,12 +21,24 @@ const char* to_string(Phase phase) noexcept {
   return "unknown";
 }
 
+const char* to_string(SwitchCause cause) noexcept {
+  switch (cause) {
+    case SwitchCause::kFirstImpact: return "first_impact";
+    case SwitchCause::kLandedAtA: return "landed_at_a";
+    case SwitchCause::kSettled: return "settled";
+    case SwitchCause::kReachedB: return "reached_b";
+  }
+  return "unknown";
+}
+
 void SupervisorParams::validate() const {
   detail::require_positive("SupervisorParams.impact_force_threshold_n", impact_force_threshold_n,
                            "N");
   detail::require_positive("SupervisorParams.normal_speed_threshold_m_s",
                            normal_speed_threshold_m_s, "m/s");
   detail::require_positive("SupervisorParams.dwell_s", dwell_s, "s", true);
+  detail::require_positive("SupervisorParams.normal_velocity_filter_s", normal_velocity_filter_s,
+                           "s", true);
 }
 
 PhaseSupervisor::PhaseSupervisor(const SupervisorParams& params) : params_(params) {
@@ -40,14 +52,17 @@ void PhaseSupervisor::reset() noexcept {
   left_surface_ = false;
   first_impact_t_s_ = kNaN;
   settled_since_s_ = kNaN;
+  v_n_filtered_ = 0.0;
+  last_t_s_ = kNaN;
   n_events_ = 0;
   n_dropped_ = 0;
 }
 
-PhaseEvent PhaseSupervisor::make_event(double t_s, Phase to, const char* fmt, double a,
-                                       double b) noexcept {
+PhaseEvent PhaseSupervisor::make_event(double t_s, Phase to, SwitchCause kind, const char* fmt,
+                                       double a, double b) noexcept {
   PhaseEvent ev;
   ev.t_s = t_s;
+  ev.kind = kind;
   ev.from = phase_;
   ev.to = to;
   std::snprintf(ev.cause_text.data(), ev.cause_text.size(), fmt, a, b);
@@ -64,32 +79,53 @@ std::optional<PhaseEvent> PhaseSupervisor::update(const SupervisorInput& in) noe
   const bool past_B = in.segment == Segment::kRetreatBC || in.segment == Segment::kDone;
   if (past_B) left_surface_ = true;
 
+  // First-order low-pass of the normal velocity (exact discretisation).
+  if (std::isfinite(in.normal_velocity_m_s)) {
+    const double dt = std::isnan(last_t_s_) ? 0.0 : in.t_s - last_t_s_;
+    if (params_.normal_velocity_filter_s <= 0.0 || std::isnan(last_t_s_)) {
+      v_n_filtered_ = in.normal_velocity_m_s;
+    } else if (dt > 0.0) {
+      const double a = 1.0 - std::exp(-dt / params_.normal_velocity_filter_s);
+      v_n_filtered_ += a * (in.normal_velocity_m_s - v_n_filtered_);
+    }
+  }
+  last_t_s_ = in.t_s;
+
   switch (phase_) {
     case Phase::kFree: {
       if (left_surface_ || impact_seen_) return std::nullopt;
+      const Phase to = params_.strategy == SwitchingStrategy::kDirectSwitch
+                           ? Phase::kConstrained
+                           : Phase::kTransition;
       if (std::isfinite(in.f_n_n) && in.f_n_n > params_.impact_force_threshold_n) {
         impact_seen_ = true;
         first_impact_t_s_ = in.t_s;
         settled_since_s_ = kNaN;
-        const Phase to = params_.strategy == SwitchingStrategy::kDirectSwitch
-                             ? Phase::kConstrained
-                             : Phase::kTransition;
-        return make_event(in.t_s, to, "first impact: f_n %.2f N > %.2f N", in.f_n_n,
+        return make_event(in.t_s, to, SwitchCause::kFirstImpact,
+                          "first impact: f_n %.2f N > %.2f N", in.f_n_n,
                           params_.impact_force_threshold_n);
+      }
+      if (params_.land_at_A && in.segment == Segment::kFeedAB) {
+        impact_seen_ = true;
+        first_impact_t_s_ = in.t_s;
+        settled_since_s_ = kNaN;
+        return make_event(in.t_s, to, SwitchCause::kLandedAtA,
+                          "trajectory reached A without impact (f_n %.2f N <= %.2f N)",
+                          in.f_n_n, params_.impact_force_threshold_n);
       }
       return std::nullopt;
     }
     case Phase::kTransition: {
       if (left_surface_) {
-        return make_event(in.t_s, Phase::kFree,
+        return make_event(in.t_s, Phase::kFree, SwitchCause::kReachedB,
                           "trajectory reached B (t %.3f s) before contact settled, f_n %.2f N",
                           in.t_s, in.f_n_n);
       }
-      const double vn = std::fabs(in.normal_velocity_m_s);
+      const double vn = std::fabs(v_n_filtered_);
       if (std::isfinite(vn) && vn < params_.normal_speed_threshold_m_s) {
         if (std::isnan(settled_since_s_)) settled_since_s_ = in.t_s;
         if (in.t_s - settled_since_s_ >= params_.dwell_s - 1e-9) {
-          return make_event(in.t_s, Phase::kConstrained,
+          return make_event(in.t_s, Phase::kConstrained, SwitchCause::kSettled,
                             "normal velocity below %.4f m/s for %.3f s",
                             params_.normal_speed_threshold_m_s, params_.dwell_s);
         }
@@ -100,7 +136,8 @@ std::optional<PhaseEvent> PhaseSupervisor::update(const SupervisorInput& in) noe
     }
     case Phase::kConstrained: {
       if (left_surface_) {
-        return make_event(in.t_s, Phase::kFree, "trajectory reached B (t %.3f s), f_n %.2f N",
+        return make_event(in.t_s, Phase::kFree, SwitchCause::kReachedB,
+                          "trajectory reached B (t %.3f s), f_n %.2f N",
                           in.t_s, in.f_n_n);
       }
       return std::nullopt;

@@ -2,9 +2,17 @@
 // Phase switching of the three-phase task, Pagilla & Yu (2001), Sec. 3 / 3.6:
 //   free → transition   on the first impact: f_n > impact_force_threshold_n
 //                        while the trajectory is before B (C→D, D→A, A→B);
+//                        or, if no impact was seen, when the trajectory
+//                        reaches A (landing at A: without uncertainty the
+//                        tool touches the surface with zero force, so no
+//                        impact is ever detected; land_at_A, default on);
 //   transition → constrained when |normal velocity| has stayed below
 //                        normal_speed_threshold_m_s for dwell_s ("the
-//                        transition phase dies down, P_φ q̇ → 0", Sec. 3.4);
+//                        transition phase dies down, P_φ q̇ → 0", Sec. 3.4).
+//                        The normal velocity is low-pass filtered first
+//                        (first order, normal_velocity_filter_s): the sgn term
+//                        of Eq. 25 with the bus delay makes it chatter at
+//                        ~40 Hz with ±0.02 m/s around a zero mean;
 //   constrained → free  when the trajectory reaches B (segment B→C starts);
 //   transition → free   likewise at B (contact never settled).
 // SwitchingStrategy::kDirectSwitch is the paper's baseline: free →
@@ -38,12 +46,25 @@ enum class SwitchingStrategy {
 struct SupervisorParams {
   SwitchingStrategy strategy = SwitchingStrategy::kTransitionControl;
   double impact_force_threshold_n = 5.0;     ///< first impact when f_n exceeds this [N]
-  double normal_speed_threshold_m_s = 0.005; ///< "normal velocity zero" band [m/s]
+  double normal_speed_threshold_m_s = 0.01;  ///< "normal velocity zero" band [m/s]
+  double normal_velocity_filter_s = 0.02;    ///< low-pass time constant, 0 = none [s]
   double dwell_s = 0.1;                      ///< time inside the band before constrained [s]
+  bool land_at_A = true;  ///< enter contact control at A if no impact was seen before
 
   /// Throws ConfigError unless thresholds > 0 and dwell >= 0, finite.
   void validate() const;
 };
+
+/// Why a switch happened.
+enum class SwitchCause {
+  kFirstImpact,   ///< f_n above the impact threshold
+  kLandedAtA,     ///< trajectory reached A without an impact above the threshold
+  kSettled,       ///< |normal velocity| below threshold for the dwell time
+  kReachedB,      ///< trajectory left the surface at B
+};
+
+/// "first_impact", "landed_at_a", "settled", "reached_b". Cycle-safe.
+const char* to_string(SwitchCause cause) noexcept;
 
 /// One phase switch. cause is a short human-readable reason with the values
 /// that triggered it, e.g. "first impact: f_n 7.31 N > 5.00 N".
@@ -51,6 +72,7 @@ struct PhaseEvent {
   double t_s = 0.0;
   Phase from = Phase::kFree;
   Phase to = Phase::kFree;
+  SwitchCause kind = SwitchCause::kFirstImpact;
   std::array<char, 96> cause_text{};  ///< NUL-terminated
   std::string_view cause() const noexcept { return std::string_view(cause_text.data()); }
 };
@@ -75,9 +97,9 @@ class PhaseSupervisor {
   std::optional<PhaseEvent> update(const SupervisorInput& in) noexcept;
 
   Phase phase() const noexcept { return phase_; }
-  /// True once the first impact has been detected.
+  /// True once contact control has started (first impact or landing at A).
   bool impact_seen() const noexcept { return impact_seen_; }
-  /// Time of the first impact [s] (NaN before).
+  /// Time of the first impact / landing [s] (NaN before).
   double first_impact_t_s() const noexcept { return first_impact_t_s_; }
   /// True once the trajectory has passed B (no further contact phases).
   bool task_left_surface() const noexcept { return left_surface_; }
@@ -88,10 +110,13 @@ class PhaseSupervisor {
   /// Switches that did not fit in the log.
   std::size_t events_dropped() const noexcept { return n_dropped_; }
   const SupervisorParams& params() const noexcept { return params_; }
+  /// Low-pass filtered normal velocity used for the settle test [m/s].
+  double filtered_normal_velocity_m_s() const noexcept { return v_n_filtered_; }
   void reset() noexcept;
 
  private:
-  PhaseEvent make_event(double t_s, Phase to, const char* fmt, double a, double b) noexcept;
+  PhaseEvent make_event(double t_s, Phase to, SwitchCause kind, const char* fmt, double a,
+                        double b) noexcept;
 
   SupervisorParams params_;
   Phase phase_ = Phase::kFree;
@@ -99,6 +124,8 @@ class PhaseSupervisor {
   bool left_surface_ = false;
   double first_impact_t_s_;
   double settled_since_s_;  // NaN when outside the band
+  double v_n_filtered_ = 0.0;
+  double last_t_s_;         // NaN before the first update
   std::array<PhaseEvent, kEventCapacity> events_{};
   std::size_t n_events_ = 0;
   std::size_t n_dropped_ = 0;

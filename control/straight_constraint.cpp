@@ -13,6 +13,10 @@ void StraightConstraintParams::validate() const {
                       std::to_string(surface_point_m(0)) + ", " +
                       std::to_string(surface_point_m(1)) + ") m is not finite");
   }
+  if (tangent_sign != 1.0 && tangent_sign != -1.0) {
+    throw ConfigError("StraightConstraintParams.tangent_sign = " + std::to_string(tangent_sign) +
+                      " is invalid: it must be +1 (t = (1, 0), CELL.md) or -1");
+  }
   if (!normal.allFinite() || normal.norm() < 1e-9) {
     throw ConfigError("StraightConstraintParams.normal = (" + std::to_string(normal(0)) +
                       ", " + std::to_string(normal(1)) +
@@ -26,7 +30,7 @@ StraightConstraint::StraightConstraint(const Arm2LinkKinematics& kinematics,
     : kin_(kinematics) {
   params.validate();
   n_ = params.normal.normalized();
-  t_ = Vector2(-n_(1), n_(0));
+  t_ = params.tangent_sign * Vector2(-n_(1), n_(0));
   x_s_ = params.surface_point_m;
   x_s_nominal_ = params.surface_point_m;
 }

@@ -5,8 +5,10 @@
 // Cartesian (world frame W):
 //   n   unit outward normal of the workpiece, pointing from the surface into
 //       free space (toward the robot). CELL.md: n = (0, −1).
-//   t   unit tangent, t = (−n_y, n_x) (n rotated by +90°). CELL.md: t = (1, 0),
-//       the feed direction.
+//   t   unit tangent, t = s·(−n_y, n_x) (n rotated by +90°, times the
+//       tangent_sign s = ±1). CELL.md: s = +1, t = (1, 0), the feed direction.
+//       The grinding relation f_t = ξ f_n (Eq. 17) is measured along this t,
+//       so s fixes the sign meaning of ξ (docs/control.md §Grinding sign).
 //   x_s a point of the surface. CELL.md nominal: (0, y_s) with y_s = 0.55 m.
 //   φ(x) = −nᵀ (x − x_s)      (= y − y_s for CELL.md; φ < 0 free, φ = 0 on
 //                              the surface, φ > 0 inside the workpiece)  (Eq. 2)
@@ -34,8 +36,9 @@ namespace hil::control {
 struct StraightConstraintParams {
   Vector2 surface_point_m = Vector2(0.0, 0.55);  ///< x_s, a point on the line
   Vector2 normal = Vector2(0.0, -1.0);           ///< n (normalised on construction)
+  double tangent_sign = 1.0;  ///< s in t = s·(−n_y, n_x); +1 (CELL.md) or −1
 
-  /// Throws ConfigError unless all finite and ‖n‖ > 0. Setup path.
+  /// Throws ConfigError unless all finite, ‖n‖ > 0 and s = ±1. Setup path.
   void validate() const;
 };
 

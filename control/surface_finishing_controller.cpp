@@ -10,10 +10,11 @@ namespace hil::control {
 
 namespace {
 
-StraightConstraintParams nominal_surface(const TrajectoryParams& p) {
+StraightConstraintParams nominal_surface(const ControllerConfig& cfg) {
   StraightConstraintParams c;
-  c.surface_point_m = Vector2(0.0, p.surface_y_m);
+  c.surface_point_m = Vector2(0.0, cfg.trajectory.surface_y_m);
   c.normal = Vector2(0.0, -1.0);  // CELL.md
+  c.tangent_sign = cfg.tangent_sign;
   return c;
 }
 
@@ -41,6 +42,7 @@ void ControllerConfig::validate() const {
   transition.validate();
   constrained.validate();
   supervisor.validate();
+  nominal_surface(*this).validate();
   for (int i = 0; i < 2; ++i) {
     if (!std::isfinite(torque_limit_nm(i)) || torque_limit_nm(i) <= 0.0) {
       throw ConfigError("ControllerConfig.torque_limit_nm[" + std::to_string(i) +
@@ -54,7 +56,7 @@ SurfaceFinishingController::SurfaceFinishingController(const ControllerConfig& c
     : config_((config.validate(), config)),
       kin_(config_.geometry),
       trajectory_(config_.trajectory, config_.geometry),
-      constraint_(kin_, nominal_surface(config_.trajectory)),
+      constraint_(kin_, nominal_surface(config_)),
       free_law_(config_.free_motion),
       transition_law_(config_.transition),
       constrained_law_(config_.constrained),
@@ -65,7 +67,7 @@ void SurfaceFinishingController::reset() noexcept {
   constrained_law_.set_xi_hat(config_.constrained.xi_hat_0);
   constrained_law_.reset_force_integral();
   supervisor_.reset();
-  constraint_.set_surface_point(nominal_surface(config_.trajectory).surface_point_m);
+  constraint_.set_surface_point(nominal_surface(config_).surface_point_m);
   have_ref_ = false;
 }
 
@@ -127,7 +129,8 @@ Output SurfaceFinishingController::step(const Measurement& m) noexcept {
   out.event = supervisor_.update({m.t_s, m.f_n_n, v_n, nominal.segment});
   if (out.event) {
     if (out.event->from == Phase::kFree && out.event->to != Phase::kFree) {
-      // First impact: the actual location of the constraint (Sec. 3.2).
+      // First impact (or landing at A): the actual location of the
+      // constraint is where the tool is now (Sec. 3.2).
       constraint_.set_surface_point(x);
     }
     if (out.event->to == Phase::kConstrained) constrained_law_.reset_force_integral();

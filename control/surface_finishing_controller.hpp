@@ -43,6 +43,10 @@ struct ControllerConfig {
   ConstrainedGains constrained;
   SupervisorParams supervisor;
   Vector2 torque_limit_nm = Vector2(245.0, 40.0);  ///< |τ_i| clamp [N·m]
+  /// Sign s of the surface tangent t = s·(1, 0) along which f_t and the
+  /// grinding relation f_t = ξ f_n are taken (+1: CELL.md). See
+  /// docs/control.md §Grinding sign before changing it.
+  double tangent_sign = 1.0;
 
   /// Validates every member; throws ConfigError naming the first bad value.
   void validate() const;
