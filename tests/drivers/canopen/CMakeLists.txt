@@ -1,1 +1,12 @@
-# tests for drivers/canopen
+# Unit tests for drivers/canopen, all on the in-process loopback bus.
+add_executable(canopen_unit_tests
+  eds_test.cpp
+  nmt_heartbeat_test.cpp
+  object_dictionary_test.cpp
+  pdo_mapping_test.cpp
+  pdo_test.cpp
+  sdo_test.cpp
+  sync_emcy_test.cpp
+)
+target_link_libraries(canopen_unit_tests PRIVATE hil::canopen GTest::gtest_main Threads::Threads)
+gtest_discover_tests(canopen_unit_tests DISCOVERY_MODE PRE_TEST)
