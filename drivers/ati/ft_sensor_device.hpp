@@ -18,6 +18,9 @@
 //   "any error" set (no critical bit: the real board keeps sending, and
 //   the master recognises railed gauges itself).
 //
+// The owner's order per SYNC k: set_sample(w(t_k)) first, then hand the
+// SYNC frame to handle(). Not thread-safe: call every method from one thread.
+//
 // Malformed frames on the board's IDs (a length that does not fit the
 // opcode, an opcode that is no request, an argument out of range) are
 // ignored, counted and logged at debug level (the first one at warning);

@@ -69,7 +69,7 @@ const SensorInfo& FtSensorMaster::info() const {
   return info_;
 }
 
-bool FtSensorMaster::transact_expect(const can::CanFrame& request, std::uint8_t first_op,
+void FtSensorMaster::transact_expect(const can::CanFrame& request, std::uint8_t first_op,
                                      int n, std::array<can::CanFrame, 3>& replies,
                                      const char* step) {
   std::string seen;
@@ -100,7 +100,7 @@ bool FtSensorMaster::transact_expect(const can::CanFrame& request, std::uint8_t 
       }
       replies[got++] = f;
     }
-    if (got == n) return true;
+    if (got == n) return;
     spdlog::debug("ft-sensor master {}: {}: attempt {} of {} failed", hex(config_.base), step,
                   attempt, config_.attempts);
   }

@@ -150,7 +150,7 @@ class FtSensorMaster {
   void push(const FtSample& s);
   FtSample make_event(SampleStatus status) const;
   void complete(const SgSecondReply& second);
-  bool transact_expect(const can::CanFrame& request, std::uint8_t first_reply_opcode,
+  void transact_expect(const can::CanFrame& request, std::uint8_t first_reply_opcode,
                        int n_replies, std::array<can::CanFrame, 3>& replies, const char* step);
 
   can::CanBus& bus_;
