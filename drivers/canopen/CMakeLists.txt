@@ -13,6 +13,7 @@ add_library(hil_canopen
   pdo.cpp
   pdo_config.cpp
   pdo_mapping.cpp
+  realtime_driver.cpp
   sdo_abort.cpp
   sdo_client.cpp
   sdo_server.cpp

@@ -13,6 +13,7 @@
 #include "drivers/canopen/pdo.hpp"
 #include "drivers/canopen/pdo_config.hpp"
 #include "drivers/canopen/pdo_mapping.hpp"
+#include "drivers/canopen/realtime_driver.hpp"
 #include "drivers/canopen/sdo_abort.hpp"
 #include "drivers/canopen/sdo_client.hpp"
 #include "drivers/canopen/sdo_server.hpp"

@@ -178,8 +178,14 @@ bool LocalNode::handle(const can::CanFrame& frame, std::uint64_t t_us) {
       consumed = true;
     } else {
       const bool active = s == NmtState::kPreOperational || s == NmtState::kOperational;
+      const std::uint32_t bad_syncs = sync_.bad_frames();
       if (active && sync_.handle(frame, t_us)) {
         consumed = true;
+        if (sync_.bad_frames() != bad_syncs) {
+          emcy_->report(emcy_code::kUnexpectedSyncLength, error_register::kCommunication);
+        } else if (emcy_->active(emcy_code::kUnexpectedSyncLength)) {
+          emcy_->clear(emcy_code::kUnexpectedSyncLength);
+        }
       } else if (active && sdo_.handle(frame, t_us)) {
         consumed = true;
       } else if (active && pdo_.handle(frame, t_us)) {

@@ -88,8 +88,11 @@ class LocalNode {
   void start(std::uint64_t t_us);
 
   /// Processes one received frame at time `t_us`. Returns true if the frame
-  /// concerned this node (NMT, SYNC, its SDO request, its RPDOs, a
-  /// monitored heartbeat). Never throws.
+  /// concerned this node (NMT, SYNC, its SDO request, its RPDOs, any
+  /// heartbeat/boot-up message). Frames are ignored before start(); in
+  /// Stopped only NMT and heartbeats are processed (CiA 301). A SYNC with a
+  /// DLC other than 0/1 raises EMCY 0x8240. Never throws. Not thread-safe:
+  /// call handle/process from one thread.
   bool handle(const can::CanFrame& frame, std::uint64_t t_us);
   /// Timers: heartbeat producer, heartbeat consumer and SYNC-loss timeouts,
   /// SDO segment timeout, event-driven TPDOs (inhibit time, event timer).

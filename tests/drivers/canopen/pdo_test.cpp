@@ -181,6 +181,46 @@ TEST(Pdo, EventTimerResendsUnchangedData) {
   EXPECT_EQ(with_id(f.master_frames(), cob::tpdo(2, kNode)).size(), 1u);
 }
 
+TEST(Pdo, AcyclicSynchronousTpdoIsSentAtSyncOnlyWhenChanged) {
+  NodeFixture f;
+  f.node.od().set<std::uint8_t>(0x1800, 2, 0, WriteOrigin::kSdo);  // type 0
+  f.start_operational();
+  const std::uint32_t id = cob::tpdo(1, kNode);
+  f.send(sync_frame());
+  EXPECT_EQ(with_id(f.master_frames(), id).size(), 1u);  // first SYNC: initial values
+  f.send(sync_frame());
+  EXPECT_TRUE(with_id(f.master_frames(), id).empty());
+  f.node.od().put<std::int32_t>(0x6064, 0, 9);
+  f.node.process(1);  // not event-driven: nothing outside a SYNC
+  EXPECT_TRUE(with_id(f.master_frames(), id).empty());
+  f.send(sync_frame());
+  EXPECT_EQ(with_id(f.master_frames(), id).size(), 1u);
+}
+
+TEST(Pdo, LongerRpdoIsProcessedAndReportedWithEmcy8220) {
+  NodeFixture f;
+  f.start_operational();
+  f.send(can::CanFrame::classic(cob::rpdo(1, kNode), {0x0F, 0x00, 0x64, 0x00, 0xAA}));
+  f.send(sync_frame());
+  EXPECT_EQ(f.node.od().get<std::int16_t>(0x6071, 0), 100);
+  const auto emcy = with_id(f.master_frames(), cob::emcy(kNode));
+  ASSERT_EQ(emcy.size(), 1u);
+  EXPECT_EQ(decode_emcy(emcy[0])->error_code, 0x8220);
+  EXPECT_EQ(f.node.pdo().statistics().rpdos_long, 1u);
+}
+
+TEST(Pdo, MasterPayloadBuiltFromTheDeviceMappingRoundTrips) {
+  NodeFixture f;
+  f.start_operational();
+  PdoPayload rpdo(f.node.pdo().rpdo_mapping(1));
+  rpdo.set<std::uint16_t>(0x6040, 0, 0x001F);
+  rpdo.set<std::int16_t>(0x6071, 0, -999);
+  f.send(rpdo.frame(cob::rpdo(1, kNode)));
+  f.send(sync_frame());
+  EXPECT_EQ(f.node.od().get<std::uint16_t>(0x6040, 0), 0x001F);
+  EXPECT_EQ(f.node.od().get<std::int16_t>(0x6071, 0), -999);
+}
+
 struct PdoRemapTest : ::testing::Test {
   NodeFixture f;
   std::unique_ptr<test::DeviceThread> device;

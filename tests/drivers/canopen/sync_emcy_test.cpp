@@ -116,6 +116,49 @@ TEST(LocalNodeSync, CallbackGetsTheCounterAndTheGivenTime) {
   EXPECT_EQ(seen[0].time_us, 8000u);
 }
 
+TEST(LocalNodeSync, SyncWithWrongLengthRaisesEmcy8240) {
+  NodeFixture f;
+  f.start_operational();
+  int syncs = 0;
+  f.node.set_sync_callback([&](const SyncEvent&) { ++syncs; });
+  f.send(can::CanFrame::classic(0x080, {1, 2, 3}));
+  EXPECT_EQ(syncs, 0);
+  const auto frames = f.master_frames();
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(decode_emcy(frames[0])->error_code, emcy_code::kUnexpectedSyncLength);
+}
+
+TEST(LocalNode, IgnoresFramesBeforeStart) {
+  NodeFixture f;
+  EXPECT_FALSE(f.node.handle(make_nmt_frame(NmtCommand::kStart, kNode), 0));
+  EXPECT_FALSE(f.node.handle(test::sdo_request({0x40, 0, 0x10, 0, 0, 0, 0, 0}), 0));
+  f.node.process(1'000'000);
+  EXPECT_TRUE(f.master_frames().empty());
+  EXPECT_EQ(f.node.state(), NmtState::kInitialising);
+}
+
+TEST(LocalNode, RejectsAnOdWithoutCommunicationObjects) {
+  auto net = can::LoopbackNetwork::create();
+  auto bus = net->endpoint();
+  ObjectDictionary od;
+  od.add(OdObject::variable(0x6040, "Controlword", DataType::kUnsigned16, Access::kRww));
+  EXPECT_THROW(LocalNode(*bus, std::move(od), {kNode}), OdError);
+  EXPECT_THROW(LocalNode(*bus, test::make_test_od(), {0}), CanopenError);
+}
+
+TEST(RealtimeDriver, FeedsFramesAndRunsTimersWithWallClockTime) {
+  auto net = can::LoopbackNetwork::create();
+  auto device_bus = net->endpoint();
+  auto master_bus = net->endpoint();
+  LocalNode node(*device_bus, test::make_test_od(), {kNode});
+  WallClock clock;
+  node.start(clock.now_us());
+  master_bus->send(make_nmt_frame(NmtCommand::kStart, kNode));
+  EXPECT_TRUE(drive_node_once(*device_bus, node, clock, std::chrono::milliseconds(500)));
+  EXPECT_EQ(node.state(), NmtState::kOperational);
+  EXPECT_FALSE(drive_node_once(*device_bus, node, clock, std::chrono::microseconds(0)));
+}
+
 TEST(Emcy, FrameLayoutAndDecode) {
   const can::CanFrame f = make_emcy_frame({5, 0x2310, 0x03, {1, 2, 3, 4, 5}});
   EXPECT_EQ(f.id, 0x085u);
