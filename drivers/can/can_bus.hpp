@@ -6,6 +6,7 @@
 // controller errors as typed events instead of frames.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <optional>

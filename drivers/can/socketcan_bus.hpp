@@ -109,6 +109,9 @@ int send_with_bounded_wait(const std::function<int()>& try_write,
                            const std::function<void(std::chrono::microseconds)>& wait_writable,
                            std::chrono::milliseconds bound, const std::string& interface);
 
+/// Threads: one thread may send() while another receive()s (each is one
+/// syscall on the socket); set_filters/accept_all and moves must not race
+/// with either.
 class SocketCanBus final : public CanBus {
  public:
   /// Open a CAN_RAW socket on `interface` with `options` and receive every
