@@ -3,6 +3,8 @@
 # hil::canopen.
 add_library(hil_cia402
   cia402_drive.cpp
+  cia402_group.cpp
+  cia402_master.cpp
   drive_object_dictionary.cpp
   power_state_machine.cpp
   scaling.cpp

@@ -232,6 +232,12 @@ void Cia402Drive::on_sync(const canopen::SyncEvent& sync) {
 }
 
 void Cia402Drive::on_nmt_state(NmtState previous, NmtState current) {
+  if (refault_after_reset_ && current == NmtState::kPreOperational) {
+    // A persistent cause (hardware) survives the reset node: fault again.
+    refault_after_reset_ = false;
+    enter_fault(persistent_fault_code_, true);
+    return;
+  }
   if (previous == NmtState::kOperational && current != NmtState::kOperational &&
       torque_producing()) {
     enter_fault(fault_code::kCommunication, false,
@@ -241,6 +247,7 @@ void Cia402Drive::on_nmt_state(NmtState previous, NmtState current) {
 
 void Cia402Drive::on_nmt_reset(canopen::NmtReset kind) {
   if (kind != canopen::NmtReset::kNode) return;  // reset communication: see on_nmt_state
+  refault_after_reset_ = psm_.fault_cause_present();
   psm_ = PowerStateMachine(
       option_from_code(node_->od().get<std::int16_t>(obj::kQuickStopOptionCode, 0)));
   const PowerState from = psm_.state();
@@ -264,6 +271,7 @@ void Cia402Drive::enter_fault(std::uint16_t code, bool persists, std::uint8_t re
   const TransitionResult r = psm_.raise_fault(persists);
   ++stats_.faults;
   active_fault_ = code;
+  if (persists) persistent_fault_code_ = code;
   node_->emcy().report(code, register_bits_for(code), {reason, 0, 0, 0, 0});
   if (r.changed()) fault_reaction_start_us_ = last_now_us_;
   if (on_fault_) on_fault_(code, from);

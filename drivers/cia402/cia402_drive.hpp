@@ -119,7 +119,8 @@ class Cia402Drive {
   void set_feedback(double position_rad, double velocity_rad_s, double torque_actual_nm);
   /// Injects a fault (over-current 0x2310, encoder 0x7305, ...): EMCY,
   /// 0x603F = code, fault reaction → Fault. `cause_persists`: the fault
-  /// reset is refused until clear_fault_cause(). Never throws.
+  /// reset is refused until clear_fault_cause(), and the fault comes back
+  /// after an NMT reset node (a hardware cause). Never throws.
   void raise_fault(std::uint16_t code, bool cause_persists = false);
   /// The persistent cause of a fault is gone. Never throws.
   void clear_fault_cause();
@@ -175,6 +176,8 @@ class Cia402Drive {
   std::uint64_t sync_index_ = 0;                // SYNC frames seen (counted before the RPDO latch)
   std::uint64_t state_entered_sync_index_ = 0;  // sync_index_ at the last state change
   std::uint16_t last_controlword_ = 0;
+  std::uint16_t persistent_fault_code_ = 0;
+  bool refault_after_reset_ = false;  // a persistent fault cause survives NMT reset node
   DriveStatistics stats_;
   CycleCallback on_cycle_;
   StateCallback on_state_;

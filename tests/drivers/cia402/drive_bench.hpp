@@ -13,6 +13,7 @@
 #include "drivers/can/loopback_bus.hpp"
 #include "drivers/canopen/common.hpp"
 #include "drivers/canopen/emcy.hpp"
+#include "drivers/canopen/wall_clock.hpp"
 #include "drivers/cia402/cia402_drive.hpp"
 
 namespace hil::cia402::testing {
@@ -96,6 +97,41 @@ class PumpThread {
     }
   }
   DriveBench& bench_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+/// Runs every drive of the bench as a real device would: frames handled
+/// as they arrive and process() at least every 0.5 ms, both on the wall
+/// clock (canopen::WallClock). For master-side tests.
+class RealtimeDrives {
+ public:
+  explicit RealtimeDrives(DriveBench& bench) : bench_(bench) {
+    for (auto& d : bench_.drives) d->start(clock_.now_us());
+    thread_ = std::thread([this] { run(); });
+  }
+  ~RealtimeDrives() {
+    stop_ = true;
+    thread_.join();
+  }
+  std::uint64_t now_us() const { return clock_.now_us(); }
+
+ private:
+  void run() {
+    while (!stop_) {
+      bool idle = true;
+      for (std::size_t i = 0; i < bench_.drives.size(); ++i) {
+        while (auto f = bench_.drive_buses[i]->receive_frame(std::chrono::microseconds(0))) {
+          bench_.drives[i]->handle(f->frame, clock_.now_us());
+          idle = false;
+        }
+        bench_.drives[i]->process(clock_.now_us());
+      }
+      if (idle) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  }
+  DriveBench& bench_;
+  canopen::WallClock clock_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

@@ -1,0 +1,138 @@
+// Master side, several drives on one bus: the controller's view of the
+// CiA 402 drives of the cell. Owns the SYNC producer, the master heartbeat
+// (node 0x7F, produced by a background thread on the wall clock so that
+// blocking setup steps never starve it), a heartbeat consumer of the
+// drives, and one Cia402Master per drive.
+//
+// Use (shared/design/cycle.md):
+//   Cia402Group group(bus, {{.node_id = 1}, {.node_id = 2}});
+//   group.bring_up();                       // throws DriveError / SdoAbort
+//   for (k = 0; ; ++k) {
+//     group.send_sync();                    // SYNC k
+//     auto st = group.wait_for_cycle(deadline);   // all TPDOs of cycle k
+//     ... compute commands from group.state(i) ...
+//     group.send_commands(commands);        // RPDOs, applied at SYNC k+1
+//   }
+//   group.shutdown();                       // quick stop, disable voltage, NMT stop
+//
+// Threads: every method except the heartbeat thread runs in the caller's
+// thread (the controller loop); the heartbeat thread only sends.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <thread>
+#include <vector>
+
+#include "drivers/can/can_bus.hpp"
+#include "drivers/canopen/heartbeat.hpp"
+#include "drivers/canopen/sync.hpp"
+#include "drivers/canopen/wall_clock.hpp"
+#include "drivers/cia402/cia402_master.hpp"
+
+namespace hil::cia402 {
+
+struct GroupConfig {
+  canopen::NodeId master_node_id = 0x7F;
+  std::uint16_t master_heartbeat_ms = 20;   ///< period of the master heartbeat 0x77F
+  std::uint32_t cycle_period_us = 4000;     ///< SYNC period during the enable walk
+  /// The drives' heartbeats are watched with this timeout (0 = not watched).
+  std::uint16_t drive_heartbeat_timeout_ms = 150;
+  /// Deadline for a cycle's TPDOs during the enable walk, fraction of the period.
+  double enable_tpdo_deadline_fraction = 0.8;
+  /// Cycles with zero torque and "enable operation" after all drives report
+  /// Operation enabled, before bring_up() returns (lets the drives settle).
+  unsigned settle_cycles = 2;
+};
+
+/// Result of wait_for_cycle().
+struct CycleStatus {
+  std::uint64_t cycle = 0;        ///< k of the SYNC this cycle answers
+  bool complete = false;          ///< every drive's synchronous TPDOs arrived before the deadline
+  std::uint32_t missing_mask = 0; ///< bit i: drive i incomplete
+  bool any_fault = false;         ///< some drive reports a fault (state or EMCY) or lost heartbeat
+};
+
+class Cia402Group {
+ public:
+  /// Frames that are not the drives' (e.g. the F/T sensor's replies).
+  using FrameSink = std::function<void(const can::ReceivedFrame&)>;
+
+  /// Throws DriveError for an invalid drive configuration, duplicate node
+  /// IDs, or a drive node equal to the master's. Sends nothing.
+  Cia402Group(can::CanBus& bus, std::vector<DriveMasterConfig> drives, GroupConfig config = {});
+  /// Stops the heartbeat thread (does not shut the drives down: call shutdown()).
+  ~Cia402Group();
+  Cia402Group(const Cia402Group&) = delete;
+  Cia402Group& operator=(const Cia402Group&) = delete;
+
+  void set_frame_sink(FrameSink sink) { sink_ = std::move(sink); }
+
+  // ---- setup (blocking; throws DriveError / canopen::SdoAbort / can::CanBusError) ----
+
+  /// start_heartbeat(), configure every drive, NMT start, read the
+  /// statuswords, enable_all(). Not for the cycle.
+  void bring_up();
+  /// Starts the background master heartbeat (idempotent).
+  void start_heartbeat();
+  void stop_heartbeat();
+  /// Cia402Master::configure() for each drive, in order.
+  void configure_all();
+  /// NMT start each drive and read its statusword over SDO.
+  void start_all();
+  /// Runs SYNC cycles (zero torque) at cycle_period_us while each drive
+  /// walks to Operation enabled. Throws the DriveError naming the first
+  /// drive that stayed in one state longer than its step_timeout.
+  void enable_all();
+
+  // ---- cyclic (never throw) ----
+
+  /// Sends SYNC k and starts cycle k (clears the fresh flags). Returns k,
+  /// or nullopt if the send failed.
+  std::optional<std::uint64_t> send_sync();
+  /// Receives until every drive's synchronous TPDOs of this cycle arrived
+  /// (and `extra_complete()`, if given, is true) or `deadline` passes.
+  /// Other frames go to the frame sink. Also checks the drives' heartbeats.
+  CycleStatus wait_for_cycle(std::chrono::steady_clock::time_point deadline,
+                             const std::function<bool()>& extra_complete = {});
+  /// Offers one received frame to the drives (then the sink). For callers
+  /// running their own receive loop. True if a drive consumed it.
+  bool handle(const can::ReceivedFrame& frame);
+  /// Sends each drive's RPDO (commands.size() must equal size(); missing
+  /// entries mean zero torque). Returns false if a send failed.
+  bool send_commands(std::span<const DriveCommand> commands);
+
+  /// Clean shutdown: quick stop, disable voltage (one SYNC cycle each), NMT
+  /// stop every drive. Never throws (bus errors are swallowed: best effort).
+  void shutdown() noexcept;
+
+  std::size_t size() const { return drives_.size(); }
+  Cia402Master& drive(std::size_t i) { return *drives_.at(i); }
+  const DriveState& state(std::size_t i) const { return drives_.at(i)->state(); }
+  std::uint64_t cycle() const { return cycle_; }
+  std::uint64_t now_us() const { return clock_.now_us(); }
+  const GroupConfig& config() const { return config_; }
+
+ private:
+  void dispatch(const can::ReceivedFrame& rf);
+  void check_heartbeats();
+  void sleep_until_next(std::chrono::steady_clock::time_point& next);
+
+  can::CanBus& bus_;
+  GroupConfig config_;
+  std::vector<std::unique_ptr<Cia402Master>> drives_;
+  canopen::WallClock clock_;
+  canopen::SyncProducer sync_;
+  canopen::HeartbeatConsumer hb_consumer_;
+  FrameSink sink_;
+  std::uint64_t cycle_ = 0;
+  std::atomic<bool> hb_stop_{false};
+  std::thread hb_thread_;
+};
+
+}  // namespace hil::cia402

@@ -1,0 +1,311 @@
+#include "drivers/cia402/cia402_master.hpp"
+
+#include <cstdio>
+
+#include "drivers/canopen/communication_objects.hpp"
+#include "drivers/canopen/pdo_config.hpp"
+#include "drivers/cia402/drive_object_dictionary.hpp"
+
+namespace hil::cia402 {
+
+using canopen::PdoPayload;
+using canopen::SdoAbort;
+using canopen::SdoAbortCode;
+
+namespace {
+
+std::string hex(std::uint32_t v, int digits) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%0*X", digits, v);
+  return buf;
+}
+
+std::string describe(canopen::NodeId node, std::optional<PowerState> state,
+                     const std::string& what) {
+  std::string m = "drive node " + std::to_string(node);
+  if (state) m += std::string(" in state '") + to_string(*state) + "'";
+  return m + ": " + what;
+}
+
+canopen::PdoMapping or_default(const canopen::PdoMapping& m, canopen::PdoMapping (*def)()) {
+  return m.empty() ? def() : m;
+}
+
+}  // namespace
+
+DriveError::DriveError(canopen::NodeId node, std::optional<PowerState> state,
+                       const std::string& what)
+    : canopen::CanopenError(describe(node, state, what)), node_(node), state_(state) {}
+
+void DriveMasterConfig::validate() const {
+  if (node_id < canopen::kMinNodeId || node_id > canopen::kMaxNodeId) {
+    throw DriveError(node_id, std::nullopt,
+                     "node ID " + std::to_string(node_id) + " is outside 1..127");
+  }
+  if (cycle_period_us == 0) {
+    throw DriveError(node_id, std::nullopt, "cycle period 0 us; give the SYNC period (e.g. 4000)");
+  }
+  if (step_timeout.count() <= 0 || boot_timeout.count() <= 0 || sdo_timeout.count() <= 0) {
+    throw DriveError(node_id, std::nullopt,
+                     "step/boot/SDO timeouts must be positive (got " +
+                         std::to_string(step_timeout.count()) + ", " +
+                         std::to_string(boot_timeout.count()) + ", " +
+                         std::to_string(sdo_timeout.count()) + " ms)");
+  }
+  if (master_node_id < canopen::kMinNodeId || master_node_id > canopen::kMaxNodeId ||
+      master_node_id == node_id) {
+    throw DriveError(node_id, std::nullopt,
+                     "master node ID " + std::to_string(master_node_id) +
+                         " must be 1..127 and differ from the drive's");
+  }
+}
+
+Cia402Master::Cia402Master(can::CanBus& bus, DriveMasterConfig config)
+    : bus_(bus),
+      config_((config.validate(), std::move(config))),
+      rpdo1_(or_default(config_.rpdo1_mapping, default_rpdo1_mapping)),
+      tpdo1_(or_default(config_.tpdo1_mapping, default_tpdo1_mapping)),
+      tpdo2_(or_default(config_.tpdo2_mapping, default_tpdo2_mapping)) {
+  if (!rpdo1_.contains(obj::kControlword, 0) || !rpdo1_.contains(obj::kTargetTorque, 0)) {
+    throw DriveError(config_.node_id, std::nullopt,
+                     "RPDO1 mapping must contain 0x6040 (controlword) and 0x6071 (target torque)");
+  }
+  const bool has_sw = tpdo1_.contains(obj::kStatusword, 0) || tpdo2_.contains(obj::kStatusword, 0);
+  const bool has_pos =
+      tpdo1_.contains(obj::kPositionActual, 0) || tpdo2_.contains(obj::kPositionActual, 0);
+  if (!has_sw || !has_pos) {
+    throw DriveError(config_.node_id, std::nullopt,
+                     "TPDO1/TPDO2 mappings must contain 0x6041 (statusword) and 0x6064 (position)");
+  }
+}
+
+// ------------------------------------------------------------------ setup
+
+void Cia402Master::wait_for_boot_up(const FrameSink& sink) {
+  const auto deadline = std::chrono::steady_clock::now() + config_.boot_timeout;
+  const std::uint32_t boot_id = canopen::cob::heartbeat(config_.node_id);
+  while (true) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) {
+      throw DriveError(config_.node_id, std::nullopt,
+                       "no boot-up message (" + hex(boot_id, 3) + " [00]) within " +
+                           std::to_string(config_.boot_timeout.count()) +
+                           " ms; is the drive on the bus with this node ID and bit rate?");
+    }
+    const auto rf = bus_.receive_frame(
+        std::chrono::duration_cast<std::chrono::microseconds>(deadline - now));
+    if (!rf) continue;
+    const can::CanFrame& f = rf->frame;
+    if (f.id == boot_id && !f.rtr && f.length == 1 && f.data[0] == 0x00) return;
+    if (sink) sink(*rf);
+  }
+}
+
+void Cia402Master::configure(const FrameSink& other_frames) {
+  const canopen::NodeId node = config_.node_id;
+  if (config_.boot == BootMode::kResetNode) {
+    bus_.send(canopen::make_nmt_frame(canopen::NmtCommand::kResetNode, node));
+  }
+  wait_for_boot_up(other_frames);
+  state_ = DriveState{};
+  state_.nmt_state = canopen::NmtState::kPreOperational;
+
+  canopen::SdoClient sdo(bus_, node, config_.sdo_timeout, other_frames);
+
+  const std::uint32_t device_type = sdo.read<std::uint32_t>(canopen::od::kDeviceType, 0);
+  if ((device_type & 0xFFFF) != kProfile402) {
+    throw DriveError(node, std::nullopt,
+                     "device type 0x1000 = " + hex(device_type, 8) +
+                         " is not a CiA 402 drive (low 16 bits must be 0x0192)");
+  }
+  const std::uint32_t modes = sdo.read<std::uint32_t>(obj::kSupportedDriveModes, 0);
+  if (!(modes & kSupportedModeCstBit)) {
+    throw DriveError(node, std::nullopt,
+                     "supported drive modes 0x6502 = " + hex(modes, 8) +
+                         " lacks Cyclic Synchronous Torque (bit 0x00000200)");
+  }
+
+  if (config_.configure_pdos) {
+    canopen::configure_rpdo(sdo, {.number = 1, .transmission_type = 1,
+                                  .mapping = rpdo1_.mapping()});
+    canopen::configure_tpdo(sdo, {.number = 1,
+                                  .transmission_type = config_.tpdo1_transmission_type,
+                                  .mapping = tpdo1_.mapping()});
+    canopen::configure_tpdo(sdo, {.number = 2,
+                                  .transmission_type = config_.tpdo2_transmission_type,
+                                  .inhibit_time_100us = config_.tpdo2_inhibit_time_100us,
+                                  .mapping = tpdo2_.mapping()});
+    auto tolerate_missing = [](auto&& f) {
+      try {
+        f();
+      } catch (const SdoAbort& e) {
+        if (e.code() != SdoAbortCode::kObjectDoesNotExist) throw;
+      }
+    };
+    for (unsigned k = 2; k <= 4; ++k) tolerate_missing([&] { canopen::disable_rpdo(sdo, k); });
+    for (unsigned k = 3; k <= 4; ++k) tolerate_missing([&] { canopen::disable_tpdo(sdo, k); });
+  }
+
+  sdo.write<std::int8_t>(obj::kModesOfOperation, 0, kModeCst);
+  const auto display = sdo.read<std::int8_t>(obj::kModesOfOperationDisplay, 0);
+  if (display != kModeCst) {
+    throw DriveError(node, std::nullopt,
+                     "modes of operation display 0x6061 = " + std::to_string(display) +
+                         " after writing 10 (CST) to 0x6060");
+  }
+  sdo.write<std::uint32_t>(canopen::od::kCommunicationCyclePeriod, 0, config_.cycle_period_us);
+  sdo.write<std::uint16_t>(canopen::od::kProducerHeartbeatTime, 0, config_.drive_heartbeat_ms);
+  if (config_.master_heartbeat_timeout_ms != 0) {
+    sdo.write<std::uint32_t>(canopen::od::kConsumerHeartbeatTime, 1,
+                             (std::uint32_t{config_.master_node_id} << 16) |
+                                 config_.master_heartbeat_timeout_ms);
+  }
+
+  DriveScaling s;
+  s.rated_torque_mnm = sdo.read<std::uint32_t>(obj::kRatedTorque, 0);
+  s.encoder_increments = sdo.read<std::uint32_t>(obj::kEncoderResolution, 1);
+  s.motor_revolutions = sdo.read<std::uint32_t>(obj::kEncoderResolution, 2);
+  try {
+    s.validate();
+  } catch (const ScalingError& e) {
+    throw DriveError(node, std::nullopt, e.what());
+  }
+  scaling_ = s;
+  max_torque_permille_ = sdo.read<std::uint16_t>(obj::kMaxTorque, 0);
+}
+
+void Cia402Master::read_statusword(const FrameSink& other_frames) {
+  canopen::SdoClient sdo(bus_, config_.node_id, config_.sdo_timeout, other_frames);
+  state_.statusword = sdo.read<std::uint16_t>(obj::kStatusword, 0);
+  state_.state = decode_statusword(state_.statusword);
+  update_fault_flag();
+}
+
+// ----------------------------------------------------------------- cyclic
+
+bool Cia402Master::handle(const can::CanFrame& f, std::uint64_t now_us) {
+  if (f.rtr || f.extended) return false;
+  const canopen::NodeId node = config_.node_id;
+  if (f.id == canopen::cob::tpdo(1, node) || f.id == canopen::cob::tpdo(2, node)) {
+    PdoPayload& p = (f.id == canopen::cob::tpdo(1, node)) ? tpdo1_ : tpdo2_;
+    if (!p.assign(f.payload())) return true;  // short TPDO: ignored, keep the old values
+    apply_tpdo(p);
+    state_.last_tpdo_us = now_us;
+    if (&p == &tpdo1_) tpdo1_seen_ = true;
+    if (&p == &tpdo2_) tpdo2_seen_ = true;
+    state_.fresh = cycle_complete();
+    return true;
+  }
+  if (f.id == canopen::cob::emcy(node)) {
+    if (const auto m = canopen::decode_emcy(f)) {
+      state_.fault_code = m->error_code;
+      emcy_active_ = !m->is_reset();
+      update_fault_flag();
+    }
+    return true;
+  }
+  if (f.id == canopen::cob::heartbeat(node)) {
+    if (f.length == 1) {
+      const auto s = canopen::nmt_state_from_byte(f.data[0]);
+      if (s) state_.nmt_state = *s;
+    }
+    return true;
+  }
+  return false;
+}
+
+void Cia402Master::apply_tpdo(const PdoPayload& p) {
+  if (p.contains(obj::kStatusword, 0)) {
+    state_.statusword = p.get<std::uint16_t>(obj::kStatusword, 0);
+    state_.state = decode_statusword(state_.statusword);
+  }
+  if (p.contains(obj::kPositionActual, 0)) {
+    state_.position_rad = scaling_.counts_to_position(p.get<std::int32_t>(obj::kPositionActual, 0));
+  }
+  if (p.contains(obj::kVelocityActual, 0)) {
+    state_.velocity_rad_s =
+        scaling_.counts_to_velocity(p.get<std::int32_t>(obj::kVelocityActual, 0));
+  }
+  if (p.contains(obj::kTorqueActual, 0)) {
+    state_.torque_actual_nm = scaling_.permille_to_torque(p.get<std::int16_t>(obj::kTorqueActual, 0));
+  }
+  update_fault_flag();
+}
+
+void Cia402Master::update_fault_flag() {
+  const bool fault_state = state_.state == PowerState::kFault ||
+                           state_.state == PowerState::kFaultReactionActive;
+  state_.fault = fault_state || emcy_active_;
+}
+
+bool Cia402Master::tpdo_is_synchronous(unsigned k) const {
+  const std::uint8_t t =
+      k == 1 ? config_.tpdo1_transmission_type : (k == 2 ? config_.tpdo2_transmission_type : 0xFF);
+  return t >= 1 && t <= 240;
+}
+
+void Cia402Master::begin_cycle() {
+  tpdo1_seen_ = false;
+  tpdo2_seen_ = false;
+  state_.fresh = false;
+}
+
+bool Cia402Master::cycle_complete() const {
+  return (!tpdo_is_synchronous(1) || tpdo1_seen_) && (!tpdo_is_synchronous(2) || tpdo2_seen_);
+}
+
+can::CanFrame Cia402Master::rpdo_frame(const DriveCommand& command) const {
+  rpdo1_.set<std::uint16_t>(obj::kControlword, 0, controlword_);
+  rpdo1_.set<std::int16_t>(obj::kTargetTorque, 0, scaling_.torque_to_permille(command.torque_nm));
+  return rpdo1_.frame(canopen::cob::rpdo(1, config_.node_id));
+}
+
+bool Cia402Master::send_command(const DriveCommand& command) {
+  return canopen::try_send(bus_, rpdo_frame(command));
+}
+
+EnableStatus Cia402Master::enable_step(std::uint64_t now_us) {
+  const std::optional<PowerState> s = state_.state;
+  if (!step_started_ || s != step_state_) {
+    step_state_ = s;
+    step_started_us_ = now_us;
+    step_started_ = true;
+  }
+  if (s == PowerState::kOperationEnabled) {
+    controlword_ = kCmdEnableOperation;
+    step_started_ = false;
+    return EnableStatus::kEnabled;
+  }
+  if (!s) {
+    controlword_ = kCmdDisableVoltage;
+  } else if (*s == PowerState::kFault) {
+    // A fault reset is a rising edge of bit 7: alternate 0x00 / 0x80.
+    controlword_ = (controlword_ & kCwFaultReset) ? kCmdDisableVoltage : kCmdFaultReset;
+  } else {
+    controlword_ = next_controlword_toward_enabled(*s);
+  }
+  const std::uint64_t limit_us =
+      static_cast<std::uint64_t>(config_.step_timeout.count()) * 1000u;
+  if (now_us - step_started_us_ > limit_us) return EnableStatus::kTimedOut;
+  return EnableStatus::kInProgress;
+}
+
+DriveError Cia402Master::stuck_error(std::uint64_t now_us) const {
+  const double stuck_s = static_cast<double>(now_us - step_started_us_) * 1e-6;
+  char buf[160];
+  if (!state_.state) {
+    std::snprintf(buf, sizeof buf,
+                  "no valid statusword for %.3f s while enabling (last 0x%04X); is TPDO2 "
+                  "(0x%03X) arriving?",
+                  stuck_s, state_.statusword, canopen::cob::tpdo(2, config_.node_id));
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "stuck for %.3f s (step timeout %lld ms) while enabling: statusword 0x%04X, "
+                  "controlword sent 0x%04X, last EMCY code 0x%04X",
+                  stuck_s, static_cast<long long>(config_.step_timeout.count()), state_.statusword,
+                  controlword_, state_.fault_code);
+  }
+  return DriveError(config_.node_id, state_.state, buf);
+}
+
+}  // namespace hil::cia402

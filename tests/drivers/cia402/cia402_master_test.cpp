@@ -1,0 +1,227 @@
+// Master side on the loopback bus against Cia402Drive devices running in a
+// thread on the wall clock: bring-up of two drives, the error naming the
+// stuck state, unit conversion of the cyclic exchange, clean shutdown.
+// Timeouts are generous (SYNC supervision 50 periods, heartbeat 1 s) so a
+// loaded machine cannot make the drives fault by accident.
+#include "drivers/cia402/cia402_group.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/drivers/cia402/drive_bench.hpp"
+
+namespace hil::cia402 {
+namespace {
+
+using testing::DriveBench;
+using testing::RealtimeDrives;
+
+DriveParameters drive_params(std::uint8_t node, std::uint32_t rated_mnm = 100'000) {
+  DriveParameters p;
+  p.node_id = node;
+  p.rated_torque_mnm = rated_mnm;
+  p.sync_timeout_factor = 50;
+  return p;
+}
+
+DriveMasterConfig master_config(std::uint8_t node) {
+  DriveMasterConfig c;
+  c.node_id = node;
+  c.master_heartbeat_timeout_ms = 1000;
+  c.drive_heartbeat_ms = 100;
+  c.sdo_timeout = std::chrono::milliseconds(1000);
+  c.step_timeout = std::chrono::milliseconds(400);
+  return c;
+}
+
+GroupConfig group_config() {
+  GroupConfig g;
+  g.drive_heartbeat_timeout_ms = 1000;
+  return g;
+}
+
+// Runs one full cycle as a controller would: SYNC, wait, commands.
+CycleStatus run_cycle(Cia402Group& group, std::span<const DriveCommand> commands) {
+  group.send_sync();
+  const auto st = group.wait_for_cycle(std::chrono::steady_clock::now() + std::chrono::milliseconds(200));
+  group.send_commands(commands);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  return st;
+}
+
+TEST(Cia402Group, BringsTwoDrivesToOperationEnabled) {
+  DriveBench b;
+  b.add_drive(drive_params(1));
+  b.add_drive(drive_params(2));
+  RealtimeDrives rt(b);
+  Cia402Group group(*b.master_bus, {master_config(1), master_config(2)}, group_config());
+  ASSERT_NO_THROW(group.bring_up());
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(group.state(i).state, PowerState::kOperationEnabled) << "drive " << i;
+    EXPECT_FALSE(group.state(i).fault);
+    EXPECT_EQ(b.drive(i).state(), PowerState::kOperationEnabled);
+    EXPECT_EQ(b.drive(i).nmt_state(), canopen::NmtState::kOperational);
+    // What the master wrote over SDO.
+    EXPECT_EQ(b.drive(i).od().get<std::uint16_t>(0x1017, 0), 100);
+    EXPECT_EQ(b.drive(i).od().get<std::uint32_t>(0x1016, 1), (0x7Fu << 16) | 1000u);
+    EXPECT_EQ(b.drive(i).od().get<std::uint32_t>(0x1006, 0), 4000u);
+    EXPECT_EQ(b.drive(i).od().get<std::int8_t>(0x6060, 0), 10);
+  }
+  const std::vector<DriveCommand> none(2);
+  const auto st = run_cycle(group, none);
+  EXPECT_TRUE(st.complete);
+  EXPECT_FALSE(st.any_fault);
+  group.shutdown();
+  // The drives run in their own thread: wait (bounded) for the NMT stop.
+  for (int i = 0; i < 200 && b.drive(1).nmt_state() != canopen::NmtState::kStopped; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(b.drive(0).nmt_state(), canopen::NmtState::kStopped);
+  EXPECT_EQ(b.drive(1).nmt_state(), canopen::NmtState::kStopped);
+  EXPECT_EQ(b.drive(0).state(), PowerState::kSwitchOnDisabled);
+  EXPECT_EQ(b.drive(1).state(), PowerState::kSwitchOnDisabled);
+  EXPECT_EQ(b.drive(0).statistics().faults, 0u) << "clean shutdown causes no fault";
+}
+
+TEST(Cia402Group, ErrorNamesTheDriveAndTheStateItIsStuckIn) {
+  DriveBench b;
+  b.add_drive(drive_params(1));
+  b.add_drive(drive_params(2));
+  b.drive(1).raise_fault(0x7305, /*cause_persists=*/true);  // encoder broken on node 2
+  RealtimeDrives rt(b);
+  Cia402Group group(*b.master_bus, {master_config(1), master_config(2)}, group_config());
+  try {
+    group.bring_up();
+    FAIL() << "bring-up should fail";
+  } catch (const DriveError& e) {
+    EXPECT_EQ(e.node(), 2);
+    ASSERT_TRUE(e.state().has_value());
+    EXPECT_EQ(*e.state(), PowerState::kFault);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("drive node 2"), std::string::npos) << what;
+    EXPECT_NE(what.find("'Fault'"), std::string::npos) << what;
+    EXPECT_NE(what.find("0x7305"), std::string::npos) << what;
+  }
+}
+
+TEST(Cia402Group, CyclicExchangeConvertsUnitsAtTheEdge) {
+  const std::uint32_t rated_mnm = 40'000;  // 40 N·m
+  DriveBench b;
+  b.add_drive(drive_params(1, rated_mnm));
+  const double q = 0.75, qd = -1.5;
+  b.drive(0).set_cycle_callback([&](Cia402Drive& d, const canopen::SyncEvent&) {
+    d.set_feedback(q, qd, d.applied_torque_nm());
+  });
+  RealtimeDrives rt(b);
+  Cia402Group group(*b.master_bus, {master_config(1)}, group_config());
+  group.bring_up();
+  const DriveCommand cmd[1] = {{12.5}};
+  run_cycle(group, cmd);  // RPDO k sent; applied at SYNC k+1
+  run_cycle(group, cmd);
+  const auto st = run_cycle(group, cmd);
+  ASSERT_TRUE(st.complete);
+  // Independent arithmetic: 12.5 N·m / 40 N·m = 312.5 per mille -> 313 (round half away).
+  const double applied_expected = 313.0 * 40.0 / 1000.0;
+  EXPECT_NEAR(b.drive(0).applied_torque_nm(), applied_expected, 1e-12);
+  const double counts_per_rad = 156400.0 / (2.0 * M_PI);
+  const DriveState& s = group.state(0);
+  EXPECT_NEAR(s.position_rad, std::round(q * counts_per_rad) / counts_per_rad, 1e-12);
+  EXPECT_NEAR(s.position_rad, q, 0.5 / counts_per_rad);
+  EXPECT_NEAR(s.velocity_rad_s, std::round(qd * counts_per_rad) / counts_per_rad, 1e-12);
+  EXPECT_NEAR(s.torque_actual_nm, applied_expected, 1e-12);
+  EXPECT_TRUE(s.fresh);
+  EXPECT_EQ(s.state, PowerState::kOperationEnabled);
+  group.shutdown();
+}
+
+TEST(Cia402Group, InjectedFaultIsSurfacedWithItsCode) {
+  DriveBench b;
+  b.add_drive(drive_params(1));
+  RealtimeDrives rt(b);
+  Cia402Group group(*b.master_bus, {master_config(1)}, group_config());
+  group.bring_up();
+  b.drive(0).raise_fault(0x2310);
+  const DriveCommand cmd[1] = {{0.0}};
+  CycleStatus st;
+  for (int i = 0; i < 5; ++i) st = run_cycle(group, cmd);
+  EXPECT_TRUE(st.any_fault);
+  EXPECT_TRUE(group.state(0).fault);
+  EXPECT_EQ(group.state(0).fault_code, 0x2310);
+  EXPECT_EQ(group.state(0).state, PowerState::kFault);
+}
+
+TEST(Cia402Master, NonCia402DeviceIsRefusedNamingTheDeviceType) {
+  // A generic I/O module (CiA 401 = 0x0191). configure() resets the node,
+  // which restores the defaults, so the default itself is changed.
+  DriveBench b2;
+  DriveParameters p = drive_params(3);
+  b2.add_drive(p);
+  b2.drive(0).od().set_default(0x1000, 0, std::int64_t{0x00000191});
+  RealtimeDrives rt2(b2);
+  Cia402Master m2(*b2.master_bus, master_config(3));
+  try {
+    m2.configure();
+    FAIL() << "configure should refuse a non-402 device";
+  } catch (const DriveError& e) {
+    EXPECT_EQ(e.node(), 3);
+    EXPECT_NE(std::string(e.what()).find("0x00000191"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Cia402Master, MissingDriveGivesABootUpTimeoutNamingTheNode) {
+  DriveBench b;
+  DriveMasterConfig c = master_config(5);
+  c.boot_timeout = std::chrono::milliseconds(100);
+  Cia402Master m(*b.master_bus, c);
+  try {
+    m.configure();
+    FAIL();
+  } catch (const DriveError& e) {
+    EXPECT_EQ(e.node(), 5);
+    EXPECT_NE(std::string(e.what()).find("boot-up"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0x705"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Cia402Master, InvalidConfigurationIsRejectedWithTheValue) {
+  DriveBench b;
+  DriveMasterConfig c;
+  c.node_id = 0;
+  EXPECT_THROW(Cia402Master(*b.master_bus, c), DriveError);
+  c.node_id = 0x7F;  // same as the master
+  EXPECT_THROW(Cia402Master(*b.master_bus, c), DriveError);
+  EXPECT_THROW(Cia402Group(*b.master_bus, {master_config(1), master_config(1)}), DriveError);
+}
+
+TEST(Cia402Master, EnableStepWalksTheStatewordSequenceAndTimesOutPerStep) {
+  // Pure use of enable_step with hand-made TPDO2 frames.
+  DriveBench b;
+  Cia402Master m(*b.master_bus, master_config(1));
+  auto tpdo2 = [&](std::uint16_t sw, std::uint64_t t) {
+    m.handle(can::CanFrame::classic(0x281, {std::uint8_t(sw), std::uint8_t(sw >> 8), 0, 0}), t);
+  };
+  tpdo2(0x0250, 0);
+  EXPECT_EQ(m.enable_step(0), EnableStatus::kInProgress);
+  EXPECT_EQ(m.controlword(), 0x06);
+  tpdo2(0x0231, 4000);
+  m.enable_step(4000);
+  EXPECT_EQ(m.controlword(), 0x07);
+  tpdo2(0x0233, 8000);
+  m.enable_step(8000);
+  EXPECT_EQ(m.controlword(), 0x0F);
+  tpdo2(0x0237, 12000);
+  EXPECT_EQ(m.enable_step(12000), EnableStatus::kEnabled);
+  // Fault: the reset alternates 0x80 / 0x00 (rising edges), then times out.
+  tpdo2(0x0218, 20000);
+  m.enable_step(20000);
+  const std::uint16_t first = m.controlword();
+  m.enable_step(24000);
+  EXPECT_NE(first & 0x80, m.controlword() & 0x80);
+  EXPECT_EQ(m.enable_step(20000 + 400000), EnableStatus::kInProgress);
+  EXPECT_EQ(m.enable_step(20000 + 400001), EnableStatus::kTimedOut);
+  EXPECT_EQ(m.stuck_error(420001).state(), PowerState::kFault);
+}
+
+}  // namespace
+}  // namespace hil::cia402
