@@ -10,3 +10,7 @@ add_executable(canopen_unit_tests
 )
 target_link_libraries(canopen_unit_tests PRIVATE hil::canopen GTest::gtest_main Threads::Threads)
 gtest_discover_tests(canopen_unit_tests DISCOVERY_MODE PRE_TEST)
+
+# Cyclic-path cost (not a test): build/bin/bench_canopen
+add_executable(bench_canopen bench_canopen.cpp)
+target_link_libraries(bench_canopen PRIVATE hil::canopen benchmark::benchmark Threads::Threads)
