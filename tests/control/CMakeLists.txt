@@ -1,10 +1,15 @@
 # Unit tests of hil::control against an in-test rigid model (rigid_arm_sim.hpp):
 # no CAN, no ODE.
 add_executable(control_unit_tests
+  adaptive_free_motion_law_test.cpp
   arm2link_dynamics_test.cpp
   arm2link_kinematics_test.cpp
+  constrained_motion_law_test.cpp
+  phase_supervisor_test.cpp
   straight_constraint_test.cpp
+  surface_finishing_controller_test.cpp
   task_trajectory_test.cpp
+  transition_law_test.cpp
 )
 target_link_libraries(control_unit_tests PRIVATE hil::control GTest::gtest_main)
 gtest_discover_tests(control_unit_tests DISCOVERY_MODE PRE_TEST)

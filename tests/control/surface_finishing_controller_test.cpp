@@ -1,0 +1,210 @@
+#include "control/surface_finishing_controller.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "control/control_error.hpp"
+#include "tests/control/rigid_arm_sim.hpp"
+
+namespace hil::control {
+namespace {
+
+const Vector3 kTrueBeta(3.25, 0.12, 0.20);
+
+struct TaskRun {
+  std::vector<PhaseEvent> events;
+  double peak_f_n = 0.0;
+  int contact_losses = 0;  // contact lost (f_n → 0) after the first contact, before B
+  double max_free_error_m = 0.0;
+  Vector2 final_x = Vector2::Zero();
+  Vector3 beta_hat_at_A = Vector3::Zero();
+  double surface_offset_m = 0.0;  // relocated − nominal, after the first switch
+};
+
+TaskRun run_task(const ControllerConfig& cfg, double zeta_m, double duration_s = 13.0) {
+  SurfaceFinishingController ctl(cfg);
+  testing::ContactModel cm;
+  cm.enabled = true;
+  cm.y_true_m = cfg.trajectory.surface_y_m - zeta_m;
+  testing::RigidArmSim sim(kTrueBeta, cfg.geometry, cm);
+  sim.q = ctl.home_joint_position_rad();
+  TaskRun run;
+  bool in_contact = false, touched = false;
+  const double t_A = ctl.trajectory().segment_start_s(Segment::kFeedAB);
+  const double t_B = ctl.trajectory().segment_start_s(Segment::kRetreatBC);
+  testing::run_closed_loop(sim, 0.004, static_cast<int>(duration_s / 0.004), [&](const Measurement& m) {
+    const Output o = ctl.step(m);
+    EXPECT_EQ(o.status, StepStatus::kOk) << m.t_s;
+    if (o.event) run.events.push_back(*o.event);
+    if (o.event && run.events.size() == 1) run.surface_offset_m = o.surface_offset_m;
+    run.peak_f_n = std::max(run.peak_f_n, m.f_n_n);
+    const bool c = m.f_n_n > 0.0;
+    if (c) touched = true;
+    if (touched && in_contact && !c && m.t_s < t_B) ++run.contact_losses;
+    in_contact = c;
+    if (m.t_s < t_A - 0.5) run.max_free_error_m = std::max(run.max_free_error_m, (o.x_m - o.x_d_m).norm());
+    if (std::fabs(m.t_s - t_A) < 1e-9) run.beta_hat_at_A = o.beta_hat;
+    return o.tau_nm;
+  });
+  run.final_x = sim.kinematics().forward(sim.q);
+  return run;
+}
+
+TEST(SurfaceFinishingController, DefaultConfigIsTheDocumentedOne) {
+  const ControllerConfig cfg;
+  EXPECT_EQ(cfg.free_motion.F_v, Matrix2(Vector2(10, 10).asDiagonal()));
+  EXPECT_EQ(cfg.free_motion.Lambda_p, Matrix2(Vector2(20, 15).asDiagonal()));
+  EXPECT_EQ(cfg.free_motion.Gamma, Matrix3(Vector3(2.0, 0.2, 0.2).asDiagonal()));
+  EXPECT_EQ(cfg.free_motion.beta_0, Vector3(1.0, 0.1, 0.1));
+  EXPECT_DOUBLE_EQ(cfg.transition.lambda_in, 0.6);
+  EXPECT_DOUBLE_EQ(cfg.transition.lambda_p, 15.0);
+  EXPECT_DOUBLE_EQ(cfg.constrained.beta_f, 0.01);
+  EXPECT_DOUBLE_EQ(cfg.constrained.f_nd_n, 45.0);
+  EXPECT_DOUBLE_EQ(cfg.supervisor.impact_force_threshold_n, 5.0);
+  EXPECT_EQ(cfg.torque_limit_nm, Vector2(245.0, 40.0));
+}
+
+TEST(SurfaceFinishingController, FullTaskAtZetaZeroPassesThePhasesInOrderAndReturnsHome) {
+  const ControllerConfig cfg;
+  const TaskRun run = run_task(cfg, 0.0);
+  ASSERT_EQ(run.events.size(), 3u);
+  EXPECT_EQ(run.events[0].from, Phase::kFree);
+  EXPECT_EQ(run.events[0].to, Phase::kTransition);
+  EXPECT_NEAR(run.events[0].t_s, 6.0, 0.05);  // lands at A
+  EXPECT_EQ(run.events[1].to, Phase::kConstrained);
+  EXPECT_LT(run.events[1].t_s, 6.5);
+  EXPECT_EQ(run.events[2].to, Phase::kFree);
+  EXPECT_NEAR(run.events[2].t_s, 10.0, 1e-9);
+  EXPECT_EQ(run.contact_losses, 0);
+  EXPECT_LT(run.peak_f_n, 1.5 * 45.0);
+  EXPECT_LT(run.max_free_error_m, 0.01);
+  EXPECT_LT((run.final_x - Vector2(0.20, 0.35)).norm(), 2e-3);
+  std::printf("[ measured ] zeta 0: peak f_n %.1f N, max free-motion task error %.2f mm, "
+              "p_hat at A (%.3f, %.3f, %.3f)\n", run.peak_f_n, 1e3 * run.max_free_error_m,
+              run.beta_hat_at_A(0), run.beta_hat_at_A(1), run.beta_hat_at_A(2));
+  for (const auto& e : run.events) {
+    std::printf("[ measured ]   %.3f s %s -> %s: %s\n", e.t_s, to_string(e.from), to_string(e.to),
+                std::string(e.cause()).c_str());
+  }
+}
+
+TEST(SurfaceFinishingController, SurfaceCloserThanExpectedIsFoundAndFollowed) {
+  for (const double zeta : {0.0025, 0.005}) {
+    for (const auto strategy : {SwitchingStrategy::kTransitionControl, SwitchingStrategy::kDirectSwitch}) {
+      ControllerConfig cfg;
+      cfg.supervisor.strategy = strategy;
+      const TaskRun run = run_task(cfg, zeta);
+      ASSERT_GE(run.events.size(), 2u);
+      // The constraint is relocated to where the tool really met the part.
+      EXPECT_NEAR(run.surface_offset_m, zeta, 3e-4);
+      EXPECT_EQ(run.events.back().to, Phase::kFree);
+      EXPECT_EQ(run.events.back().kind, SwitchCause::kReachedB);
+      EXPECT_LT(run.peak_f_n, 200.0);
+      EXPECT_LT((run.final_x - Vector2(0.20, 0.35)).norm(), 2e-3);
+      std::printf("[ measured ] zeta %.1f mm %s: first switch %.3f s (%s), surface found at %.2f mm, "
+                  "peak f_n %.1f N, contact losses %d\n",
+                  1e3 * zeta, strategy == SwitchingStrategy::kDirectSwitch ? "direct switch" : "transition",
+                  run.events[0].t_s, to_string(run.events[0].kind), 1e3 * run.surface_offset_m,
+                  run.peak_f_n, run.contact_losses);
+    }
+  }
+}
+
+// A faster approach (D 10 cm below the surface, D→A in 1 s) so that the part
+// sitting ζ closer is really hit: the first impact above 5 N triggers the
+// switch before A, the task is completed with both strategies.
+TEST(SurfaceFinishingController, FastApproachImpactIsDetectedBeforeA) {
+  for (const auto strategy : {SwitchingStrategy::kTransitionControl, SwitchingStrategy::kDirectSwitch}) {
+    ControllerConfig cfg;
+    cfg.trajectory.standoff_D_m = 0.10;
+    cfg.trajectory.t_CD_s = 5.0;
+    cfg.trajectory.t_DA_s = 1.0;
+    cfg.supervisor.strategy = strategy;
+    const TaskRun run = run_task(cfg, 0.005);
+    ASSERT_GE(run.events.size(), 2u);
+    EXPECT_EQ(run.events[0].kind, SwitchCause::kFirstImpact);
+    EXPECT_LT(run.events[0].t_s, 6.0);
+    EXPECT_NEAR(run.surface_offset_m, 0.005, 3e-4);
+    EXPECT_EQ(run.events.back().kind, SwitchCause::kReachedB);
+    EXPECT_LT(run.peak_f_n, 200.0);
+    EXPECT_LT((run.final_x - Vector2(0.20, 0.35)).norm(), 2e-3);
+    std::printf("[ measured ] fast approach, zeta 5 mm, %s: impact %.3f s, peak f_n %.1f N, contact losses %d\n",
+                strategy == SwitchingStrategy::kDirectSwitch ? "direct switch" : "transition",
+                run.events[0].t_s, run.peak_f_n, run.contact_losses);
+  }
+}
+
+TEST(SurfaceFinishingController, ConstraintIsRelocatedToTheFirstContact) {
+  ControllerConfig cfg;
+  SurfaceFinishingController ctl(cfg);
+  Measurement m;
+  m.t_s = 5.0;
+  ASSERT_TRUE(ctl.trajectory().kinematics().inverse({-0.3, 0.546}, Elbow::kPositive, m.q_rad));
+  m.f_n_n = 20.0;
+  const Output o = ctl.step(m);
+  ASSERT_TRUE(o.event);
+  EXPECT_EQ(o.event->kind, SwitchCause::kFirstImpact);
+  EXPECT_NEAR(o.surface_offset_m, 0.004, 1e-12);
+  EXPECT_NEAR(o.x_d_m(1), 0.546, 1e-12);  // desired projected onto the relocated surface
+  EXPECT_NEAR(o.xdot_d_m_s(1), 0.0, 1e-15);
+}
+
+TEST(SurfaceFinishingController, InvalidMeasurementGivesZeroTorqueAndAStatus) {
+  SurfaceFinishingController ctl;
+  Measurement m;
+  m.q_rad = ctl.home_joint_position_rad();
+  m.qdot_rad_s(1) = NAN;
+  const Output o = ctl.step(m);
+  EXPECT_EQ(o.status, StepStatus::kInvalidMeasurement);
+  EXPECT_EQ(o.tau_nm, Vector2::Zero());
+  m.qdot_rad_s(1) = 0.0;
+  m.period_s = 0.0;
+  EXPECT_EQ(ctl.step(m).status, StepStatus::kInvalidMeasurement);
+}
+
+TEST(SurfaceFinishingController, TorqueIsClampedToTheDriveLimits) {
+  SurfaceFinishingController ctl;
+  Measurement m;
+  m.q_rad = ctl.home_joint_position_rad() + Vector2(0.5, -0.8);  // far from q_d
+  const Output o = ctl.step(m);
+  EXPECT_TRUE(o.tau_saturated);
+  EXPECT_LE(std::fabs(o.tau_nm(0)), 245.0);
+  EXPECT_LE(std::fabs(o.tau_nm(1)), 40.0);
+}
+
+TEST(SurfaceFinishingController, BadConfigThrowsNamingTheValue) {
+  ControllerConfig cfg;
+  cfg.torque_limit_nm(1) = -40.0;
+  try {
+    SurfaceFinishingController ctl(cfg);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("torque_limit_nm[1]"), std::string::npos) << e.what();
+  }
+  ControllerConfig cfg2;
+  cfg2.tangent_sign = 0.5;
+  EXPECT_THROW(SurfaceFinishingController{cfg2}, ConfigError);
+}
+
+TEST(SurfaceFinishingController, ResetRestartsTheTask) {
+  ControllerConfig cfg;
+  SurfaceFinishingController ctl(cfg);
+  Measurement m;
+  m.t_s = 5.0;
+  m.q_rad = ctl.home_joint_position_rad();
+  m.qdot_rad_s = Vector2(0.3, 0.2);
+  m.f_n_n = 20.0;
+  ctl.step(m);
+  ASSERT_EQ(ctl.phase(), Phase::kTransition);
+  ctl.reset();
+  EXPECT_EQ(ctl.phase(), Phase::kFree);
+  EXPECT_EQ(ctl.beta_hat(), Vector3(1.0, 0.1, 0.1));
+  EXPECT_EQ(ctl.supervisor().event_count(), 0u);
+  EXPECT_NEAR(ctl.constraint().offset_from_nominal_m(), 0.0, 0.0);
+}
+
+}  // namespace
+}  // namespace hil::control
