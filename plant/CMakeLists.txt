@@ -1,1 +1,20 @@
-# plant: filled by later issues
+# hil_plant: the ODE cell (arm, workpiece, process, device physics) behind
+# the emulated devices. Links the drivers (device side), never hil::control.
+add_library(hil_plant
+  ode_runtime.cpp
+  pagilla_arm.cpp
+  contact_law.cpp
+  material_profile.cpp
+  process_model.cpp
+  drive_physics.cpp
+  ft_sensor_physics.cpp
+  ground_truth.cpp
+  plant_config.cpp
+  impact_calibration.cpp
+  cell.cpp
+)
+target_include_directories(hil_plant PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hil_plant
+  PUBLIC hil::drivers Eigen3::Eigen PkgConfig::ODE
+  PRIVATE tomlplusplus::tomlplusplus)
+add_library(hil::plant ALIAS hil_plant)

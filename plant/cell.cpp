@@ -1,0 +1,208 @@
+#include "plant/cell.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "plant/pagilla_arm.hpp"
+#include "plant/plant_error.hpp"
+
+namespace hil::plant {
+namespace {
+
+std::uint64_t steps_in(double T, double h) { return static_cast<std::uint64_t>(std::llround(T / h)); }
+
+}  // namespace
+
+MaterialProfile Cell::make_profile(const ProcessConfig& p) {
+  if (!p.profile_m.empty()) return MaterialProfile(p.profile_x0_m, p.resolution_m, p.profile_m);
+  if (p.allowance_m > 0.0) {
+    const auto n = static_cast<std::size_t>(
+        std::max<long long>(1, std::llround((p.allowance_x_end_m - p.allowance_x_start_m) / p.resolution_m)));
+    return MaterialProfile(p.allowance_x_start_m, p.resolution_m, std::vector<double>(n, p.allowance_m));
+  }
+  return MaterialProfile(p.allowance_x_start_m, p.resolution_m, {});
+}
+
+Cell::Cell(const PlantConfig& config)
+    : config_((config.validate(), config)),
+      contact_(config.contact_law()),
+      profile_(make_profile(config.process)),
+      drives_{DrivePhysics(config.devices.drives[0]), DrivePhysics(config.devices.drives[1])},
+      sensor_(config.devices.sensor) {
+  if (config_.robot_model != "pagilla")
+    throw PlantConfigError("robot.model: \"" + config_.robot_model + "\" is not implemented (known: \"pagilla\")");
+  robot_ = std::make_unique<PagillaArm>(ode_.world(), config_.arm);
+  robot_->set_joint_state(config_.q0_rad, config_.qd0_rad_s);
+  const double h = config_.sim.step_s;
+  sensor_every_ = steps_in(config_.devices.sensor.sample_period_s, h);
+  truth_every_ = steps_in(config_.sim.truth_period_s, h);
+  kw_ = config_.workpiece.workpiece_stiffness_n_per_m();
+  kt_ = config_.tool.stiffness_n_per_m;
+  for (std::size_t j = 0; j < 2; ++j) drives_[j].prime(robot_->joint_positions()[j]);
+  sample_drives(config_.sim.period_s);
+  sensor_.take_sample();
+}
+
+Cell::~Cell() = default;
+
+void Cell::set_torque_commands(std::span<const double> tau_nm) noexcept {
+  for (std::size_t j = 0; j < 2; ++j) drives_[j].command(j < tau_nm.size() ? tau_nm[j] : 0.0);
+}
+
+double Cell::penetration_m() const noexcept {
+  const ToolState ts = robot_->tool_state();
+  const Eigen::Vector3d s0(0.0, true_surface_y_m(), 0.0);
+  return config_.tool.radius_m - (ts.p_WT_W - s0).dot(n_W_);
+}
+
+AdvanceStatus Cell::advance_period(double period_s) noexcept {
+  const double h = config_.sim.step_s;
+  const double n = period_s / h;
+  if (!(n >= 1.0) || std::abs(n - std::round(n)) > 1e-6 * n) return AdvanceStatus::kBadPeriod;
+  advance_steps(static_cast<std::uint64_t>(std::llround(n)));
+  sample_drives(period_s);
+  return AdvanceStatus::kOk;
+}
+
+void Cell::advance_steps(std::uint64_t n) noexcept {
+  for (std::uint64_t i = 0; i < n; ++i) base_step();
+}
+
+void Cell::sample_drives(double period_s) noexcept {
+  const auto q = robot_->joint_positions();
+  for (std::size_t j = 0; j < 2; ++j) drive_samples_[j] = drives_[j].sample(q[j], period_s);
+}
+
+void Cell::base_step() noexcept {
+  const double h = config_.sim.step_s;
+  for (std::size_t j = 0; j < 2; ++j) tau_applied_[j] = drives_[j].step(h);
+  robot_->set_joint_torques(tau_applied_);
+  const ToolState ts = robot_->tool_state();
+  const double x = penetration_m();
+  const double xdot = -ts.v_WT_W.dot(n_W_);
+  const int n = contact_.needs_fine_steps(x, xdot, h) ? config_.sim.impact_substeps : 1;
+  for (int i = 0; i < n; ++i) sub_step(h / n);
+  ++steps_;
+  if (steps_ % sensor_every_ == 0) sensor_.take_sample();
+  if (steps_ % truth_every_ == 0) emit_truth();
+}
+
+void Cell::sub_step(double h) noexcept {
+  const ToolState ts = robot_->tool_state();
+  const double r = config_.tool.radius_m;
+  const auto& wp = config_.workpiece;
+  double x = penetration_m();
+  const double xdot = -ts.v_WT_W.dot(n_W_);
+  const double s = ts.p_WT_W.dot(t_W_);  // edge coordinate (x)
+  const bool on_edge = s >= wp.x_min_m && s <= wp.x_max_m;
+  const double m = robot_->tool_effective_mass_kg(n_W_);
+  const SoftContact sc = contact_.update(on_edge ? x : std::min(x, -1.0), xdot, m, h);
+  const Eigen::Vector3d p_contact = ts.p_WT_W - n_W_ * r;  // the tool's point nearest the surface
+  dJointID joint = nullptr;
+  if (sc.active) {
+    dContact c{};
+    c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1 | dContactFDir1 | dContactMu2;
+    c.surface.mu = config_.tool.kind == ToolKind::kProbe ? wp.friction_mu : 0.0;
+    c.surface.mu2 = 0.0;
+    c.surface.soft_erp = sc.erp;
+    c.surface.soft_cfm = sc.cfm;
+    c.geom.pos[0] = p_contact.x();
+    c.geom.pos[1] = p_contact.y();
+    c.geom.pos[2] = p_contact.z();
+    c.geom.normal[0] = n_W_.x();  // points into body 1 (the tool)
+    c.geom.normal[1] = n_W_.y();
+    c.geom.normal[2] = n_W_.z();
+    c.geom.depth = sc.depth_m;
+    c.fdir1[0] = t_W_.x();
+    c.fdir1[1] = t_W_.y();
+    c.fdir1[2] = t_W_.z();
+    joint = dJointCreateContact(ode_.world(), ode_.contacts(), &c);
+    dJointAttach(joint, robot_->tool_body(), nullptr);
+    dJointSetFeedback(joint, &feedback_);
+  }
+  // Process: the tool tip sits back by its own deflection f_n / k_tool.
+  const double f_n_prev = std::max(f_contact_W_.dot(n_W_), 0.0);
+  const double x_tool = x - f_n_prev / kt_;
+  depth_of_cut_ = profile_.depth_of_cut(s, x_tool, r);
+  const ProcessForce pf = process_force(config_.process.params, depth_of_cut_, ts.v_WT_W.dot(t_W_), f_n_prev);
+  f_process_W_ = pf.world(n_W_, t_W_);
+  if (f_process_W_.squaredNorm() > 0.0) robot_->add_tool_force(f_process_W_, p_contact);
+  profile_.cut(s, x_tool, r, depth_of_cut_ > 0.0 || sc.active);
+
+  robot_->step(h);
+
+  if (joint) {
+    f_contact_W_ = Eigen::Vector3d(feedback_.f1[0], feedback_.f1[1], feedback_.f1[2]);
+    dJointGroupEmpty(ode_.contacts());
+  } else {
+    f_contact_W_.setZero();
+  }
+  // F/T input: wrench of the environment on the tool, in S, about the tool centre.
+  const Eigen::Vector3d F = f_contact_W_ + f_process_W_;
+  const Eigen::Vector3d tau = (p_contact - ts.p_WT_W).cross(F);
+  const double a = config_.devices.sensor_mount_angle_rad;
+  Eigen::Matrix3d Rz;
+  Rz << std::cos(a), -std::sin(a), 0.0, std::sin(a), std::cos(a), 0.0, 0.0, 0.0, 1.0;
+  const ToolState after = robot_->tool_state();
+  const Eigen::Matrix3d R_WS = after.R_WS * Rz;
+  const Eigen::Vector3d F_S = R_WS.transpose() * F, tau_S = R_WS.transpose() * tau;
+  sensor_.accumulate({F_S.x(), F_S.y(), F_S.z(), tau_S.x(), tau_S.y(), tau_S.z()}, h);
+  // truth window
+  const double fn = f_contact_W_.dot(n_W_);
+  win_max_fn_ = std::max(win_max_fn_, fn);
+  win_contact_ = win_contact_ || fn > 0.0;
+  x = penetration_m();
+  win_max_pen_ = std::max(win_max_pen_, x);
+}
+
+TruthSample Cell::truth_now() const noexcept {
+  TruthSample s;
+  s.t_s = time_s();
+  const auto q = robot_->joint_positions();
+  const auto qd = robot_->joint_velocities();
+  for (std::size_t j = 0; j < 2; ++j) {
+    s.q_rad[j] = q[j];
+    s.qd_rad_s[j] = qd[j];
+    s.tau_command_nm[j] = drives_[j].commanded_torque_nm();
+    s.tau_applied_nm[j] = drives_[j].applied_torque_nm();
+  }
+  const ToolState ts = robot_->tool_state();
+  s.tool_x_m = ts.p_WT_W.x();
+  s.tool_y_m = ts.p_WT_W.y();
+  s.tool_vx_m_s = ts.v_WT_W.x();
+  s.tool_vy_m_s = ts.v_WT_W.y();
+  const double fn = f_contact_W_.dot(n_W_);
+  s.contact_normal_force_n = fn;
+  s.contact_normal_force_now_n = fn;
+  s.contact_tangential_force_n = f_contact_W_.dot(t_W_);
+  s.process_normal_force_n = f_process_W_.dot(n_W_);
+  s.process_tangential_force_n = f_process_W_.dot(t_W_);
+  s.penetration_m = penetration_m();
+  s.max_penetration_m = s.penetration_m;
+  s.surface_penetration_m = std::max(fn, 0.0) / kw_;
+  s.tool_deflection_m = std::max(fn, 0.0) / kt_;
+  s.in_contact = fn > 0.0;
+  s.contact_phase = static_cast<int>(contact_.phase());
+  s.contact_episodes = contact_.episodes();
+  s.impact_speed_m_s = contact_.impact_speed_m_s();
+  s.depth_of_cut_m = depth_of_cut_;
+  s.removed_volume_m3 = removed_volume_m3();
+  s.sensor_wrench = sensor_.latest().wrench;
+  s.sensor_overload = sensor_.latest().overload;
+  return s;
+}
+
+void Cell::emit_truth() noexcept {
+  if (sink_) {
+    TruthSample s = truth_now();
+    s.contact_normal_force_n = std::max(win_max_fn_, s.contact_normal_force_now_n);
+    s.max_penetration_m = std::max(win_max_pen_, s.penetration_m);
+    s.in_contact = win_contact_;
+    sink_->record(s);
+  }
+  win_max_fn_ = 0.0;
+  win_max_pen_ = -1e9;
+  win_contact_ = false;
+}
+
+}  // namespace hil::plant

@@ -1,0 +1,129 @@
+// The physical cell: ODE world, arm, workpiece (contact law), machining
+// process with material removal, and the device physics (drives, F/T
+// sensor). No clock, no bus: the owner calls, once per control period,
+//   set_torque_commands(τ_k)   (the torques latched at SYNC k, cycle.md)
+//   drive_sample(j), ft_sample()  (the measurements at t_k)
+//   advance_period()           (integrate [t_k, t_k + T] in fixed steps)
+// Same inputs give bit-identical outputs (single thread, fixed order).
+//
+// Per internal step h (plant.step_s; sub-divided by plant.impact_substeps
+// while an impact is under way or imminent):
+//   1. drive lag: τ_applied += α (sat τ_cmd − τ_applied)
+//   2. contact: penetration x = r − (p − s0)·n of the tool circle into the
+//      true surface y = y_s − ζ (within x_min..x_max), contact law →
+//      ODE contact joint (soft ERP/CFM, Coulomb friction μ for the probe)
+//   3. process: depth of cut δ from the stock profile, process force at the
+//      contact point (dBodyAddForceAtPos), stock removed under the tool
+//   4. dWorldStep; contact force from dJointFeedback
+//   5. F/T input: (contact + process) wrench in S about the tool centre
+// Every sensor period the sensor takes a sample; every truth period a
+// TruthSample goes to the sink; at the end of each period the drives sample
+// their encoders.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <span>
+
+#include <Eigen/Core>
+
+#include "plant/contact_law.hpp"
+#include "plant/drive_physics.hpp"
+#include "plant/ft_sensor_physics.hpp"
+#include "plant/ground_truth.hpp"
+#include "plant/material_profile.hpp"
+#include "plant/ode_runtime.hpp"
+#include "plant/plant_config.hpp"
+#include "plant/robot_model.hpp"
+
+namespace hil::plant {
+
+enum class AdvanceStatus { kOk, kBadPeriod };
+
+class Cell {
+ public:
+  /// Builds the cell from a validated configuration. Throws PlantError /
+  /// PlantConfigError naming the problem. Setup path.
+  explicit Cell(const PlantConfig& config);
+  ~Cell();
+  Cell(const Cell&) = delete;
+  Cell& operator=(const Cell&) = delete;
+
+  /// Latches the motor torque commands [N·m] (saturated by the drives).
+  /// They act from the next advance on. Cycle-safe.
+  void set_torque_commands(std::span<const double> tau_nm) noexcept;
+
+  /// Integrates one control period of `period_s` (a whole number of
+  /// internal steps; kBadPeriod otherwise, nothing done) and samples the
+  /// drives at its end. Cycle-safe, never throws.
+  AdvanceStatus advance_period(double period_s) noexcept;
+  /// Same with the configured period.
+  AdvanceStatus advance_period() noexcept { return advance_period(config_.sim.period_s); }
+  /// Integrates n internal steps without sampling the drives (tests).
+  void advance_steps(std::uint64_t n) noexcept;
+
+  /// Drive measurement of joint j (0, 1) at the current period boundary.
+  const DriveSample& drive_sample(std::size_t j) const noexcept { return drive_samples_[j]; }
+  /// Latest F/T sensor output (taken at or before now).
+  const FtSample& ft_sample() const noexcept { return sensor_.latest(); }
+  /// Instantaneous ground truth (also what the sink receives).
+  TruthSample truth_now() const noexcept;
+
+  /// Optional sink for the truth rows (not owned; nullptr: none).
+  void set_truth_sink(TruthSink* sink) noexcept { sink_ = sink; }
+
+  double time_s() const noexcept { return static_cast<double>(steps_) * config_.sim.step_s; }
+  std::uint64_t steps() const noexcept { return steps_; }
+  const PlantConfig& config() const noexcept { return config_; }
+  RobotModel& robot() noexcept { return *robot_; }
+  const RobotModel& robot() const noexcept { return *robot_; }
+  const ContactLaw& contact_law() const noexcept { return contact_; }
+  const MaterialProfile& profile() const noexcept { return profile_; }
+  double removed_volume_m3() const noexcept { return profile_.removed_area_m2() * config_.workpiece.thickness_m; }
+  /// Contact force on the tool [N] in W from the last step.
+  const Eigen::Vector3d& contact_force_W() const noexcept { return f_contact_W_; }
+  /// Process force on the tool [N] in W from the last step.
+  const Eigen::Vector3d& process_force_W() const noexcept { return f_process_W_; }
+  /// Normal contact force (along n) of the last step [N].
+  double normal_contact_force_n() const noexcept { return f_contact_W_.dot(n_W_); }
+  double true_surface_y_m() const noexcept { return config_.workpiece.true_surface_y_m(); }
+  const Eigen::Vector3d& surface_normal_W() const noexcept { return n_W_; }
+  const Eigen::Vector3d& feed_direction_W() const noexcept { return t_W_; }
+  /// Geometric penetration of the tool into the true surface now [m].
+  double penetration_m() const noexcept;
+  const DrivePhysics& drive(std::size_t j) const noexcept { return drives_[j]; }
+
+ private:
+  void base_step() noexcept;
+  void sub_step(double h) noexcept;
+  void sample_drives(double period_s) noexcept;
+  void emit_truth() noexcept;
+  static MaterialProfile make_profile(const ProcessConfig& p);
+
+  PlantConfig config_;
+  OdeWorld ode_;                       // declared before the robot: destroyed after it
+  std::unique_ptr<RobotModel> robot_;
+  ContactLaw contact_;
+  MaterialProfile profile_;
+  std::array<DrivePhysics, 2> drives_;
+  FtSensorPhysics sensor_;
+  std::array<DriveSample, 2> drive_samples_{};
+  std::array<double, 2> tau_applied_{};
+  Eigen::Vector3d n_W_{0.0, -1.0, 0.0};  // outward normal of the workpiece (CELL.md)
+  Eigen::Vector3d t_W_{1.0, 0.0, 0.0};   // feed direction
+  Eigen::Vector3d f_contact_W_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d f_process_W_ = Eigen::Vector3d::Zero();
+  double depth_of_cut_ = 0.0;
+  dJointFeedback feedback_{};
+  std::uint64_t steps_ = 0;
+  std::uint64_t sensor_every_ = 5;
+  std::uint64_t truth_every_ = 10;
+  double kw_ = 1e8, kt_ = 1e10;
+  // truth window
+  double win_max_fn_ = 0.0;
+  double win_max_pen_ = -1e9;
+  bool win_contact_ = false;
+  TruthSink* sink_ = nullptr;
+};
+
+}  // namespace hil::plant

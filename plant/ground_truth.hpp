@@ -1,0 +1,68 @@
+// Ground truth of the cell, one row per truth period (plant.truth_period_s),
+// for metrics and plots (hil/lib/metrics.cpp reads the column names below).
+// Forces are those on the tool; "normal" is along the workpiece's outward
+// normal n (positive = pushing the tool away), "tangential" along the feed t.
+// Peak-sensitive columns summarise the row's window (all internal steps since
+// the previous row) so that sub-millisecond impacts are never lost.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <fstream>
+#include <string>
+
+namespace hil::plant {
+
+struct TruthSample {
+  double t_s = 0.0;
+  std::array<double, 2> q_rad{};
+  std::array<double, 2> qd_rad_s{};
+  std::array<double, 2> tau_command_nm{};  ///< latched command (after saturation)
+  std::array<double, 2> tau_applied_nm{};  ///< after the drive's lag
+  double tool_x_m = 0.0, tool_y_m = 0.0;
+  double tool_vx_m_s = 0.0, tool_vy_m_s = 0.0;
+  double contact_normal_force_n = 0.0;      ///< largest over the window
+  double contact_normal_force_now_n = 0.0;  ///< at the row's instant
+  double contact_tangential_force_n = 0.0;  ///< at the row's instant (friction)
+  double process_normal_force_n = 0.0;      ///< at the row's instant
+  double process_tangential_force_n = 0.0;
+  double penetration_m = 0.0;          ///< geometric overlap tool/true surface (< 0: gap)
+  double max_penetration_m = 0.0;      ///< largest over the window
+  double surface_penetration_m = 0.0;  ///< workpiece share, f_n / k_workpiece
+  double tool_deflection_m = 0.0;      ///< tool share, f_n / k_tool
+  bool in_contact = false;             ///< contact force > 0 at any step of the window
+  int contact_phase = 0;               ///< ContactPhase at the row's instant (0 free, 1 loading, 2 unloading, 3 settled)
+  std::uint64_t contact_episodes = 0;  ///< touch-downs so far
+  double impact_speed_m_s = 0.0;       ///< normal speed at the last touch-down
+  double depth_of_cut_m = 0.0;
+  double removed_volume_m3 = 0.0;
+  std::array<double, 6> sensor_wrench{};  ///< latest F/T output (S frame)
+  bool sensor_overload = false;
+};
+
+/// Receives the truth rows (Cell calls it once per truth period; cyclic,
+/// must not throw).
+class TruthSink {
+ public:
+  virtual ~TruthSink() = default;
+  virtual void record(const TruthSample& s) noexcept = 0;
+};
+
+/// Writes every `decimation`-th row to a CSV file with a header.
+class TruthCsvWriter final : public TruthSink {
+ public:
+  /// Throws PlantError if the file cannot be opened or decimation < 1.
+  TruthCsvWriter(const std::string& path, int decimation = 1);
+  void record(const TruthSample& s) noexcept override;
+  void flush() noexcept;
+  static const char* header() noexcept;
+  /// One CSV line (no newline) for s.
+  static std::string format(const TruthSample& s);
+
+ private:
+  std::ofstream out_;
+  int decimation_;
+  std::uint64_t n_ = 0;
+};
+
+}  // namespace hil::plant

@@ -1,0 +1,122 @@
+// The plant's configuration, read from the scenario file (TOML, CELL.md).
+//
+// Sections the plant owns, every key checked (unknown key or wrong type is
+// a PlantConfigError naming `section.key`, with a suggestion for a near
+// miss): [tool] [process] [plant]. Sections shared with the controller are
+// checked against the union of both programs' keys: [robot] [workpiece]
+// [devices]. From [pacing] it reads only period_s. docs/plant.md lists
+// every key with its unit and default.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "plant/contact_law.hpp"
+#include "plant/drive_physics.hpp"
+#include "plant/ft_sensor_physics.hpp"
+#include "plant/pagilla_arm.hpp"
+#include "plant/process_model.hpp"
+
+namespace hil::plant {
+
+enum class ToolKind { kProbe, kCutter };
+enum class Rigidity { kNormal, kHigh, kCustom };
+
+/// Calibrated rigidity presets (docs/plant.md, "Calibration"): contact
+/// stiffness of the workpiece [N/m].
+inline constexpr double kNormalRigidityStiffness_n_per_m = 1.0e8;
+inline constexpr double kHighRigidityStiffness_n_per_m = 1.0e9;
+
+struct ToolConfig {
+  ToolKind kind = ToolKind::kProbe;
+  double radius_m = 0.005;             ///< probe tip / cutter radius
+  double stiffness_n_per_m = 1.0e10;   ///< tool compliance in series with the contact
+};
+
+struct WorkpieceConfig {
+  double surface_y_m = 0.55;      ///< nominal surface y_s (CELL.md)
+  double zeta_m = 0.0;            ///< constraint uncertainty ζ: true surface at y_s − ζ
+  Rigidity rigidity = Rigidity::kNormal;
+  double stiffness_n_per_m = 0.0;  ///< > 0 overrides the preset (rigidity = "custom" needs it)
+  double restitution = 0.6;        ///< e of Fig. 1
+  double restitution_threshold_m_s = 0.003;  ///< δ_nv of Fig. 1
+  double settled_damping_ratio = 0.2;
+  double friction_mu = 0.1;        ///< Coulomb friction probe–surface (probe only)
+  double x_min_m = -0.40;          ///< extent of the edge along x
+  double x_max_m = 0.50;
+  double thickness_m = 0.005;      ///< sheet thickness (width of the machined edge)
+
+  double true_surface_y_m() const noexcept { return surface_y_m - zeta_m; }
+  double workpiece_stiffness_n_per_m() const noexcept;
+};
+
+struct ProcessConfig {
+  ProcessParams params;
+  double allowance_m = 0.0;               ///< uniform stock height (if profile_m is empty)
+  double allowance_x_start_m = -0.25;
+  double allowance_x_end_m = 0.31;
+  std::vector<double> profile_m;          ///< explicit stock heights, cell i at profile_x0_m + (i + ½)·resolution
+  double profile_x0_m = -0.25;
+  double resolution_m = 0.0005;
+  double target_height_m = 0.0;           ///< finished height the task aims at (for the profile CSV)
+};
+
+struct DevicesConfig {
+  std::array<DriveParams, 2> drives{DriveParams{245.0, 0.001, 156400.0, 0.0},
+                                    DriveParams{40.0, 0.001, 156400.0, 0.0}};
+  FtSensorParams sensor;
+  double sensor_mount_angle_rad = 0.0;  ///< sensor x axis relative to link 2
+  std::array<std::uint8_t, 2> drive_node_ids{1, 2};
+  std::uint8_t master_node_id = 0x7F;
+  std::uint8_t sensor_base = 0x01;
+  bool sensor_streaming = false;
+  std::uint16_t drive_heartbeat_ms = 50;
+  std::uint16_t heartbeat_consumer_ms = 200;
+  std::uint16_t master_heartbeat_ms = 20;
+  double rated_torque_nm_base = 245.0;  ///< 0x6076 of drive 1 (permille reference)
+  double rated_torque_nm_elbow = 40.0;
+};
+
+struct SimConfig {
+  double step_s = 1e-4;          ///< fixed internal step
+  int impact_substeps = 10;      ///< sub-steps per step during an impact
+  double contact_theta = 0.5;    ///< see contact_law.hpp
+  double period_s = 0.004;       ///< control period (from [pacing] period_s)
+  double truth_period_s = 0.001; ///< ground-truth row every this long
+};
+
+struct PlantConfig {
+  std::string robot_model = "pagilla";
+  PagillaArmParams arm;
+  std::array<double, 2> q0_rad{0.0, 0.0};
+  std::array<double, 2> qd0_rad_s{0.0, 0.0};
+  ToolConfig tool;
+  WorkpieceConfig workpiece;
+  ProcessConfig process;
+  DevicesConfig devices;
+  SimConfig sim;
+
+  /// Default configuration: CELL.md's cell, the arm at rest with the tool at
+  /// the controller's home C = (0.20, 0.35) m, elbow q2 > 0.
+  PlantConfig();
+
+  /// Contact law parameters derived from tool + workpiece + sim.
+  ContactLawParams contact_law() const;
+  /// Throws PlantConfigError naming the first inconsistent value.
+  void validate() const;
+};
+
+/// Parses TOML text (`source` names it in messages). Throws PlantConfigError.
+PlantConfig parse_plant_config(const std::string& toml_text, const std::string& source = "<string>");
+/// Reads and parses a file. Throws PlantConfigError (also when unreadable).
+PlantConfig load_plant_config(const std::string& path);
+
+/// Joint angles [rad] that put the tool centre of the CELL.md arm at (x, y)
+/// with q2 >= 0 (elbow_positive) or q2 <= 0. Throws PlantConfigError if
+/// unreachable.
+std::array<double, 2> pagilla_inverse_kinematics(double x_m, double y_m, bool elbow_positive,
+                                                 const PagillaArmParams& arm);
+
+}  // namespace hil::plant
