@@ -13,3 +13,7 @@ add_executable(control_unit_tests
 )
 target_link_libraries(control_unit_tests PRIVATE hil::control GTest::gtest_main)
 gtest_discover_tests(control_unit_tests DISCOVERY_MODE PRE_TEST)
+
+# One control cycle (laws + supervisor): build/bin/bench_control_cycle.
+add_executable(bench_control_cycle bench_control_cycle.cpp)
+target_link_libraries(bench_control_cycle PRIVATE hil::control benchmark::benchmark)

@@ -1,0 +1,102 @@
+// Google Benchmark: one control cycle of SurfaceFinishingController::step
+// (trajectory sample + inverse kinematics + supervisor + active law), per
+// phase, plus the individual laws. Not a test: no assertions on speed.
+
+#include <benchmark/benchmark.h>
+
+#include "control/surface_finishing_controller.hpp"
+
+namespace hil::control {
+namespace {
+
+// A controller brought into the requested phase with synthetic measurements
+// (no simulation needed: step() only needs plausible inputs).
+struct Prepared {
+  SurfaceFinishingController ctl;
+  Measurement m;
+};
+
+void prepare(Prepared& p, Phase phase) {
+  const TaskTrajectory& tr = p.ctl.trajectory();
+  p.m.period_s = 0.004;
+  auto at = [&](double t) {
+    JointReference r;
+    tr.joint_reference(tr.sample(t), r);
+    p.m.t_s = t;
+    p.m.q_rad = r.q_d_rad;
+    p.m.qdot_rad_s = r.qdot_d_rad_s;
+  };
+  at(1.0);
+  p.m.f_n_n = 0.0;
+  if (phase == Phase::kFree) return;
+  at(5.9);
+  p.m.f_n_n = 10.0;  // first impact → transition
+  p.ctl.step(p.m);
+  if (phase == Phase::kTransition) return;
+  for (double t = 6.0; p.ctl.phase() != Phase::kConstrained && t < 7.0; t += 0.004) {
+    at(t);
+    p.m.f_n_n = 45.0;
+    p.ctl.step(p.m);
+  }
+  at(7.0);
+  p.m.f_n_n = 45.0;
+}
+
+void BM_ControlCycle(benchmark::State& state) {
+  const Phase phase = static_cast<Phase>(state.range(0));
+  Prepared p;
+  prepare(p, phase);
+  if (p.ctl.phase() != phase) {
+    state.SkipWithError("could not reach the requested phase");
+    return;
+  }
+  const double t0 = p.m.t_s;
+  for (auto _ : state) {
+    Output o = p.ctl.step(p.m);
+    benchmark::DoNotOptimize(o);
+    p.m.t_s = t0;  // stay in the same phase and segment
+  }
+  state.SetLabel(to_string(phase));
+}
+BENCHMARK(BM_ControlCycle)
+    ->Arg(static_cast<int>(Phase::kFree))
+    ->Arg(static_cast<int>(Phase::kTransition))
+    ->Arg(static_cast<int>(Phase::kConstrained));
+
+void BM_AdaptiveFreeMotionLaw(benchmark::State& state) {
+  AdaptiveFreeMotionLaw law;
+  Measurement m;
+  m.q_rad = Vector2(0.8, 1.6);
+  m.qdot_rad_s = Vector2(0.2, -0.3);
+  JointReference r;
+  r.q_d_rad = Vector2(0.81, 1.59);
+  for (auto _ : state) {
+    LawOutput o = law.compute(m, r);
+    benchmark::DoNotOptimize(o);
+    law.reset();
+  }
+}
+BENCHMARK(BM_AdaptiveFreeMotionLaw);
+
+void BM_ConstrainedMotionLaw(benchmark::State& state) {
+  const Arm2LinkKinematics kin;
+  const StraightConstraint c(kin);
+  ConstrainedMotionLaw law;
+  Measurement m;
+  kin.inverse({-0.1, 0.5505}, Elbow::kPositive, m.q_rad);
+  m.qdot_rad_s = Vector2(0.1, -0.2);
+  m.f_n_n = 44.0;
+  JointReference r;
+  kin.joint_reference({-0.1, 0.55}, {0.07, 0}, {0, 0}, Elbow::kPositive, r);
+  const Vector3 beta(3.25, 0.12, 0.2);
+  for (auto _ : state) {
+    LawOutput o = law.compute(m, r, beta, c);
+    benchmark::DoNotOptimize(o);
+  }
+}
+BENCHMARK(BM_ConstrainedMotionLaw);
+
+}  // namespace
+}  // namespace hil::control
+
+BENCHMARK_MAIN();
