@@ -92,8 +92,10 @@ CanFrame parse_compact(std::string_view text) {
     f.fd = true;
     if (rest.size() < 2) throw CandumpParseError("CAN FD flags nibble missing in " + quoted(line));
     int flags = hex_value(rest[1]);
-    if (flags < 0 || flags > 3)
-      throw CandumpParseError("bad CAN FD flags in " + quoted(line) + " (1 = BRS, 2 = ESI)");
+    // 1 = BRS, 2 = ESI, 4 = FDF (set by newer kernels on every FD frame;
+    // implied by '##', so accepted and ignored).
+    if (flags < 0 || flags > 7)
+      throw CandumpParseError("bad CAN FD flags in " + quoted(line) + " (1 = BRS, 2 = ESI, 4 = FDF)");
     f.bitrate_switch = flags & 1;
     f.error_state_indicator = flags & 2;
     parse_hex_bytes(rest.substr(2), line, bytes);

@@ -26,6 +26,16 @@ TEST(CandumpFormat, ParseRoundTripsEveryForm) {
   }
 }
 
+TEST(CandumpFormat, ParseAcceptsTheKernelsFdfFlag) {
+  // Kernels from 6.x set CANFD_FDF (0x04) on FD frames; candump prints it.
+  auto f = parse_compact("123##5AB");
+  EXPECT_TRUE(f.fd);
+  EXPECT_TRUE(f.bitrate_switch);
+  EXPECT_FALSE(f.error_state_indicator);
+  EXPECT_EQ(to_compact(f), "123##1AB");
+  EXPECT_THROW(parse_compact("123##8AB"), CandumpParseError);
+}
+
 TEST(CandumpFormat, ParseAcceptsDotSeparators) {
   auto f = parse_compact("1F334455#11.22.33");
   EXPECT_TRUE(f.extended);
@@ -35,7 +45,7 @@ TEST(CandumpFormat, ParseAcceptsDotSeparators) {
 
 TEST(CandumpFormat, ParseRejectsMalformedTextWithReason) {
   for (const char* s : {"123DEAD", "12G#00", "800#00", "123#ABC", "123#001122334455667788",
-                        "123##", "123##5", "123##1001122334455667788", "123#ZZ", "#00",
+                        "123##", "123##8", "123##1001122334455667788", "123#ZZ", "#00",
                         "123456789#00"}) {
     EXPECT_THROW(parse_compact(s), CandumpParseError) << s;
   }

@@ -115,20 +115,8 @@ std::vector<std::uint8_t> pattern(std::size_t n, std::uint8_t seed) {
 const CanFrame kStartMarker = CanFrame::classic(0x1FFFFFF0, {0x5A}, true);
 const CanFrame kEndMarker = CanFrame::classic(0x1FFFFFF1, {0xE0}, true);
 
-// candump 2020.11 prints canfd_frame.flags as is, and kernels with CAN XL
-// support (6.2+, Debian's 6.1 backports) set CANFD_FDF (0x04) in every FD
-// frame, so FD frames print as `123##5...`. The flag carries no information
-// for us (the '##' already says FD); clear it before parsing.
-// TODO: drop once candump_format.cpp accepts the FDF bit itself.
-std::string clear_fdf_flag(std::string line) {
-  const auto pos = line.find("##");
-  if (pos != std::string::npos && pos + 2 < line.size()) {
-    const char c = line[pos + 2];
-    const int v = (c >= '0' && c <= '9') ? c - '0' : (c >= 'A' && c <= 'F') ? c - 'A' + 10 : -1;
-    if (v >= 0) line[pos + 2] = "0123456789ABCDEF"[v & ~0x4];
-  }
-  return line;
-}
+// candump 2020.11 prints canfd_frame.flags as is, and newer kernels set
+// CANFD_FDF (0x04) in every FD frame (`123##5...`); parse_compact accepts it.
 
 // `candump -L IFACE` as a child; lines parsed with parse_any_line.
 class Candump {
@@ -177,7 +165,7 @@ class Candump {
  private:
   std::optional<LogEntry> parse(const std::string& line, std::string& error) {
     try {
-      auto entry = parse_any_line(clear_fdf_flag(line));
+      auto entry = parse_any_line(line);
       if (!entry) {
         error = "candump printed a non-frame line: " + line;
         return std::nullopt;
