@@ -10,6 +10,10 @@
 // ParameterName, ObjectType (0x7 VAR, 0x8 ARRAY, 0x9 RECORD), SubNumber,
 // DataType (0x0001 BOOLEAN .. 0x0009 VISIBLE_STRING), AccessType,
 // DefaultValue, PDOMapping, LowLimit/HighLimit.
+//
+// Values are written resolved for the OD's node ID (e.g. TPDO1 COB-ID
+// 0x00000181, not "$NODEID+0x180"): unsigned as hex, signed and REAL32 as
+// decimal, strings verbatim.
 #pragma once
 
 #include <map>

@@ -22,7 +22,9 @@
 //   - a valid PDO's COB-ID cannot be changed except by setting bit 31;
 //     29-bit COB-IDs and IDs > 0x7FF are refused (0x06090030); the inhibit
 //     time cannot change while valid (0x06090030); transmission types
-//     241..251 are refused (0x06090030).
+//     241..253 are refused (0x06090030; RTR-only PDOs are not supported).
+// Writes with origin kLocal (the device's own setup) bypass the mapping
+// state checks but not the entry validation at reload().
 // Time is a parameter (`now_us`); the engine never reads a clock.
 #pragma once
 

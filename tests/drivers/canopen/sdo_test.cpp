@@ -104,6 +104,27 @@ TEST_F(SdoServerTest, SegmentedUploadWithRepeatedToggleIsAborted) {
   EXPECT_FALSE(f.node.sdo().transfer_in_progress());
 }
 
+TEST_F(SdoServerTest, SegmentedDownloadChecksToggleAndIndicatedSize) {
+  // "abcdefghij" (10 bytes) to 0x2001 in two segments.
+  ASSERT_EQ(exchange({0x21, 0x01, 0x20, 0x00, 10, 0, 0, 0}).data[0], 0x60);
+  ASSERT_EQ(exchange({0x00, 'a', 'b', 'c', 'd', 'e', 'f', 'g'}).data[0], 0x20);
+  expect_abort({0x00, 'h', 'i', 'j', 0, 0, 0, 0}, SdoAbortCode::kToggleBit);  // toggle must be 1
+  EXPECT_EQ(f.node.od().get<std::string>(0x2001, 0), "lbl");
+
+  ASSERT_EQ(exchange({0x21, 0x01, 0x20, 0x00, 10, 0, 0, 0}).data[0], 0x60);
+  ASSERT_EQ(exchange({0x00, 'a', 'b', 'c', 'd', 'e', 'f', 'g'}).data[0], 0x20);
+  // Last segment with 2 bytes (n = 5): 9 bytes in total, 10 indicated.
+  expect_abort({0x10 | (5 << 1) | 1, 'h', 'i', 0, 0, 0, 0, 0}, SdoAbortCode::kLengthMismatch);
+  EXPECT_EQ(f.node.od().get<std::string>(0x2001, 0), "lbl");
+
+  ASSERT_EQ(exchange({0x21, 0x01, 0x20, 0x00, 10, 0, 0, 0}).data[0], 0x60);
+  ASSERT_EQ(exchange({0x00, 'a', 'b', 'c', 'd', 'e', 'f', 'g'}).data[0], 0x20);
+  EXPECT_EQ(exchange({0x10 | (4 << 1) | 1, 'h', 'i', 'j', 0, 0, 0, 0}).data[0], 0x30);
+  EXPECT_EQ(f.node.od().get<std::string>(0x2001, 0), "abcdefghij");
+  // A segmented download of 3 bytes to a 2-byte object is refused at once.
+  expect_abort({0x21, 0x71, 0x60, 0x00, 3, 0, 0, 0}, SdoAbortCode::kLengthMismatch);
+}
+
 TEST_F(SdoServerTest, StalledSegmentedTransferTimesOut) {
   ASSERT_EQ(exchange({0x40, 0x08, 0x10, 0x00, 0, 0, 0, 0}).data[0], 0x41);
   f.node.sdo().set_segment_timeout_ms(100);
