@@ -3,6 +3,7 @@ add_executable(cia402_unit_tests
   cia402_drive_test.cpp
   cia402_master_test.cpp
   drive_eds_test.cpp
+  drive_emu_load_test.cpp
   power_state_machine_test.cpp
   scaling_test.cpp
 )
