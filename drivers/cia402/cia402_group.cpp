@@ -13,8 +13,7 @@ Cia402Group::Cia402Group(can::CanBus& bus, std::vector<DriveMasterConfig> drives
     : bus_(bus), config_(config), sync_(bus) {
   std::set<unsigned> nodes;
   for (DriveMasterConfig& c : drives) {
-    c.master_node_id = config_.master_node_id;
-    c.cycle_period_us = config_.cycle_period_us;
+    c.master_node_id = config_.master_node_id;  // the heartbeat this group produces
     if (!nodes.insert(c.node_id).second) {
       throw DriveError(c.node_id, std::nullopt, "node ID given twice in the drive group");
     }

@@ -40,7 +40,9 @@ namespace hil::cia402 {
 struct GroupConfig {
   canopen::NodeId master_node_id = 0x7F;
   std::uint16_t master_heartbeat_ms = 20;   ///< period of the master heartbeat 0x77F
-  std::uint32_t cycle_period_us = 4000;     ///< SYNC period during the enable walk
+  /// SYNC period of the enable walk and shutdown. Each drive's 0x1006 is
+  /// its own DriveMasterConfig::cycle_period_us (e.g. longer in lockstep).
+  std::uint32_t cycle_period_us = 4000;
   /// The drives' heartbeats are watched with this timeout (0 = not watched).
   std::uint16_t drive_heartbeat_timeout_ms = 150;
   /// Deadline for a cycle's TPDOs during the enable walk, fraction of the period.
@@ -64,7 +66,8 @@ class Cia402Group {
   using FrameSink = std::function<void(const can::ReceivedFrame&)>;
 
   /// Throws DriveError for an invalid drive configuration, duplicate node
-  /// IDs, or a drive node equal to the master's. Sends nothing.
+  /// IDs, or a drive node equal to the master's. Each drive's
+  /// master_node_id is set to config.master_node_id. Sends nothing.
   Cia402Group(can::CanBus& bus, std::vector<DriveMasterConfig> drives, GroupConfig config = {});
   /// Stops the heartbeat thread (does not shut the drives down: call shutdown()).
   ~Cia402Group();
