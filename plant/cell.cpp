@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "plant/pagilla_arm.hpp"
 #include "plant/plant_error.hpp"
 

@@ -8,6 +8,14 @@
 
 namespace hil::plant {
 
+namespace {
+// ẋ1 of one implicit step of the 1-DOF contact: m (ẋ1 − ẋ0) = −h k (x0 + θ h ẋ1).
+double predicted_rate(double depth, double xdot, double k, double m, double h, double theta = 0.5) noexcept {
+  if (!(m > 0.0)) return xdot;
+  return (xdot - h * k * std::max(depth, 0.0) / m) / (1.0 + theta * h * h * k / m);
+}
+}  // namespace
+
 double RestitutionLaw::rebound_speed(double v_in_m_s) const noexcept {
   return v_in_m_s <= threshold_m_s ? 0.0 : coefficient * (v_in_m_s - threshold_m_s);
 }
@@ -29,6 +37,8 @@ void ContactLawParams::validate() const {
                            std::to_string(settled_damping_ratio) + ")");
   if (!(theta >= 0.5 && theta <= 1.0))
     throw PlantConfigError("plant.contact_theta: must be in [0.5, 1] (got " + std::to_string(theta) + ")");
+  if (!(set_recovery_time_s >= 0.0 && std::isfinite(set_recovery_time_s)))
+    throw PlantConfigError("workpiece.set_recovery_time_s: must be >= 0 (got " + std::to_string(set_recovery_time_s) + ")");
   if (!(max_unloading_ratio >= 1.0 && std::isfinite(max_unloading_ratio)))
     throw PlantConfigError("max_unloading_ratio must be >= 1");
 }
@@ -62,7 +72,10 @@ SoftContact ContactLaw::update(double x, double xdot, double m, double h) noexce
       }
       return {};
     case ContactPhase::kLoading:
-      if (xdot >= 0.0) {
+      // Turn to unloading at the start of the step in which the loading
+      // branch would reverse the motion (predicted with the 1-DOF form of
+      // the step), not one step late: the plastic limit then really stops.
+      if (xdot >= 0.0 && predicted_rate(x - offset_, xdot, k, m, h, params_.theta) >= 0.0) {
         const double depth = x - offset_;
         if (depth <= 0.0) {
           phase_ = ContactPhase::kFree;
@@ -74,11 +87,12 @@ SoftContact ContactLaw::update(double x, double xdot, double m, double h) noexce
         const double F = k * std::max(x - offset_, 0.0);
         offset_ = x - F / (k * ratio_);
         phase_ = ContactPhase::kUnloading;
+        unloading_steps_ = 0;
       }
       [[fallthrough]];
     case ContactPhase::kUnloading: {
       const double ku = k * ratio_;
-      if (xdot > 0.0) {  // pushed back in before leaving: settled contact, force continuous
+      if (xdot > 0.0 && unloading_steps_ > 0) {  // pushed back in before leaving: settled, force continuous
         const double F = ku * std::max(x - offset_, 0.0);
         offset_ = x - F / k;
         phase_ = ContactPhase::kSettled;
@@ -88,6 +102,7 @@ SoftContact ContactLaw::update(double x, double xdot, double m, double h) noexce
           phase_ = ContactPhase::kFree;
           return {};
         }
+        ++unloading_steps_;
         return soft(depth, ku, 0.0, h);
       }
     }
@@ -99,7 +114,10 @@ SoftContact ContactLaw::update(double x, double xdot, double m, double h) noexce
         return {};
       }
       const double d = 2.0 * params_.settled_damping_ratio * std::sqrt(k * std::max(m, 0.0));
-      return soft(depth, k, d, h);
+      const SoftContact sc = soft(depth, k, d, h);
+      const double T = params_.set_recovery_time_s;
+      offset_ *= T > 0.0 ? std::exp(-h / T) : 0.0;  // the permanent set recovers (for the next step)
+      return sc;
     }
   }
   return {};
@@ -121,13 +139,13 @@ double ContactLaw::simulate_rebound(const ContactLawParams& p, double m, double 
   double x = 0.0, u = v_in, off = 0.0;
   bool unloading = false;
   for (int i = 0; i < 1000000; ++i) {
-    if (!unloading && u < 0.0) {
+    if (!unloading && (u < 0.0 || predicted_rate(x - off, u, k, m, h, p.theta) < 0.0)) {
       const double F = k * std::max(x - off, 0.0);
       off = x - F / (k * ratio);
       unloading = true;
     }
     const double depth = x - off;
-    if (unloading && (depth <= 0.0 || u > 0.0)) return std::max(-u, 0.0);
+    if (unloading && depth <= 0.0) return std::max(-u, 0.0);
     const double kk = unloading ? k * ratio : k;
     double u1 = (u - h * kk * depth / m) / (1.0 + p.theta * h * h * kk / m);
     const double lambda = kk * (depth + p.theta * h * u1);

@@ -17,7 +17,9 @@
 //                                      by bisection on the discrete model
 //                                      below, which is what ODE integrates)
 //   settled   (after the tool turned back in, or from the first reload on)
-//                                      F = k (x − x_s) + d_s ẋ, d_s = 2 ζ_s √(k m)
+//                                      F = k (x − x_s) + d_s ẋ, d_s = 2 ζ_s √(k m),
+//                                      and the set x_s recovers: x_s' = −x_s / T_set
+//                                      (so a pressed tool settles at F = k x)
 // x is the geometric penetration, ẋ its rate, m the arm's effective mass
 // along the normal. The reference offsets (x_ref, x_u, x_s) are the few-µm
 // "permanent set" that keeps F continuous; it relaxes back to zero as the
@@ -52,6 +54,7 @@ struct ContactLawParams {
   double settled_damping_ratio = 0.2; ///< ζ_s of the settled contact [-]
   double theta = 0.5;                 ///< spring evaluation point in the step, (0.5 .. 1]
   double max_unloading_ratio = 1e4;   ///< upper bound of k_u / k (the plastic limit)
+  double set_recovery_time_s = 0.005; ///< T_set of the settled contact (0: instant)
   RestitutionLaw restitution;
   /// Throws PlantConfigError naming the bad value.
   void validate() const;
@@ -111,6 +114,7 @@ class ContactLaw {
   double ratio_ = 1.0;
   double v_in_ = 0.0;
   std::uint64_t episodes_ = 0;
+  std::uint64_t unloading_steps_ = 0;
 };
 
 }  // namespace hil::plant

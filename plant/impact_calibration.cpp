@@ -21,7 +21,9 @@ double quintic_approach_speed(double zeta, double d, double T) noexcept {
 
 double impact_peak_force(const ImpactScenario& s, const ContactLawParams& c, double h, double t_end) noexcept {
   const double k = c.stiffness_n_per_m, m = s.effective_mass_kg;
-  double x = 0.0, u = quintic_approach_speed(s.zeta_m, s.standoff_m, s.approach_time_s), peak = 0.0;
+  double x = 0.0, peak = 0.0;
+  double u = s.approach_speed_m_s >= 0.0 ? s.approach_speed_m_s
+                                         : quintic_approach_speed(s.zeta_m, s.standoff_m, s.approach_time_s);
   for (double t = 0.0; t < t_end; t += h) {
     const double F = std::max(0.0, k * x);
     const double push = s.pressing_force_n + s.controller_stiffness_n_per_m * (s.zeta_m - x) -

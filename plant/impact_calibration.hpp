@@ -22,6 +22,7 @@ namespace hil::plant {
 
 struct ImpactScenario {
   double zeta_m = 0.0;
+  double approach_speed_m_s = -1.0;  ///< >= 0: use this impact speed instead of the quintic's at ζ
   double standoff_m = 0.05;
   double approach_time_s = 3.0;
   double effective_mass_kg = 0.774;

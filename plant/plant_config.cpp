@@ -187,6 +187,7 @@ ContactLawParams PlantConfig::contact_law() const {
   const double kt = tool.stiffness_n_per_m;
   p.stiffness_n_per_m = kw * kt / (kw + kt);  // workpiece and tool compliance in series
   p.settled_damping_ratio = workpiece.settled_damping_ratio;
+  p.set_recovery_time_s = workpiece.set_recovery_time_s;
   p.theta = sim.contact_theta;
   p.restitution.coefficient = workpiece.restitution;
   p.restitution.threshold_m_s = workpiece.restitution_threshold_m_s;
@@ -267,7 +268,7 @@ PlantConfig parse_plant_config(const std::string& text, const std::string& sourc
   {  // [workpiece] (shared: surface_y_m)
     Section s(root, "workpiece", source,
               {"surface_y_m", "zeta_m", "rigidity", "stiffness_n_per_m", "restitution", "restitution_threshold_m_s",
-               "settled_damping_ratio", "friction_mu", "x_min_m", "x_max_m", "thickness_m"});
+               "settled_damping_ratio", "set_recovery_time_s", "friction_mu", "x_min_m", "x_max_m", "thickness_m"});
     auto& w = c.workpiece;
     w.surface_y_m = s.number("surface_y_m", w.surface_y_m);
     w.zeta_m = s.number("zeta_m", w.zeta_m);
@@ -278,6 +279,7 @@ PlantConfig parse_plant_config(const std::string& text, const std::string& sourc
     w.restitution = s.number("restitution", w.restitution);
     w.restitution_threshold_m_s = s.non_negative("restitution_threshold_m_s", w.restitution_threshold_m_s);
     w.settled_damping_ratio = s.non_negative("settled_damping_ratio", w.settled_damping_ratio);
+    w.set_recovery_time_s = s.non_negative("set_recovery_time_s", w.set_recovery_time_s);
     w.friction_mu = s.non_negative("friction_mu", w.friction_mu);
     w.x_min_m = s.number("x_min_m", w.x_min_m);
     w.x_max_m = s.number("x_max_m", w.x_max_m);

@@ -43,6 +43,7 @@ struct WorkpieceConfig {
   double restitution = 0.6;        ///< e of Fig. 1
   double restitution_threshold_m_s = 0.003;  ///< δ_nv of Fig. 1
   double settled_damping_ratio = 0.2;
+  double set_recovery_time_s = 0.005;  ///< recovery of the impact's permanent set
   double friction_mu = 0.1;        ///< Coulomb friction probe–surface (probe only)
   double x_min_m = -0.40;          ///< extent of the edge along x
   double x_max_m = 0.50;

@@ -1,6 +1,8 @@
 # tests for plant/
 add_executable(plant_unit_tests
   pagilla_arm_test.cpp
+  contact_test.cpp
+  calibration_test.cpp
 )
 target_link_libraries(plant_unit_tests PRIVATE hil::plant GTest::gtest_main)
 gtest_discover_tests(plant_unit_tests DISCOVERY_MODE PRE_TEST)
