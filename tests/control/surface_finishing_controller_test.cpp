@@ -24,7 +24,8 @@ struct TaskRun {
   double surface_offset_m = 0.0;  // relocated − nominal, after the first switch
 };
 
-TaskRun run_task(const ControllerConfig& cfg, double zeta_m, double duration_s = 13.0) {
+TaskRun run_task(const ControllerConfig& cfg, double zeta_m, double duration_s = 13.0,
+                 double period_s = 0.004) {
   SurfaceFinishingController ctl(cfg);
   testing::ContactModel cm;
   cm.enabled = true;
@@ -35,7 +36,7 @@ TaskRun run_task(const ControllerConfig& cfg, double zeta_m, double duration_s =
   bool in_contact = false, touched = false;
   const double t_A = ctl.trajectory().segment_start_s(Segment::kFeedAB);
   const double t_B = ctl.trajectory().segment_start_s(Segment::kRetreatBC);
-  testing::run_closed_loop(sim, 0.004, static_cast<int>(duration_s / 0.004), [&](const Measurement& m) {
+  testing::run_closed_loop(sim, period_s, static_cast<int>(std::lround(duration_s / period_s)), [&](const Measurement& m) {
     const Output o = ctl.step(m);
     EXPECT_EQ(o.status, StepStatus::kOk) << m.t_s;
     if (o.event) run.events.push_back(*o.event);
@@ -46,7 +47,7 @@ TaskRun run_task(const ControllerConfig& cfg, double zeta_m, double duration_s =
     if (touched && in_contact && !c && m.t_s < t_B) ++run.contact_losses;
     in_contact = c;
     if (m.t_s < t_A - 0.5) run.max_free_error_m = std::max(run.max_free_error_m, (o.x_m - o.x_d_m).norm());
-    if (std::fabs(m.t_s - t_A) < 1e-9) run.beta_hat_at_A = o.beta_hat;
+    if (std::fabs(m.t_s - t_A) < 1e-6) run.beta_hat_at_A = o.beta_hat;
     return o.tau_nm;
   });
   run.final_x = sim.kinematics().forward(sim.q);
@@ -89,6 +90,18 @@ TEST(SurfaceFinishingController, FullTaskAtZetaZeroPassesThePhasesInOrderAndRetu
     std::printf("[ measured ]   %.3f s %s -> %s: %s\n", e.t_s, to_string(e.from), to_string(e.to),
                 std::string(e.cause()).c_str());
   }
+}
+
+TEST(SurfaceFinishingController, FullTaskAlsoWorksAtOneMillisecondPeriod) {
+  const TaskRun run = run_task(ControllerConfig{}, 0.0, 13.0, 0.001);
+  ASSERT_EQ(run.events.size(), 3u);
+  EXPECT_EQ(run.events[1].to, Phase::kConstrained);
+  EXPECT_EQ(run.events[2].kind, SwitchCause::kReachedB);
+  EXPECT_EQ(run.contact_losses, 0);
+  EXPECT_LT(run.peak_f_n, 1.5 * 45.0);
+  EXPECT_LT((run.final_x - Vector2(0.20, 0.35)).norm(), 2e-3);
+  std::printf("[ measured ] 1 ms period, zeta 0: peak f_n %.1f N, settled at %.3f s\n", run.peak_f_n,
+              run.events[1].t_s);
 }
 
 TEST(SurfaceFinishingController, SurfaceCloserThanExpectedIsFoundAndFollowed) {
