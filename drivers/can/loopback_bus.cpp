@@ -27,6 +27,7 @@ void LoopbackNetwork::detach(LoopbackBus* bus) {
 void LoopbackNetwork::broadcast(const LoopbackBus* sender, const CanFrame& frame) {
   std::lock_guard lock(mutex_);
   history_.push_back(frame);
+  if (history_.size() > history_limit_) history_.pop_front();
   const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::system_clock::now().time_since_epoch());
   for (auto* ep : endpoints_) {
@@ -42,7 +43,13 @@ void LoopbackNetwork::inject_error(const BusErrorEvent& event) {
 
 std::vector<CanFrame> LoopbackNetwork::history() const {
   std::lock_guard lock(mutex_);
-  return history_;
+  return {history_.begin(), history_.end()};
+}
+
+void LoopbackNetwork::set_history_limit(std::size_t frames) {
+  std::lock_guard lock(mutex_);
+  history_limit_ = frames;
+  while (history_.size() > history_limit_) history_.pop_front();
 }
 
 LoopbackBus::LoopbackBus(std::shared_ptr<LoopbackNetwork> network, bool receive_own)

@@ -27,8 +27,11 @@ class LoopbackNetwork : public std::enable_shared_from_this<LoopbackNetwork> {
   /// Deliver an error event to every endpoint (tests of error handling).
   void inject_error(const BusErrorEvent& event);
 
-  /// Every frame ever sent on this network, in order (for assertions).
+  /// The frames sent on this network, in order (for assertions): the newest
+  /// `history_limit()` of them, so long runs use bounded memory.
   std::vector<CanFrame> history() const;
+  std::size_t history_limit() const { return history_limit_; }
+  void set_history_limit(std::size_t frames);
 
   const std::string& name() const { return name_; }
 
@@ -42,7 +45,8 @@ class LoopbackNetwork : public std::enable_shared_from_this<LoopbackNetwork> {
   std::string name_;
   mutable std::mutex mutex_;
   std::vector<LoopbackBus*> endpoints_;
-  std::vector<CanFrame> history_;
+  std::deque<CanFrame> history_;
+  std::size_t history_limit_ = 1 << 16;
 };
 
 class LoopbackBus final : public CanBus {

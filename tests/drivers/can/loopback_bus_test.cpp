@@ -20,6 +20,17 @@ TEST(LoopbackBus, EveryOtherEndpointReceivesInSendOrder) {
   EXPECT_EQ(net->history().size(), 2u);
 }
 
+TEST(LoopbackBus, HistoryKeepsOnlyTheNewestFrames) {
+  auto net = LoopbackNetwork::create();
+  net->set_history_limit(3);
+  auto a = net->endpoint();
+  for (std::uint32_t id = 1; id <= 5; ++id) a->send(CanFrame::classic(id, {}));
+  const auto h = net->history();
+  ASSERT_EQ(h.size(), 3u);
+  EXPECT_EQ(h.front().id, 3u);
+  EXPECT_EQ(h.back().id, 5u);
+}
+
 TEST(LoopbackBus, ReceiveOwnWhenAsked) {
   auto net = LoopbackNetwork::create();
   auto a = net->endpoint(true);
