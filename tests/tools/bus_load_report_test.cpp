@@ -1,0 +1,172 @@
+// The --bus-load report on synthetic cell logs built with the protocol
+// libraries' own encoders (the frames the stack sends), written as
+// `candump -l` text and read back through decode_log, as can-decode does.
+//
+// Expected worst-case bits, computed by hand with 8n + 47 + floor((34 + 8n − 1)/4):
+//   SYNC n=0: 55, RPDO1 n=4: 95, TPDO1 n=8: 135, READ_SG replies n=8: 135 and n=6: 115,
+//   READ_SG request n=0: 55, heartbeat n=1: 65, TPDO2 n=4: 95.
+//   streaming cycle: 55 + 2·95 + 2·135 + 135 + 115 = 765 bits -> 0.7·1e6/765 = 915.03 Hz
+//   polled cycle:    765 + 55 = 820 bits                        -> 853.66 Hz
+#include "tools/can-decode/bus_load_report.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "drivers/ati/protocol.hpp"
+#include "drivers/can/candump_format.hpp"
+#include "drivers/canopen/common.hpp"
+#include "drivers/canopen/nmt.hpp"
+#include "drivers/canopen/pdo_mapping.hpp"
+#include "drivers/cia402/drive_object_dictionary.hpp"
+#include "tools/can-decode/log_decoder.hpp"
+
+namespace {
+
+namespace cob = hil::canopen::cob;
+using hil::can::CanFrame;
+using hil::can::LogEntry;
+
+struct LogOptions {
+  bool polled = false;
+  int cycles = 100;
+  bool bring_up = false;    // NMT, SDO, state walk with TPDO2 before/at the first cycles
+  bool heartbeats = false;  // master every 20 ms, drives every 50 ms
+};
+
+/// A synthetic candump -l log of the cell at 4 ms.
+std::string synthetic_log(const LogOptions& o) {
+  std::vector<LogEntry> log;
+  double t = 1700000000.0;
+  auto put = [&](const CanFrame& f) {
+    log.push_back({t, "vcan0", f});
+    t += 20e-6;
+  };
+  hil::canopen::PdoPayload rpdo(hil::cia402::default_rpdo1_mapping());
+  hil::canopen::PdoPayload tpdo1(hil::cia402::default_tpdo1_mapping());
+  hil::canopen::PdoPayload tpdo2(hil::cia402::default_tpdo2_mapping());
+  const std::uint8_t nodes[2] = {1, 2};
+  if (o.bring_up) {
+    for (auto n : nodes) put(CanFrame::classic(cob::heartbeat(n), {0x00}));  // boot-up
+    put(hil::canopen::make_nmt_frame(hil::canopen::NmtCommand::kResetCommunication, 0));
+    for (auto n : nodes) put(CanFrame::classic(cob::heartbeat(n), {0x00}));
+    for (auto n : nodes) {
+      put(CanFrame::classic(cob::sdo_rx(n), {0x2F, 0x60, 0x60, 0x00, 0x0A, 0, 0, 0}));
+      put(CanFrame::classic(cob::sdo_tx(n), {0x60, 0x60, 0x60, 0x00, 0, 0, 0, 0}));
+    }
+    put(hil::canopen::make_nmt_frame(hil::canopen::NmtCommand::kStart, 0));
+  }
+  const std::uint16_t walk_cw[3] = {0x06, 0x07, 0x0F};
+  const std::uint16_t walk_sw[3] = {0x0231, 0x0233, 0x1237};
+  for (int k = 0; k < o.cycles; ++k) {
+    t = 1700000001.0 + 0.004 * k;
+    put(CanFrame::classic(cob::kSync, std::initializer_list<std::uint8_t>{}));
+    if (o.polled) put(hil::ati::encode_request(hil::ati::kCellBase, hil::ati::Opcode::kReadSg));
+    for (auto n : nodes) {
+      tpdo1.set<std::int32_t>(0x6064, 0, 39100 + k);
+      tpdo1.set<std::int32_t>(0x606C, 0, 250);
+      put(tpdo1.frame(cob::tpdo(1, n)));
+      if (o.bring_up && k >= 1 && k <= 3) {  // statusword changed at this SYNC
+        tpdo2.set<std::uint16_t>(0x6041, 0, walk_sw[k - 1]);
+        tpdo2.set<std::int16_t>(0x6077, 0, 0);
+        put(tpdo2.frame(cob::tpdo(2, n)));
+      }
+    }
+    for (const auto& f : hil::ati::encode_sg_reply(hil::ati::kCellBase, 0, {100, -20, 30, 40, -50, 60})) put(f);
+    for (auto n : nodes) {
+      rpdo.set<std::uint16_t>(0x6040, 0, o.bring_up && k < 3 ? walk_cw[k] : 0x0F);
+      rpdo.set<std::int16_t>(0x6071, 0, static_cast<std::int16_t>(k % 100));
+      put(rpdo.frame(cob::rpdo(1, n)));
+    }
+    if (o.heartbeats) {
+      if (k % 5 == 0) put(CanFrame::classic(cob::heartbeat(0x7F), {0x05}));
+      if (k % 12 == 0)
+        for (auto n : nodes) put(CanFrame::classic(cob::heartbeat(n), {0x05}));
+    }
+  }
+  // A closing SYNC so the last cycle is complete (a cycle runs SYNC to SYNC).
+  t = 1700000001.0 + 0.004 * o.cycles;
+  put(CanFrame::classic(cob::kSync, std::initializer_list<std::uint8_t>{}));
+  std::string text;
+  for (const auto& e : log) text += hil::can::to_log_line(e) + "\n";
+  return text;
+}
+
+hil::tools::BusLoadReport report_of(const std::string& log_text, double period_s) {
+  hil::tools::FrameDecoder d{hil::tools::CellBus{}};
+  std::istringstream in(log_text);
+  std::ostringstream out, err;
+  const auto summary = hil::tools::decode_log(in, out, err, d, true);
+  EXPECT_EQ(summary.malformed, 0u) << err.str();
+  return hil::tools::make_bus_load_report(summary.recorded, d, period_s, 1e6);
+}
+
+TEST(BusLoadReport, StreamingCellCycleIs765Bits) {
+  const auto r = report_of(synthetic_log({.polled = false, .cycles = 100}), 0.004);
+  EXPECT_EQ(r.load.cycles, 100u);
+  EXPECT_DOUBLE_EQ(r.load.bits_per_cycle_worst, 765.0);
+  EXPECT_DOUBLE_EQ(r.load.bits_per_cycle_mean, 765.0);
+  EXPECT_EQ(r.typical_bits, 765u);
+  EXPECT_NEAR(r.load.max_rate_hz, 915.03, 0.01);
+  EXPECT_NEAR(r.load.utilisation_at_period, 765.0 / 4000.0, 1e-12);  // 19.1 % at 4 ms
+  // Breakdown: one SYNC, two TPDO1, two replies, two RPDO1 per cycle.
+  ASSERT_EQ(r.shares.size(), 7u);
+  EXPECT_EQ(r.shares[0].name, "SYNC");
+  EXPECT_EQ(r.shares[0].bits, 55u);
+  EXPECT_DOUBLE_EQ(r.shares[0].per_cycle, 1.0);
+  EXPECT_EQ(r.shares[1].name, "TPDO1 node 1");
+  EXPECT_EQ(r.shares[1].bits, 135u);
+  EXPECT_EQ(r.shares[3].name, "F/T READ_SG reply 1/2");
+  EXPECT_EQ(r.shares[3].bits, 135u);
+  EXPECT_EQ(r.shares[4].bits, 115u);
+  EXPECT_EQ(r.shares[5].name, "RPDO1 node 1");
+  EXPECT_EQ(r.shares[5].bits, 95u);
+}
+
+TEST(BusLoadReport, PolledSensorAddsTheRequest) {
+  const auto r = report_of(synthetic_log({.polled = true, .cycles = 50}), 0.001);
+  EXPECT_DOUBLE_EQ(r.load.bits_per_cycle_worst, 820.0);
+  EXPECT_NEAR(r.load.max_rate_hz, 853.66, 0.01);
+  EXPECT_NEAR(r.load.utilisation_at_period, 0.82, 1e-12);  // 82 % at 1 ms: over the 70 % budget
+}
+
+TEST(BusLoadReport, BringUpIsNotCountedAndEventFramesRaiseTheWorstCycle) {
+  const auto r = report_of(synthetic_log({.polled = false, .cycles = 120, .bring_up = true, .heartbeats = true}),
+                           0.004);
+  EXPECT_EQ(r.load.cycles, 120u);
+  EXPECT_EQ(r.typical_bits, 765u);
+  // Cycle 0 carries the master's and both drives' heartbeats: 765 + 3·65 = 960.
+  // Cycles 1..3 carry two TPDO2 (2·95 = 190): 955. Nothing else exceeds 960.
+  EXPECT_DOUBLE_EQ(r.load.bits_per_cycle_worst, 960.0);
+  EXPECT_GT(r.load.bits_per_cycle_mean, 765.0);
+}
+
+// Writes the synthetic logs next to the test binary's working directory so
+// `can-decode --bus-load` can be run on them (docs/bus.md); checks the
+// written file gives the same figure.
+TEST(BusLoadReport, WritesSyntheticLogsForTheDocs) {
+  for (bool polled : {false, true}) {
+    const std::string text = synthetic_log({.polled = polled, .cycles = 1000, .bring_up = true, .heartbeats = true});
+    const std::string name = polled ? "synthetic_cell_polled.log" : "synthetic_cell_streaming.log";
+    std::ofstream(name) << text;
+    std::ifstream back(name);
+    std::stringstream ss;
+    ss << back.rdbuf();
+    EXPECT_EQ(report_of(ss.str(), 0.004).typical_bits, polled ? 820u : 765u);
+  }
+}
+
+TEST(BusLoadReport, BadPeriodOrBitrateIsRefused) {
+  hil::tools::FrameDecoder d{hil::tools::CellBus{}};
+  std::vector<CanFrame> none;
+  EXPECT_THROW(hil::tools::make_bus_load_report(none, d, 0.0, 1e6), hil::tools::DecodeConfigError);
+  EXPECT_THROW(hil::tools::make_bus_load_report(none, d, 0.004, -1.0), hil::tools::DecodeConfigError);
+  const auto r = hil::tools::make_bus_load_report(none, d, 0.004, 1e6);
+  EXPECT_EQ(r.load.cycles, 0u);
+  EXPECT_NE(hil::tools::format_bus_load_report(r).find("no SYNC"), std::string::npos);
+}
+
+}  // namespace

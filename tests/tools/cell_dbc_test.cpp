@@ -1,0 +1,218 @@
+// tools/cell.dbc: the committed file equals the generated text, and its
+// IDs, DLCs and scale factors agree with the code's constants (COB-IDs of
+// hil::canopen, mappings of hil::cia402, the sensor's reply lengths from
+// hil::ati's encoders) and with CELL.md's numbers.
+#include "tools/can-decode/cell_dbc.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "drivers/ati/protocol.hpp"
+#include "drivers/canopen/common.hpp"
+#include "drivers/canopen/pdo_mapping.hpp"
+#include "drivers/cia402/drive_object_dictionary.hpp"
+
+namespace {
+
+namespace cob = hil::canopen::cob;
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+struct DbcSignal {
+  unsigned start = 0, length = 0;
+  bool intel = true, is_signed = false;
+  double scale = 1.0;
+  std::string unit;
+};
+struct DbcMessage {
+  std::string name;
+  unsigned dlc = 0;
+  std::map<std::string, DbcSignal> signals;
+};
+
+/// A minimal reader of BO_ / SG_ lines, written for this test.
+std::map<std::uint32_t, DbcMessage> parse_dbc(const std::string& text) {
+  std::map<std::uint32_t, DbcMessage> out;
+  std::istringstream ss(text);
+  std::string line;
+  DbcMessage* current = nullptr;
+  while (std::getline(ss, line)) {
+    if (line.rfind("BO_ ", 0) == 0) {
+      std::uint32_t id = 0;
+      char name[128] = {};
+      unsigned dlc = 0;
+      EXPECT_EQ(std::sscanf(line.c_str(), "BO_ %u %127[^:]: %u", &id, name, &dlc), 3) << line;
+      EXPECT_EQ(out.count(id), 0u) << "duplicate ID " << id;
+      current = &out[id];
+      current->name = name;
+      current->dlc = dlc;
+    } else if (line.rfind(" SG_ ", 0) == 0 && current) {
+      char name[128] = {}, order = 0, sign = 0;
+      DbcSignal s;
+      double offset = 0;
+      const int n = std::sscanf(line.c_str(), " SG_ %127s : %u|%u@%c%c (%lf,%lf)", name, &s.start,
+                                &s.length, &order, &sign, &s.scale, &offset);
+      EXPECT_EQ(n, 7) << line;
+      const auto q = line.find('"');
+      s.unit = line.substr(q + 1, line.find('"', q + 1) - q - 1);
+      s.intel = order == '1';
+      s.is_signed = sign == '-';
+      current->signals[name] = s;
+    } else if (line.empty()) {
+      current = nullptr;
+    }
+  }
+  return out;
+}
+
+const std::string kCommitted = HIL_SOURCE_DIR "/tools/cell.dbc";
+const std::string kAtiDbc = HIL_SOURCE_DIR "/drivers/ati/ft_sensor.dbc";
+
+TEST(CellDbc, CommittedFileEqualsGeneratedText) {
+  const std::string committed = read_file(kCommitted);
+  ASSERT_FALSE(committed.empty()) << kCommitted << " is missing";
+  const std::string generated = hil::tools::generate_cell_dbc(hil::tools::CellBus{}, read_file(kAtiDbc));
+  if (committed != generated) std::ofstream("cell.dbc.generated") << generated;
+  EXPECT_TRUE(committed == generated)
+      << "tools/cell.dbc is out of date with the code (written: cell.dbc.generated in the test directory); "
+         "regenerate with `build/bin/can-decode --dbc > tools/cell.dbc`";
+}
+
+TEST(CellDbc, EmbeddedAtiFragmentIsTheCurrentFile) {
+  EXPECT_EQ(std::string(hil::tools::embedded_ati_dbc()), read_file(kAtiDbc))
+      << "re-run cmake: can-decode embeds drivers/ati/ft_sensor.dbc at configure time";
+}
+
+TEST(CellDbc, EveryFrameOfTheStackHasItsIdAndDlc) {
+  const auto db = parse_dbc(read_file(kCommitted));
+  const std::size_t rpdo1 = hil::canopen::payload_bytes(hil::cia402::default_rpdo1_mapping());
+  const std::size_t tpdo1 = hil::canopen::payload_bytes(hil::cia402::default_tpdo1_mapping());
+  const std::size_t tpdo2 = hil::canopen::payload_bytes(hil::cia402::default_tpdo2_mapping());
+  // CELL.md: 4, 8 and 4 bytes.
+  EXPECT_EQ(rpdo1, 4u);
+  EXPECT_EQ(tpdo1, 8u);
+  EXPECT_EQ(tpdo2, 4u);
+  std::map<std::uint32_t, unsigned> expected{{cob::kNmt, 2}, {cob::kSync, 0}, {cob::heartbeat(0x7F), 1}};
+  for (std::uint8_t n : {1, 2}) {
+    expected[cob::emcy(n)] = 8;
+    expected[cob::tpdo(1, n)] = static_cast<unsigned>(tpdo1);
+    expected[cob::rpdo(1, n)] = static_cast<unsigned>(rpdo1);
+    expected[cob::tpdo(2, n)] = static_cast<unsigned>(tpdo2);
+    expected[cob::sdo_tx(n)] = 8;
+    expected[cob::sdo_rx(n)] = 8;
+    expected[cob::heartbeat(n)] = 1;
+  }
+  using hil::ati::Opcode;
+  const std::uint8_t b = hil::ati::kCellBase;
+  const auto sg = hil::ati::encode_sg_reply(b, 0, {});
+  const auto row = hil::ati::encode_matrix_row_reply(b, {});
+  expected[sg[0].id] = sg[0].length;
+  expected[sg[1].id] = sg[1].length;
+  for (const auto& f : row) expected[f.id] = f.length;
+  const hil::can::CanFrame replies[] = {
+      hil::ati::encode_serial_reply(b, "12345678"), hil::ati::encode_set_active_cal_reply(b, 0),
+      hil::ati::encode_counts_reply(b, {}),         hil::ati::encode_unit_codes_reply(b, {}),
+      hil::ati::encode_diag_adc_reply(b, 0),        hil::ati::encode_firmware_reply(b, {}),
+      hil::ati::encode_request(b, Opcode::kReset),  hil::ati::encode_request(b, Opcode::kSetBase, 1),
+      hil::ati::encode_request(b, Opcode::kSetBaud, 1)};
+  for (const auto& f : replies) expected[f.id] = f.length;
+  expected[hil::ati::make_id(b, std::uint8_t{0xA})] = 0;
+  expected[hil::ati::make_id(b, std::uint8_t{0xB})] = 0;
+  ASSERT_EQ(expected.size(), 17u + 16u);  // 17 CANopen frames, the sensor's 16 IDs
+
+  std::set<std::uint32_t> ids;
+  for (const auto& [id, m] : db) ids.insert(id);
+  for (const auto& [id, dlc] : expected) {
+    ASSERT_TRUE(db.count(id)) << "no message for ID 0x" << std::hex << id;
+    EXPECT_EQ(db.at(id).dlc, dlc) << db.at(id).name;
+  }
+  EXPECT_EQ(db.size(), expected.size()) << "messages the stack does not send";
+  // Every signal fits in its message.
+  for (const auto& [id, m] : db) {
+    for (const auto& [name, s] : m.signals) {
+      if (!s.intel) continue;
+      EXPECT_LE(s.start + s.length, 8 * m.dlc) << m.name << "." << name;
+    }
+  }
+}
+
+TEST(CellDbc, ScaleFactorsMatchCellConstants) {
+  const auto db = parse_dbc(read_file(kCommitted));
+  const double counts_per_rev = hil::cia402::DriveParameters{}.encoder_increments;
+  ASSERT_EQ(counts_per_rev, 156400.0);  // CELL.md
+  const double rad_per_count = 2.0 * std::numbers::pi / 156400.0;
+  const double rated[2] = {245.0, 40.0};  // CELL.md: base 245 N·m, elbow 40 N·m
+  for (std::uint8_t n : {1, 2}) {
+    const auto& t1 = db.at(cob::tpdo(1, n));
+    // Mapping order {0x6064, 0x606C}, 32 bits each, little-endian, signed.
+    EXPECT_EQ(t1.signals.at("PositionActual").start, 0u);
+    EXPECT_EQ(t1.signals.at("VelocityActual").start, 32u);
+    for (const char* s : {"PositionActual", "VelocityActual"}) {
+      EXPECT_NEAR(t1.signals.at(s).scale, rad_per_count, 1e-18) << s;
+      EXPECT_TRUE(t1.signals.at(s).is_signed);
+      EXPECT_EQ(t1.signals.at(s).length, 32u);
+      EXPECT_TRUE(t1.signals.at(s).intel);
+    }
+    EXPECT_EQ(t1.signals.at("PositionActual").unit, "rad");
+    EXPECT_EQ(t1.signals.at("VelocityActual").unit, "rad/s");
+    const auto& r1 = db.at(cob::rpdo(1, n));
+    const auto& t2 = db.at(cob::tpdo(2, n));
+    EXPECT_NEAR(r1.signals.at("TargetTorque").scale, rated[n - 1] / 1000.0, 1e-15);
+    EXPECT_NEAR(t2.signals.at("TorqueActual").scale, rated[n - 1] / 1000.0, 1e-15);
+    EXPECT_EQ(r1.signals.at("TargetTorque").start, 16u);
+    EXPECT_EQ(t2.signals.at("TorqueActual").start, 16u);
+    EXPECT_EQ(r1.signals.at("TargetTorque").unit, "N.m");
+    EXPECT_EQ(r1.signals.at("Controlword_Command").start, 0u);
+    EXPECT_EQ(t2.signals.at("Statusword_State").length, 7u);
+  }
+  EXPECT_NEAR(db.at(cob::rpdo(1, 1)).signals.at("TargetTorque").scale, 0.245, 1e-15);
+  EXPECT_NEAR(db.at(cob::rpdo(1, 2)).signals.at("TargetTorque").scale, 0.04, 1e-15);
+  // The sensor's gauges are big-endian (Motorola) signed 16-bit.
+  const auto& first = db.at(0x010);
+  EXPECT_FALSE(first.signals.at("ATI_SG0").intel);
+  EXPECT_TRUE(first.signals.at("ATI_SG0").is_signed);
+}
+
+TEST(CellDbc, StatusAndCommandValueTablesComeFromTheStateMachine) {
+  const std::string text = read_file(kCommitted);
+  // 0x27 / 0x37 (voltage enabled) = Operation enabled; 0x40 Switch on disabled.
+  EXPECT_NE(text.find("39 \"Operation enabled\""), std::string::npos);
+  EXPECT_NE(text.find("55 \"Operation enabled\""), std::string::npos);
+  EXPECT_NE(text.find("64 \"Switch on disabled\""), std::string::npos);
+  EXPECT_NE(text.find("15 \"enable operation\""), std::string::npos);
+  EXPECT_NE(text.find("VAL_ 1793 NmtState 0 \"boot-up\" 4 \"Stopped\" 5 \"Operational\" 127 \"Pre-operational\""),
+            std::string::npos);
+  EXPECT_NE(text.find("33072 \"life guard / heartbeat error\""), std::string::npos);  // 0x8130
+}
+
+TEST(CellDbc, SensorBaseMovesTheSensorMessages) {
+  hil::tools::CellBus bus;
+  bus.sensor_base = 0x02;
+  const auto db = parse_dbc(hil::tools::generate_cell_dbc(bus, read_file(kAtiDbc)));
+  EXPECT_EQ(db.count(0x010), 0u);
+  ASSERT_EQ(db.count(0x020), 1u);
+  EXPECT_EQ(db.at(0x020).name, "ATI_SG_First");
+  EXPECT_EQ(db.at(0x02F).name, "ATI_Firmware");
+}
+
+TEST(CellDbc, CollidingBaseOrForeignAtiIdIsRefused) {
+  hil::tools::CellBus bus;
+  bus.sensor_base = 0x08;  // 0x080..0x08F: SYNC and EMCY
+  EXPECT_THROW(hil::tools::generate_cell_dbc(bus, read_file(kAtiDbc)), hil::tools::DecodeConfigError);
+  EXPECT_THROW(hil::tools::generate_cell_dbc(hil::tools::CellBus{}, "BO_ 512 Foo: 8 FT_SENSOR\n"),
+               hil::tools::DecodeConfigError);
+}
+
+}  // namespace

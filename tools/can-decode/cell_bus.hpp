@@ -1,0 +1,63 @@
+// What the decoder and the DBC generator know about the cell's bus
+// (/work/notes/CELL.md): which CANopen nodes are drives, their rated torque
+// (the scale of the per-mille torque objects) and encoder resolution, the
+// master's node ID and the F/T sensor's ATI base. COB-IDs, PDO mappings and
+// frame layouts are not repeated here: they come from hil::canopen,
+// hil::cia402 and hil::ati.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "drivers/cia402/scaling.hpp"
+
+namespace hil::tools {
+
+/// A bad decoder/DBC setting (node list, rated torque, base). The message
+/// names the setting and the offending value. Setup-path error.
+class DecodeConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// One CiA 402 drive on the bus.
+struct DriveNode {
+  std::uint8_t node_id = 1;
+  double rated_torque_nm = 245.0;  ///< 0x6076 in N·m: 1 ‰ of torque = rated / 1000 N·m
+};
+
+struct CellBus {
+  /// Drives, in CELL.md order (node 1 base joint 245 N·m, node 2 elbow 40 N·m).
+  std::vector<DriveNode> drives{{1, 245.0}, {2, 40.0}};
+  /// Encoder increments per revolution (0x608F:01, one motor revolution);
+  /// default: the drive OD's default (CELL.md: 156,400).
+  std::uint32_t counts_per_rev = cia402::DriveScaling{}.encoder_increments;
+  std::uint8_t master_node_id = 0x7F;  ///< produces SYNC and heartbeat 0x77F
+  std::uint8_t sensor_base = 0x01;     ///< ATI base: sensor IDs (base << 4) | 0x0..0xF
+
+  /// Throws DecodeConfigError naming the value: node ID outside 1..127 or
+  /// repeated, rated torque not finite and > 0, counts per revolution 0,
+  /// master ID outside 1..127, base above 0x7F.
+  void validate() const;
+
+  /// The drive with this node ID, or nullptr. Never throws.
+  const DriveNode* drive(std::uint8_t node_id) const noexcept;
+
+  /// The scaling of one drive's wire values (rated torque rounded to mN·m).
+  cia402::DriveScaling scaling(const DriveNode& drive) const;
+};
+
+/// Builds a CellBus from the command-line lists "1,2" and "245,40" (one
+/// rated torque per node, or one for all). Throws DecodeConfigError naming
+/// the option and the bad element.
+CellBus make_cell_bus(const std::string& nodes_csv, const std::string& rated_torques_csv,
+                      std::uint32_t counts_per_rev, std::uint8_t sensor_base);
+
+/// Parses "0x01", "1", "0X7f" (decimal or hex). Throws DecodeConfigError
+/// naming `what` on anything else or a value above `max`.
+unsigned parse_unsigned(const std::string& text, unsigned max, const char* what);
+
+}  // namespace hil::tools

@@ -1,0 +1,33 @@
+// The cell's DBC file (Vector CANdb++ text), generated from the code's own
+// constants so it cannot drift from them:
+//   COB-IDs                       hil::canopen::cob (predefined connection set)
+//   PDO layouts                   hil::cia402 default CST mappings (bit offsets, lengths)
+//   scale factors                 CellBus: 2π / counts_per_rev rad per count,
+//                                 rated / 1000 N·m per ‰ (hil::cia402::DriveScaling)
+//   VAL_ tables                   NMT commands / states (hil::canopen), CiA 402 states
+//                                 (hil::cia402::decode_statusword), SDO command bytes
+//                                 and EMCY codes (code_names.hpp)
+//   sensor frames                 drivers/ati/ft_sensor.dbc (the ATI helper's file),
+//                                 merged and moved to the cell's base
+// tools/cell.dbc is this text for the default CellBus; a unit test checks the
+// committed file is identical (regenerate: `can-decode --dbc > tools/cell.dbc`).
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "tools/can-decode/cell_bus.hpp"
+
+namespace hil::tools {
+
+/// drivers/ati/ft_sensor.dbc as it was when the program was configured
+/// (empty if the file did not exist).
+std::string_view embedded_ati_dbc() noexcept;
+
+/// The cell DBC for `bus`, with the sensor messages of `ati_dbc` (a DBC for
+/// base 0x01, IDs 0x010..0x01F) moved to bus.sensor_base. Throws
+/// DecodeConfigError if `bus` does not validate or `ati_dbc` holds a message
+/// outside 0x010..0x01F. Setup path.
+std::string generate_cell_dbc(const CellBus& bus, std::string_view ati_dbc);
+
+}  // namespace hil::tools

@@ -1,0 +1,108 @@
+// can-decode: names every frame of the cell's bus in candump output and
+// shows it in SI units; optionally the bus load of the recorded cycles; or
+// prints the cell's DBC file.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "tools/can-decode/bus_load_report.hpp"
+#include "tools/can-decode/cell_bus.hpp"
+#include "tools/can-decode/cell_dbc.hpp"
+#include "tools/can-decode/frame_decoder.hpp"
+#include "tools/can-decode/log_decoder.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "can-decode: decode candump output of the surface-finishing cell's CAN bus.\n"
+      "Reads plain `candump IFACE` lines, `candump -L` or `candump -l` log files (from FILE or\n"
+      "stdin) and prints one line per frame: NMT, SYNC, EMCY, PDOs in SI units (controlword\n"
+      "command, CiA 402 state, torque N·m, position rad, velocity rad/s), SDO (object, value,\n"
+      "abort name), heartbeats, and the ATI F/T sensor's frames (the wrench in N and N·m once\n"
+      "the log holds the bring-up's MATRIX_ROW and COUNTS_PER_UNIT replies). Lines that are no\n"
+      "frame are reported on stderr with their line number and skipped.\n"
+      "Examples:\n"
+      "  candump vcan0 | can-decode\n"
+      "  can-decode out/run1/bus.log --bus-load --period-s 0.004\n"
+      "  can-decode --dbc > tools/cell.dbc"};
+  std::string input = "-";
+  std::string base_text = "0x01";
+  std::string nodes_text = "1,2";
+  std::string torques_text = "245,40";
+  std::uint32_t counts_per_rev = hil::tools::CellBus{}.counts_per_rev;
+  bool bus_load = false;
+  double period_s = 0.004;
+  double bitrate = 1e6;
+  bool dbc = false;
+  bool quiet = false;
+  app.add_option("FILE", input, "candump text to decode: a file, or - for stdin")->capture_default_str();
+  app.add_option("--base", base_text,
+                 "7-bit ATI base of the F/T sensor; its 16 IDs are (base<<4)|0x0..0xF (0x01: 0x010..0x01F)")
+      ->capture_default_str();
+  app.add_option("--nodes", nodes_text, "CANopen node IDs of the CiA 402 drives, comma separated")
+      ->capture_default_str();
+  app.add_option("--rated-torque-nm", torques_text,
+                 "rated torque 0x6076 of each drive in N·m, in --nodes order (one value: all drives); "
+                 "1 permille of 0x6071/0x6077 = rated/1000 N·m")
+      ->capture_default_str();
+  app.add_option("--counts-per-rev", counts_per_rev,
+                 "encoder increments per revolution (0x608F:01); position rad = counts·2π/this")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--bus-load", bus_load,
+               "after decoding, print the bits per control cycle (worst-case stuffing, SFF "
+               "8n+47+floor((34+8n-1)/4) incl. 3-bit IFS; a cycle starts at each SYNC), mean and worst, the "
+               "highest cycle rate keeping the bus under 70 %, and the utilisation at --period-s");
+  app.add_option("--period-s", period_s, "control period in s for the --bus-load utilisation")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--bitrate", bitrate, "nominal CAN bit rate in bit/s for --bus-load")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--dbc", dbc,
+               "print the cell's DBC file (generated from the code's constants and --nodes/--rated-torque-nm/"
+               "--counts-per-rev/--base) and exit; tools/cell.dbc is the default output");
+  app.add_flag("-q,--quiet", quiet, "with --bus-load: print only the bus-load summary, not every frame");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const auto base = static_cast<std::uint8_t>(hil::tools::parse_unsigned(base_text, 0x7F, "--base"));
+    const hil::tools::CellBus bus = hil::tools::make_cell_bus(nodes_text, torques_text, counts_per_rev, base);
+    if (dbc) {
+      const auto ati = hil::tools::embedded_ati_dbc();
+      if (ati.empty())
+        std::cerr << "can-decode: warning: drivers/ati/ft_sensor.dbc was missing at build time; the DBC has no "
+                     "sensor messages\n";
+      std::cout << hil::tools::generate_cell_dbc(bus, ati);
+      return 0;
+    }
+    hil::tools::FrameDecoder decoder(bus);
+    std::ifstream file;
+    std::istream* in = &std::cin;
+    if (input != "-") {
+      file.open(input);
+      if (!file) {
+        std::cerr << "can-decode: cannot open '" << input << "' for reading (give a candump file or - for stdin)\n";
+        return 2;
+      }
+      in = &file;
+    }
+    std::ofstream null_out;
+    std::ostream& out = (quiet && bus_load) ? static_cast<std::ostream&>(null_out) : std::cout;
+    if (quiet && bus_load) null_out.setstate(std::ios::badbit);
+    const auto summary = hil::tools::decode_log(*in, out, std::cerr, decoder, bus_load);
+    if (summary.malformed > 0)
+      std::cerr << "can-decode: " << summary.malformed << " of " << summary.lines
+                << " lines were not frames and were skipped\n";
+    if (bus_load) {
+      const auto report = hil::tools::make_bus_load_report(summary.recorded, decoder, period_s, bitrate);
+      std::cout << hil::tools::format_bus_load_report(report);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "can-decode: " << e.what() << '\n';
+    return 2;
+  }
+}
