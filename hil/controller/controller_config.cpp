@@ -165,6 +165,11 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
       ctl.number("normal_speed_threshold_m_s", c.supervisor.normal_speed_threshold_m_s);
   c.supervisor.dwell_s = ctl.number("dwell_s", c.supervisor.dwell_s);
   c.torque_limit_nm = ctl.vector<2>("torque_limit_nm", c.torque_limit_nm);
+  // Pagilla & Yu's tangent t_P points against the feed (Sec. 5.2: with
+  // ξ = 1.5 the grinding force opposes the motion); the plant applies
+  // F_tool = ξ f_n t_P (plant/process_model.hpp). -1 selects t_P = (-1, 0).
+  c.tangent_sign = ctl.number("tangent_sign", -1.0);
+  if (c.tangent_sign != 1.0 && c.tangent_sign != -1.0) ctl.fail("tangent_sign", "must be 1 or -1");
   cfg.devices.tare_samples = static_cast<int>(ctl.integer("tare_samples", cfg.devices.tare_samples, 0, 10000));
   ctl.finish();
 
