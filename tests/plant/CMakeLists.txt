@@ -3,6 +3,13 @@ add_executable(plant_unit_tests
   pagilla_arm_test.cpp
   contact_test.cpp
   calibration_test.cpp
+  process_test.cpp
+  devices_test.cpp
+  cell_test.cpp
+  plant_config_test.cpp
 )
 target_link_libraries(plant_unit_tests PRIVATE hil::plant GTest::gtest_main)
 gtest_discover_tests(plant_unit_tests DISCOVERY_MODE PRE_TEST)
+
+add_executable(bench_plant_contact bench_plant_contact.cpp)
+target_link_libraries(bench_plant_contact PRIVATE hil::plant benchmark::benchmark)
