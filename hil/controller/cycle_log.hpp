@@ -1,6 +1,7 @@
 // The controller's per-cycle CSV log (one row per control cycle k).
 // Columns (SI units, named with their unit):
-//   k, t_s, phase, segment, q1_rad, q2_rad, dq1_rad_s, dq2_rad_s,
+//   k (task cycle), t_s (simulation clock: (SYNC number − 1)·T, the plant's
+//   time of the sample), phase, segment, q1_rad, q2_rad, dq1_rad_s, dq2_rad_s,
 //   qd1_rad, qd2_rad, dqd1_rad_s, dqd2_rad_s, x_m, y_m, xd_m, yd_m,
 //   e_t_m (tangential position error), e_n_m (normal position error, + into
 //   the surface), f_n_n, f_t_n (contact force normal/tangential, from the

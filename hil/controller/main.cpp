@@ -162,7 +162,8 @@ int run(const Options& opt) {
       std::this_thread::sleep_until(next_sync);
     }
     const auto sync_time = Clock::now();
-    if (!group->send_sync()) {
+    const auto sync_number = group->send_sync();  // 1 for the first SYNC ever (bring-up included)
+    if (!sync_number) {
       fault = "cannot send SYNC on " + opt.interface;
       exit_code = 1;
       break;
@@ -254,7 +255,9 @@ int run(const Options& opt) {
     }
     hil::controller::CycleRecord r;
     r.k = k;
-    r.t_s = static_cast<double>(k) * T;
+    // The plant's clock: it starts at the first SYNC (of the bring-up) and
+    // advances T per SYNC, so the sample of SYNC j is at (j - 1)·T.
+    r.t_s = static_cast<double>(*sync_number - 1) * T;
     r.phase = k < tare_cycles ? "tare" : hil::control::to_string(out.phase);
     r.segment = hil::control::to_string(out.segment);
     for (int i = 0; i < 2; ++i) {
