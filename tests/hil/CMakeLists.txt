@@ -1,3 +1,14 @@
 add_executable(hil_unit_tests bus_load_test.cpp metrics_test.cpp scenario_test.cpp)
 target_link_libraries(hil_unit_tests PRIVATE hil::runner GTest::gtest_main)
 gtest_discover_tests(hil_unit_tests DISCOVERY_MODE PRE_TEST)
+
+# End to end over vcan: needs the hil, plant and controller programs.
+add_executable(hil_vcan_tests hil_vcan_test.cpp)
+target_link_libraries(hil_vcan_tests PRIVATE GTest::gtest_main)
+target_compile_definitions(hil_vcan_tests PRIVATE HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                                  HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(hil_vcan_tests hil controller)
+if(TARGET plant)
+  add_dependencies(hil_vcan_tests plant)
+endif()
+gtest_discover_tests(hil_vcan_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS vcan TIMEOUT 900)
