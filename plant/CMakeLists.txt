@@ -12,9 +12,14 @@ add_library(hil_plant
   plant_config.cpp
   impact_calibration.cpp
   cell.cpp
+  plant_host.cpp
 )
 target_include_directories(hil_plant PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_plant
   PUBLIC hil::drivers Eigen3::Eigen PkgConfig::ODE
-  PRIVATE tomlplusplus::tomlplusplus)
+  PRIVATE tomlplusplus::tomlplusplus spdlog::spdlog)
 add_library(hil::plant ALIAS hil_plant)
+
+# build/bin/plant: the cell on a CAN interface.
+add_executable(plant app/main.cpp)
+target_link_libraries(plant PRIVATE hil::plant CLI11::CLI11 spdlog::spdlog)

@@ -1,0 +1,113 @@
+// build/bin/plant --can IFACE --config FILE [--truth FILE] [--profile FILE]
+//
+// The emulated cell: the ODE physics of plant/ behind two CiA 402 drives and
+// one ATI F/T sensor on one CAN interface (plant_host.hpp). It integrates one
+// control period per SYNC and never reads a clock for the physics; a wall
+// clock only feeds the drives' safety supervision (SYNC loss, heartbeat).
+// Ends on SIGINT/SIGTERM (exit 0, after flushing the ground truth and the
+// finished profile) and, with --exit-on-nmt-stop, when both drives have been
+// put in NMT Stopped. --check validates the configuration and exits.
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "drivers/can/bus_factory.hpp"
+#include "drivers/canopen/wall_clock.hpp"
+#include "plant/ground_truth.hpp"
+#include "plant/plant_config.hpp"
+#include "plant/plant_host.hpp"
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace hil;
+  CLI::App app{
+      "plant: the emulated surface-finishing cell. ODE model of the Pagilla & Yu arm, the workpiece\n"
+      "(contact, impacts, restitution), the grinding/cutting process with material removal, behind two\n"
+      "emulated CiA 402 drives (CST) and an emulated ATI Net CAN OEM F/T sensor on one CAN interface.\n"
+      "One control period (0x1006) is integrated per SYNC. Model and every configuration key:\n"
+      "docs/plant.md."};
+  std::string can_spec, config_path, truth_path, profile_path, log_level = "info";
+  bool check = false, exit_on_nmt_stop = false;
+  int truth_decimation = 1;
+  app.add_option("--can", can_spec, "CAN interface (vcan0, can0) or loopback:NAME");
+  app.add_option("--config", config_path, "scenario file (TOML): [robot] [tool] [workpiece] [process] [devices] [plant]")
+      ->required();
+  app.add_option("--truth", truth_path, "write the ground truth CSV here (one row per plant.truth_period_s)");
+  app.add_option("--truth-decimation", truth_decimation, "write every n-th truth row")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--profile", profile_path, "write the finished stock profile CSV here at the end");
+  app.add_flag("--check", check, "validate the configuration and exit (0: valid)");
+  app.add_flag("--exit-on-nmt-stop", exit_on_nmt_stop, "exit when both drives are put in NMT Stopped");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [plant] [%l] %v");
+
+  plant::PlantConfig config;
+  try {
+    config = plant::load_plant_config(config_path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "plant: %s\n", e.what());
+    return 2;
+  }
+  if (check) {
+    std::printf("plant: %s is valid\n", config_path.c_str());
+    return 0;
+  }
+  if (can_spec.empty()) {
+    std::fprintf(stderr, "plant: --can IFACE is required (e.g. --can vcan0); see --help\n");
+    return 2;
+  }
+  try {
+    std::unique_ptr<can::CanBus> bus = can::open_bus(can_spec);
+    plant::PlantHost host(*bus, config);
+    std::unique_ptr<plant::TruthCsvWriter> truth;
+    if (!truth_path.empty()) {
+      truth = std::make_unique<plant::TruthCsvWriter>(truth_path, truth_decimation);
+      host.cell().set_truth_sink(truth.get());
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    canopen::WallClock clock;
+    host.start(clock.now_us());
+    spdlog::info("cell on {}: drives {} and {}, sensor base 0x{:02X}, zeta {} m, rigidity k = {:.3g} N/m, step {} s",
+                 bus->name(), config.devices.drive_node_ids[0], config.devices.drive_node_ids[1],
+                 config.devices.sensor_base, config.workpiece.zeta_m,
+                 config.workpiece.workpiece_stiffness_n_per_m(), config.sim.step_s);
+    bool seen_operational = false;
+    while (!g_stop) {
+      can::BusErrorEvent error;
+      const auto rf = bus->receive_frame(std::chrono::microseconds(1000), &error);
+      if (rf) host.handle(rf->frame, clock.now_us());
+      if (!error.description.empty()) spdlog::warn("bus error: {}", error.description);
+      host.process(clock.now_us());
+      if (host.drive(0).nmt_state() == canopen::NmtState::kOperational) seen_operational = true;
+      if (exit_on_nmt_stop && seen_operational && host.drives_stopped()) {
+        spdlog::info("both drives NMT Stopped: ending");
+        break;
+      }
+    }
+    if (truth) truth->flush();
+    if (!profile_path.empty())
+      host.cell().profile().write_csv(profile_path, config.process.target_height_m, config.workpiece.thickness_m);
+    spdlog::info("stopped after {} SYNCs, t = {:.3f} s, removed {:.4g} m³", host.stats().syncs,
+                 host.cell().time_s(), host.cell().removed_volume_m3());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "plant: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

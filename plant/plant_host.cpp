@@ -1,0 +1,86 @@
+#include "plant/plant_host.hpp"
+
+#include <cmath>
+
+#include <spdlog/spdlog.h>
+
+#include "drivers/canopen/communication_objects.hpp"
+
+namespace hil::plant {
+
+cia402::DriveParameters drive_parameters(const PlantConfig& c, std::size_t j) {
+  cia402::DriveParameters p;
+  p.node_id = c.devices.drive_node_ids[j];
+  p.device_name = j == 0 ? "hil NSK Megatorque base (emulated)" : "hil NSK Megatorque elbow (emulated)";
+  const double rated = j == 0 ? c.devices.rated_torque_nm_base : c.devices.rated_torque_nm_elbow;
+  p.rated_torque_mnm = static_cast<std::uint32_t>(std::lround(rated * 1000.0));
+  // 0x6072 = the Megatorque limit in per mille of the rated torque.
+  p.max_torque_permille = static_cast<std::uint16_t>(
+      std::min(32767L, std::lround(1000.0 * c.devices.drives[j].torque_limit_nm / rated)));
+  p.encoder_increments = static_cast<std::uint32_t>(std::lround(c.devices.drives[j].counts_per_rev));
+  p.communication_cycle_period_us = static_cast<std::uint32_t>(std::lround(c.sim.period_s * 1e6));
+  p.producer_heartbeat_ms = 0;  // the master sets 0x1017
+  return p;
+}
+
+PlantHost::PlantHost(can::CanBus& bus, const PlantConfig& config) : bus_(bus), cell_(config) {
+  for (std::size_t j = 0; j < 2; ++j) {
+    drives_[j] = std::make_unique<cia402::Cia402Drive>(bus_, drive_parameters(config, j));
+    drives_[j]->set_cycle_callback([this, j](cia402::Cia402Drive& d, const canopen::SyncEvent&) {
+      tau_nm_[j] = d.applied_torque_nm();
+      const DriveSample& s = cell_.drive_sample(j);
+      d.set_feedback(s.position_rad, s.velocity_rad_s, s.torque_actual_nm);
+    });
+    drives_[j]->set_fault_callback([j](std::uint16_t code, cia402::PowerState) {
+      spdlog::warn("drive {}: fault 0x{:04X}, torque zero", j + 1, code);
+    });
+  }
+  ati::FtSensorDeviceConfig sc;
+  sc.base = config.devices.sensor_base;
+  sc.streaming = config.devices.sensor_streaming;
+  sc.noise_counts = 0.0;  // the plant's sensor physics adds the noise (seeded)
+  sensor_ = std::make_unique<ati::FtSensorDevice>(bus_, ati::GaugeModel::mini45_like(), sc);
+}
+
+void PlantHost::start(std::uint64_t t_us) {
+  for (auto& d : drives_) d->start(t_us);
+}
+
+void PlantHost::handle(const can::CanFrame& frame, std::uint64_t t_us) {
+  const bool is_sync = frame.id == 0x080 && !frame.extended && !frame.rtr && frame.length <= 1;
+  if (is_sync) {
+    const auto& w = cell_.ft_sample().wrench;
+    ati::Wrench wrench;
+    wrench.force_n = Eigen::Vector3d(w[0], w[1], w[2]);
+    wrench.torque_nm = Eigen::Vector3d(w[3], w[4], w[5]);
+    sensor_->set_sample(wrench);
+  }
+  for (auto& d : drives_) d->handle(frame, t_us);
+  sensor_->handle(frame);
+  if (is_sync) on_sync();
+}
+
+void PlantHost::on_sync() {
+  cell_.set_torque_commands(tau_nm_);
+  const double T = static_cast<double>(drives_[0]->od().get<std::uint32_t>(canopen::od::kCommunicationCyclePeriod, 0)) * 1e-6;
+  const double period = T > 0.0 ? T : cell_.config().sim.period_s;
+  if (cell_.advance_period(period) != AdvanceStatus::kOk) {
+    if (stats_.bad_periods++ == 0)
+      spdlog::error("0x1006 = {} s is not a whole number of plant steps ({} s); using {} s", period,
+                    cell_.config().sim.step_s, cell_.config().sim.period_s);
+    cell_.advance_period(cell_.config().sim.period_s);
+  }
+  ++stats_.syncs;
+}
+
+void PlantHost::process(std::uint64_t now_us) {
+  for (auto& d : drives_) d->process(now_us);
+}
+
+bool PlantHost::drives_stopped() const {
+  for (const auto& d : drives_)
+    if (d->nmt_state() != canopen::NmtState::kStopped) return false;
+  return true;
+}
+
+}  // namespace hil::plant

@@ -1,0 +1,73 @@
+// The emulated cell on the bus: the Cell's physics behind two CiA 402 drives
+// (nodes devices.drive1_node_id / drive2_node_id, default 1 and 2) and one
+// ATI Net CAN OEM F/T sensor (base devices.sensor_base, default 0x01), all on
+// one CanBus.
+//
+// On each SYNC k (cycle.md), in this order:
+//   1. the sensor is given the wrench sampled at t_k (Cell::ft_sample);
+//   2. each drive handles the SYNC: it latches the RPDO received after
+//      SYNC k−1 (its cycle callback stores applied_torque_nm() as τ_j and
+//      reports the drive sample at t_k: position, velocity, torque actual),
+//      then sends TPDO k;
+//   3. the sensor handles the SYNC: it takes its sample (and streams it
+//      when streaming is on; a READ_SG after SYNC k is answered with it);
+//   4. the cell integrates [t_k, t_k + T] with τ, T = the drives' 0x1006.
+// The physics never reads a clock. `t_us` / `now_us` arguments are only the
+// drives' safety supervision time base (heartbeat consumer, SYNC loss), which
+// the program takes from a wall clock and tests from a counter.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "drivers/ati/ft_sensor_device.hpp"
+#include "drivers/can/can_bus.hpp"
+#include "drivers/cia402/cia402_drive.hpp"
+#include "plant/cell.hpp"
+
+namespace hil::plant {
+
+struct PlantHostStats {
+  std::uint64_t syncs = 0;             ///< SYNCs integrated
+  std::uint64_t bad_periods = 0;       ///< SYNCs with a 0x1006 that is not a whole number of steps
+};
+
+class PlantHost {
+ public:
+  /// Builds the cell and the devices on `bus` (which must outlive the
+  /// host). Throws PlantError / canopen / ati configuration errors naming
+  /// the bad value. Setup path.
+  PlantHost(can::CanBus& bus, const PlantConfig& config);
+
+  /// Boot-up of the drives (boot-up messages, NMT pre-operational). Never throws.
+  void start(std::uint64_t t_us);
+  /// One received frame. Never throws; cycle-safe.
+  void handle(const can::CanFrame& frame, std::uint64_t t_us);
+  /// Drive supervision between frames (call about every 1 ms). Never throws.
+  void process(std::uint64_t now_us);
+
+  /// Both drives are NMT Stopped (the master ended the run).
+  bool drives_stopped() const;
+
+  Cell& cell() noexcept { return cell_; }
+  const Cell& cell() const noexcept { return cell_; }
+  cia402::Cia402Drive& drive(std::size_t j) noexcept { return *drives_[j]; }
+  ati::FtSensorDevice& sensor() noexcept { return *sensor_; }
+  const PlantHostStats& stats() const noexcept { return stats_; }
+
+ private:
+  void on_sync();
+
+  can::CanBus& bus_;
+  Cell cell_;
+  std::array<std::unique_ptr<cia402::Cia402Drive>, 2> drives_;
+  std::unique_ptr<ati::FtSensorDevice> sensor_;
+  std::array<double, 2> tau_nm_{};
+  PlantHostStats stats_;
+};
+
+/// Drive parameters of joint j (0 base, 1 elbow) from the configuration.
+cia402::DriveParameters drive_parameters(const PlantConfig& config, std::size_t j);
+
+}  // namespace hil::plant

@@ -1,0 +1,111 @@
+// The emulated cell on an in-process loopback bus, driven by a scripted
+// master through the real wire protocols (no kernel CAN needed).
+#include "plant/plant_host.hpp"
+
+#include <gtest/gtest.h>
+
+#include "drivers/can/loopback_bus.hpp"
+#include "scripted_master.hpp"
+
+namespace hil::plant {
+namespace {
+
+using namespace hil::plant::testing;
+
+struct Rig {
+  std::shared_ptr<can::LoopbackNetwork> net = can::LoopbackNetwork::create();
+  std::unique_ptr<can::LoopbackBus> plant_bus = net->endpoint();
+  std::unique_ptr<can::LoopbackBus> master_bus = net->endpoint();
+  std::unique_ptr<PlantHost> host;
+  std::uint64_t t_us = 0;
+  std::unique_ptr<ScriptedMaster> master;
+
+  explicit Rig(const PlantConfig& c) {
+    host = std::make_unique<PlantHost>(*plant_bus, c);
+    host->start(0);
+    master = std::make_unique<ScriptedMaster>(*master_bus, [this] { pump(); }, std::chrono::milliseconds(2000));
+  }
+  void pump() {
+    while (auto rf = plant_bus->receive_frame(std::chrono::microseconds(0))) {
+      if (rf->frame.id == 0x080) t_us += 4000;  // supervision time: one period per SYNC
+      host->handle(rf->frame, t_us);
+    }
+    host->process(t_us);
+  }
+};
+
+PlantConfig free_config() {
+  PlantConfig c;
+  c.arm.coulomb_friction_nm = {0.0, 0.0};
+  c.arm.viscous_friction_nm_s_per_rad = {0.0, 0.0};
+  c.devices.sensor.noise_n = 0.0;
+  c.devices.sensor.noise_nm = 0.0;
+  return c;
+}
+
+TEST(PlantHost, HeldElbowTorqueMovesTheArmAsTheDynamicsSay) {
+  PlantConfig c = free_config();
+  Rig rig(c);
+  rig.master->enable();
+  const MasterReading r0 = rig.master->cycle(0x0F, 0, 50);  // 50 ‰ of 40 N·m = 2 N·m on the elbow
+  ASSERT_TRUE(r0.have_tpdo[0] && r0.have_tpdo[1]);
+  MasterReading r;
+  const int n = 25;  // 0.1 s
+  for (int k = 0; k < n; ++k) r = rig.master->cycle(0x0F, 0, 50);
+  ASSERT_TRUE(r.have_tpdo[1]);
+  EXPECT_EQ(r.statusword[1] & 0x6F, 0x27) << "Operation enabled";
+  // q̈ = M(q0)⁻¹ τ (Eq. 41, p = 3.25, 0.12, 0.20), from rest; the torque acts
+  // one period after it is sent and rises with the 1 ms lag.
+  const double q2 = c.q0_rad[1], c2 = std::cos(q2);
+  Eigen::Matrix2d M;
+  M << 3.25 + 0.4 * c2, 0.12 + 0.2 * c2, 0.12 + 0.2 * c2, 0.12;
+  const Eigen::Vector2d qdd = M.inverse() * Eigen::Vector2d(0.0, 2.0);
+  const double t = n * 0.004 - 0.001;  // lag
+  const double dq2 = counts_to_rad(r.position_counts[1]) - counts_to_rad(r0.position_counts[1]);
+  EXPECT_NEAR(dq2, 0.5 * qdd(1) * t * t, 0.1 * std::abs(0.5 * qdd(1) * t * t));
+  // (q1 is not checked: its start acceleration is tiny, and the centripetal
+  // term q̇2² p3 s2 dominates it within a few periods.)
+  // TPDO velocity: increments/s of the last period.
+  EXPECT_NEAR(counts_to_rad(r.velocity_counts_per_s[1]), qdd(1) * t, 0.1 * std::abs(qdd(1) * t));
+}
+
+TEST(PlantHost, PressingTorqueReadsBackAsTheContactForce) {
+  PlantConfig c = free_config();
+  c.workpiece.friction_mu = 0.0;
+  const Eigen::Vector2d q0 = ik(0.0, 0.55 - c.tool.radius_m);  // touching the true surface
+  c.q0_rad = {q0(0), q0(1)};
+  Rig rig(c);
+  rig.master->enable();
+  const Eigen::Matrix2d J = jacobian(q0(0), q0(1));
+  const Eigen::Vector2d tau = J.transpose() * Eigen::Vector2d(0.0, 20.0);  // 20 N into the surface
+  const auto p1 = static_cast<std::int16_t>(std::lround(tau(0) / 245.0 * 1000.0));
+  const auto p2 = static_cast<std::int16_t>(std::lround(tau(1) / 40.0 * 1000.0));
+  MasterReading r;
+  for (int k = 0; k < 150; ++k) r = rig.master->cycle(0x0F, p1, p2);
+  ASSERT_TRUE(r.have_sg);
+  const Eigen::Vector2d tau_sent(p1 * 0.245, p2 * 0.040);
+  const Eigen::Vector2d f_expected = -(J.transpose().inverse() * tau_sent);  // reaction on the tool
+  const double q1 = counts_to_rad(r.position_counts[0]), q2 = counts_to_rad(r.position_counts[1]);
+  const Eigen::Matrix<double, 6, 1> w = wrench_from_gauges(r.gauges);
+  const double a = q1 + q2;  // sensor frame S = link 2
+  const Eigen::Vector2d f_W(std::cos(a) * w(0) - std::sin(a) * w(1), std::sin(a) * w(0) + std::cos(a) * w(1));
+  EXPECT_NEAR(f_W.y(), f_expected.y(), 0.5) << "normal force through the ATI protocol";
+  EXPECT_NEAR(f_W.x(), f_expected.x(), 0.5);
+  EXPECT_NEAR(rig.host->cell().normal_contact_force_n(), -f_expected.y(), 0.2);
+}
+
+TEST(PlantHost, TwoRunsPutTheSameFramesOnTheBus) {
+  auto run = [] {
+    PlantConfig c;  // default friction and sensor noise on
+    Rig rig(c);
+    rig.master->enable();
+    for (int k = 0; k < 100; ++k) rig.master->cycle(0x0F, static_cast<std::int16_t>(k % 7 - 3), 40);
+    return rig.master->log();
+  };
+  const std::string a = run(), b = run();
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, b);
+}
+
+}  // namespace
+}  // namespace hil::plant
