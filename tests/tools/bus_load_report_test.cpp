@@ -9,6 +9,7 @@
 //   polled cycle:    765 + 55 = 820 bits                        -> 853.66 Hz
 #include "tools/can-decode/bus_load_report.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -34,10 +35,11 @@ struct LogOptions {
   bool polled = false;
   int cycles = 100;
   bool bring_up = false;    // NMT, SDO, state walk with TPDO2 before/at the first cycles
-  bool heartbeats = false;  // master every 20 ms, drives every 50 ms
+  bool heartbeats = false;  // master every 20 ms, drives every 50 ms (controller defaults)
+  double period_s = 0.004;
 };
 
-/// A synthetic candump -l log of the cell at 4 ms.
+/// A synthetic candump -l log of the cell at `period_s`.
 std::string synthetic_log(const LogOptions& o) {
   std::vector<LogEntry> log;
   double t = 1700000000.0;
@@ -62,7 +64,7 @@ std::string synthetic_log(const LogOptions& o) {
   const std::uint16_t walk_cw[3] = {0x06, 0x07, 0x0F};
   const std::uint16_t walk_sw[3] = {0x0231, 0x0233, 0x1237};
   for (int k = 0; k < o.cycles; ++k) {
-    t = 1700000001.0 + 0.004 * k;
+    t = 1700000001.0 + o.period_s * k;
     put(CanFrame::classic(cob::kSync, std::initializer_list<std::uint8_t>{}));
     if (o.polled) put(hil::ati::encode_request(hil::ati::kCellBase, hil::ati::Opcode::kReadSg));
     for (auto n : nodes) {
@@ -82,13 +84,19 @@ std::string synthetic_log(const LogOptions& o) {
       put(rpdo.frame(cob::rpdo(1, n)));
     }
     if (o.heartbeats) {
-      if (k % 5 == 0) put(CanFrame::classic(cob::heartbeat(0x7F), {0x05}));
-      if (k % 12 == 0)
+      // A heartbeat is due in cycle k when a multiple of its period falls in [t_k, t_k+1).
+      const auto due = [&](int period_ms) {
+        const long long t0 = std::llround(o.period_s * 1e6 * k), t1 = std::llround(o.period_s * 1e6 * (k + 1));
+        const long long p = period_ms * 1000LL;
+        return (t0 + p - 1) / p < (t1 + p - 1) / p;
+      };
+      if (due(20)) put(CanFrame::classic(cob::heartbeat(0x7F), {0x05}));
+      if (due(50))
         for (auto n : nodes) put(CanFrame::classic(cob::heartbeat(n), {0x05}));
     }
   }
   // A closing SYNC so the last cycle is complete (a cycle runs SYNC to SYNC).
-  t = 1700000001.0 + 0.004 * o.cycles;
+  t = 1700000001.0 + o.period_s * o.cycles;
   put(CanFrame::classic(cob::kSync, std::initializer_list<std::uint8_t>{}));
   std::string text;
   for (const auto& e : log) text += hil::can::to_log_line(e) + "\n";
@@ -138,8 +146,8 @@ TEST(BusLoadReport, BringUpIsNotCountedAndEventFramesRaiseTheWorstCycle) {
                            0.004);
   EXPECT_EQ(r.load.cycles, 120u);
   EXPECT_EQ(r.typical_bits, 765u);
-  // Cycle 0 carries the master's and both drives' heartbeats: 765 + 3·65 = 960.
-  // Cycles 1..3 carry two TPDO2 (2·95 = 190): 955. Nothing else exceeds 960.
+  // Cycle 0 (and every 100 ms) carries the master's and both drives'
+  // heartbeats: 765 + 3·65 = 960. Cycles 1..3 carry two TPDO2 (2·95 = 190): 955.
   EXPECT_DOUBLE_EQ(r.load.bits_per_cycle_worst, 960.0);
   EXPECT_GT(r.load.bits_per_cycle_mean, 765.0);
 }
@@ -149,13 +157,24 @@ TEST(BusLoadReport, BringUpIsNotCountedAndEventFramesRaiseTheWorstCycle) {
 // written file gives the same figure.
 TEST(BusLoadReport, WritesSyntheticLogsForTheDocs) {
   for (bool polled : {false, true}) {
-    const std::string text = synthetic_log({.polled = polled, .cycles = 1000, .bring_up = true, .heartbeats = true});
-    const std::string name = polled ? "synthetic_cell_polled.log" : "synthetic_cell_streaming.log";
-    std::ofstream(name) << text;
-    std::ifstream back(name);
-    std::stringstream ss;
-    ss << back.rdbuf();
-    EXPECT_EQ(report_of(ss.str(), 0.004).typical_bits, polled ? 820u : 765u);
+    for (double period_s : {0.004, 0.001}) {
+      // 4 s of bus time either way.
+      const int cycles = static_cast<int>(std::lround(4.0 / period_s));
+      const std::string text = synthetic_log(
+          {.polled = polled, .cycles = cycles, .bring_up = true, .heartbeats = true, .period_s = period_s});
+      const std::string name = std::string("synthetic_cell_") + (polled ? "polled_" : "streaming_") +
+                               (period_s == 0.004 ? "4ms" : "1ms") + ".log";
+      std::ofstream(name) << text;
+      std::ifstream back(name);
+      std::stringstream ss;
+      ss << back.rdbuf();
+      const auto r = report_of(ss.str(), period_s);
+      EXPECT_EQ(r.typical_bits, polled ? 820u : 765u);
+      EXPECT_DOUBLE_EQ(r.load.bits_per_cycle_worst, polled ? 1015.0 : 960.0);
+      // Mean: steady cycle + heartbeats (65 bits at 50 Hz + 2·20 Hz = 5850 bit/s) + 6 TPDO2 of 95 bits (state walk) in 4 s.
+      const double steady = polled ? 820.0 : 765.0;
+      EXPECT_NEAR(r.load.bits_per_cycle_mean, steady + 5850.0 * period_s + 6.0 * 95.0 / cycles, 0.5);
+    }
   }
 }
 
