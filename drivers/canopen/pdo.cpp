@@ -344,7 +344,7 @@ unsigned PdoEngine::process(std::uint64_t now_us) noexcept {
   for (Pdo& p : tpdo_) {
     if (!p.valid || p.transmission_type <= transmission::kSynchronousMax) continue;
     pack(p, data);
-    const bool changed = !p.have_sent || p.requested || data != p.last_data;
+    const bool changed = !p.have_sent || p.requested || trigger_changed(p, data);
     const bool timer_due = p.event_timer_ms != 0 && p.have_sent &&
                            now_us >= p.event_timer_start_us + std::uint64_t{p.event_timer_ms} * 1000;
     if (!changed && !timer_due) continue;
@@ -354,6 +354,29 @@ unsigned PdoEngine::process(std::uint64_t now_us) noexcept {
     if (transmit(p, data, now_us)) ++sent;
   }
   return sent;
+}
+
+void PdoEngine::set_event_trigger(unsigned k, std::uint16_t index, std::uint8_t subindex) noexcept {
+  if (k < 1 || k > od::kPdoCount) return;
+  tpdo_[k - 1].trigger_index = index;
+  tpdo_[k - 1].trigger_subindex = subindex;
+}
+
+bool PdoEngine::trigger_changed(const Pdo& p, const std::array<std::uint8_t, 8>& data) noexcept {
+  // The trigger object's bit range in the packed payload (little-endian bit order).
+  std::size_t offset = 0;
+  for (const Mapped& e : p.map) {
+    if (!e.dummy && p.trigger_index != 0 && e.index == p.trigger_index &&
+        e.subindex == p.trigger_subindex) {
+      for (std::size_t b = offset; b < offset + e.bits; ++b) {
+        const std::uint8_t mask = static_cast<std::uint8_t>(1u << (b % 8));
+        if ((data[b / 8] & mask) != (p.last_data[b / 8] & mask)) return true;
+      }
+      return false;
+    }
+    offset += e.bits;
+  }
+  return data != p.last_data;  // no trigger object mapped: any change
 }
 
 void PdoEngine::on_change(unsigned k) noexcept {

@@ -99,6 +99,12 @@ class PdoEngine {
   /// did not change (subject to the inhibit time). Out-of-range k ignored.
   void on_change(unsigned k) noexcept;
 
+  /// Event-driven TPDO k is sent when the mapped object (index, sub)
+  /// changes, not on a change of any other mapped data (CiA 402: TPDO2
+  /// {statusword, torque actual} on a statusword change only). An object
+  /// not in the current mapping means "any mapped data" again. Setup path.
+  void set_event_trigger(unsigned k, std::uint16_t index, std::uint8_t subindex) noexcept;
+
   /// The current mapping of RPDO/TPDO k as configured (empty if k is out of range).
   PdoMapping rpdo_mapping(unsigned k) const;
   PdoMapping tpdo_mapping(unsigned k) const;
@@ -127,12 +133,15 @@ class PdoEngine {
     std::uint64_t last_sent_us = 0;
     std::uint64_t event_timer_start_us = 0;
     std::array<std::uint8_t, 8> last_data{};
+    std::uint16_t trigger_index = 0;  // 0: any mapped data
+    std::uint8_t trigger_subindex = 0;
     // RPDO runtime
     bool latched = false;
     std::array<std::uint8_t, 8> latch{};
     bool length_error = false;
   };
 
+  static bool trigger_changed(const Pdo& p, const std::array<std::uint8_t, 8>& data) noexcept;
   void install_hooks();
   SdoAbortCode check_comm_write(bool tpdo, unsigned k, const OdWrite& w) const noexcept;
   SdoAbortCode check_map_write(bool tpdo, unsigned k, const OdWrite& w) const noexcept;

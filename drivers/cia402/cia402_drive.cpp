@@ -46,6 +46,9 @@ Cia402Drive::Cia402Drive(can::CanBus& bus, const DriveParameters& params)
                                                  node_config(params))),
       psm_(option_from_code(params.quick_stop_option_code)) {
   canopen::ObjectDictionary& od = node_->od();
+  // TPDO2 {statusword, torque actual} is event-driven on a statusword change
+  // only: a torque that changes every cycle must not send it every cycle.
+  node_->pdo().set_event_trigger(2, obj::kStatusword, 0);
   od.add_write_hook(obj::kModesOfOperation, [](const canopen::OdWrite& w) {
     if (w.data.size() == 1 && static_cast<std::int8_t>(w.data[0]) != kModeCst) {
       return SdoAbortCode::kValueRange;  // only Cyclic Synchronous Torque (10)

@@ -95,6 +95,9 @@ TEST(HilRun, SurfaceFollowingRegulatesTheNormalForce) {
   EXPECT_EQ(number(json, "cycles"), 1500.0 + 25.0) << json;
   // Bus: SYNC + READ_SG + 2 TPDO1 + 2 sensor replies + 2 RPDO1 at least.
   EXPECT_GE(number(json, "bits_per_cycle"), 55.0 + 55.0 + 2 * 135.0 + 135.0 + 115.0 + 2 * 95.0);
+  // ... and on average little more (heartbeats; TPDO2 only on a statusword
+  // change, not with every new torque value, which would add 2 x 95 bits).
+  EXPECT_LT(number(json, "bits_per_cycle_mean"), 820.0 + 60.0) << json;
   for (const char* f : {"controller.csv", "truth.csv", "bus.log", "scenario.toml"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   // The recorded bus log is candump -l text that candump's parsers accept.

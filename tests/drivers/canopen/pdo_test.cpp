@@ -155,6 +155,29 @@ TEST(Pdo, EventTpdoIsSentOnChangeButNotFasterThanTheInhibitTime) {
   EXPECT_EQ(get_le<std::int16_t>(frames[0].data.data() + 2), -5);
 }
 
+TEST(Pdo, EventTriggerObjectLimitsSendingToItsOwnChanges) {
+  NodeFixture f;  // TPDO2 {0x6041, 0x6077}, type 0xFF, inhibit 2 ms
+  f.node.pdo().set_event_trigger(2, 0x6041, 0);
+  f.start_operational();
+  const std::uint32_t id = cob::tpdo(2, kNode);
+  f.node.process(1000);  // first send in Operational
+  ASSERT_EQ(with_id(f.master_frames(), id).size(), 1u);
+  f.node.od().put<std::int16_t>(0x6077, 0, 123);  // torque changes, statusword does not
+  f.node.process(10000);
+  EXPECT_TRUE(with_id(f.master_frames(), id).empty());
+  f.node.od().put<std::uint16_t>(0x6041, 0, 0x0237);  // statusword changes
+  f.node.process(20000);
+  const auto frames = with_id(f.master_frames(), id);
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(get_le<std::uint16_t>(frames[0].data.data()), 0x0237);
+  EXPECT_EQ(get_le<std::int16_t>(frames[0].data.data() + 2), 123);  // carries the current torque
+  // A trigger object that is not mapped means "any mapped data" again.
+  f.node.pdo().set_event_trigger(2, 0x2000, 0);
+  f.node.od().put<std::int16_t>(0x6077, 0, 7);
+  f.node.process(30000);
+  EXPECT_EQ(with_id(f.master_frames(), id).size(), 1u);
+}
+
 TEST(Pdo, EventTpdoChangedInTheSyncCallbackGoesOutRightAfterTheSyncTpdo) {
   NodeFixture f;
   f.start_operational();
