@@ -39,10 +39,10 @@
 // controlword bit 7) once its cause is gone; the reset clears 0x603F and
 // sends the EMCY error-reset message.
 //
-// Known limitation: TPDO2 (type 0xFF) is sent by the canopen PdoEngine when
-// its packed bytes change, so a changing torque actual 0x6077 sends it too
-// (at most once per inhibit time), not only a statusword change. A master
-// that wants fewer frames maps 0x6077 elsewhere or raises the inhibit time.
+// TPDO2 (type 0xFF) is event-driven on a statusword change only
+// (PdoEngine::set_event_trigger(2, 0x6041)): it carries the torque actual
+// of that moment, but a torque that changes every cycle does not send it.
+// If a master remaps TPDO2 without 0x6041, any change of its data sends it.
 //
 // Thread safety: every public method locks one internal (recursive) mutex,
 // so a bus thread calling handle() and a watchdog thread calling process()
