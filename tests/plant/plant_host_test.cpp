@@ -46,6 +46,7 @@ PlantConfig free_config() {
 TEST(PlantHost, HeldElbowTorqueMovesTheArmAsTheDynamicsSay) {
   PlantConfig c = free_config();
   Rig rig(c);
+  ASSERT_TRUE(rig.master->set_sync_timeout_factor(0));  // the same script as over vcan
   rig.master->enable();
   const MasterReading r0 = rig.master->cycle(0x0F, 0, 50);  // 50 ‰ of 40 N·m = 2 N·m on the elbow
   ASSERT_TRUE(r0.have_tpdo[0] && r0.have_tpdo[1]);

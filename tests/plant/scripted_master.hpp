@@ -97,6 +97,22 @@ class ScriptedMaster {
     return r;
   }
 
+  /// Expedited SDO download of one byte to 0x2000:00 (SYNC timeout factor)
+  /// of both drives; waits for the answers. 0 turns the wall-clock SYNC-loss
+  /// supervision off (a slow VM can take longer than 3 periods per cycle).
+  bool set_sync_timeout_factor(std::uint8_t factor) {
+    bool ok[2] = {false, false};
+    for (int n = 1; n <= 2; ++n) send(0x600 + n, {0x2F, 0x00, 0x20, 0x00, factor, 0, 0, 0});
+    const auto deadline = std::chrono::steady_clock::now() + wait_;
+    while (!(ok[0] && ok[1]) && std::chrono::steady_clock::now() < deadline) {
+      if (pump_) pump_();
+      auto rf = bus_.receive_frame(std::chrono::milliseconds(pump_ ? 0 : 5));
+      if (rf && (rf->frame.id == 0x581 || rf->frame.id == 0x582) && rf->frame.data[0] == 0x60)
+        ok[rf->frame.id - 0x581] = true;
+    }
+    return ok[0] && ok[1];
+  }
+
   /// Enables both drives (controlword 6, 7, 15 over three cycles).
   void enable() {
     nmt_start_all();
