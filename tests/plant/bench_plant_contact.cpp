@@ -1,5 +1,6 @@
-// One simulated second of the arm pressing on the workpiece (settled
-// contact, grinding stock), reported as real-time factor.
+// One simulated second of the arm pressing on the workpiece at 15 N while
+// feeding at 20 mm/s and grinding 0.5 mm of stock (settled contact after the
+// first touch), reported as real-time factor (x_realtime).
 #include <benchmark/benchmark.h>
 
 #include "plant/cell.hpp"
@@ -21,11 +22,8 @@ void run(benchmark::State& state, bool high) {
     state.PauseTiming();
     Cell cell(c);
     state.ResumeTiming();
-    for (int k = 0; k < 250; ++k) {  // 1 s at 4 ms
-      auto tau = testing::torque_for_tool_force(cell, 2.0, 15.0);
-      cell.set_torque_commands(tau);
-      cell.advance_period();
-    }
+    for (int k = 0; k < 250; ++k) testing::feed_period(cell, 15.0, 0.02);  // 1 s at 4 ms, feeding at 20 mm/s
+    if (cell.normal_contact_force_n() < 5.0) state.SkipWithError("the tool is not in contact");
     benchmark::DoNotOptimize(cell.normal_contact_force_n());
     simulated += 1.0;
   }

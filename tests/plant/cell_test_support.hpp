@@ -41,4 +41,18 @@ inline std::array<double, 2> torque_for_tool_force(const Cell& cell, double fx, 
   return {tau(0), tau(1)};
 }
 
+/// A stand-in controller for one period: presses with f_press [N] along −n
+/// and tracks the feed speed v_feed [m/s] along +x with a velocity loop,
+/// cancelling the process force; some joint damping.
+inline void feed_period(Cell& cell, double f_press, double v_feed) {
+  const double vx = cell.robot().tool_state().v_WT_W.x();
+  const double ft = 400.0 * (v_feed - vx) - cell.process_force_W().x();
+  auto tau = torque_for_tool_force(cell, ft, f_press);
+  const auto qd = cell.robot().joint_velocities();
+  tau[0] -= 1.0 * qd[0];
+  tau[1] -= 0.5 * qd[1];
+  cell.set_torque_commands(tau);
+  cell.advance_period();
+}
+
 }  // namespace hil::plant::testing

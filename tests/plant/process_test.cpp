@@ -73,20 +73,9 @@ TEST(MaterialProfile, APassLeavesTheProfileTheToolSwept) {
   EXPECT_NEAR(fresh.depth_of_cut(0.01, 0.0001, r), 0.001, 1e-15) << "on the base: all the stock";
 }
 
-// A probe stand-in controller: presses with f_press along −n and tracks the
-// feed speed along +x with a velocity loop.
 void feed(Cell& cell, double f_press, double v_feed, double seconds) {
   const int periods = static_cast<int>(seconds / 0.004 + 0.5);
-  for (int k = 0; k < periods; ++k) {
-    const double vx = cell.robot().tool_state().v_WT_W.x();
-    const double ft = 400.0 * (v_feed - vx) - cell.process_force_W().x();  // cancel the process force
-    auto tau = torque_for_tool_force(cell, ft, f_press);
-    const auto qd = cell.robot().joint_velocities();
-    tau[0] -= 1.0 * qd[0];
-    tau[1] -= 0.5 * qd[1];
-    cell.set_torque_commands(tau);
-    cell.advance_period();
-  }
+  for (int k = 0; k < periods; ++k) testing::feed_period(cell, f_press, v_feed);
 }
 
 PlantConfig finishing_config(ProcessKind kind) {
