@@ -27,6 +27,7 @@ const char* to_string(SwitchCause cause) noexcept {
     case SwitchCause::kLandedAtA: return "landed_at_a";
     case SwitchCause::kSettled: return "settled";
     case SwitchCause::kReachedB: return "reached_b";
+    case SwitchCause::kTransitionTimeout: return "transition_timeout";
   }
   return "unknown";
 }
@@ -37,6 +38,7 @@ void SupervisorParams::validate() const {
   detail::require_positive("SupervisorParams.normal_speed_threshold_m_s",
                            normal_speed_threshold_m_s, "m/s");
   detail::require_positive("SupervisorParams.dwell_s", dwell_s, "s", true);
+  detail::require_positive("SupervisorParams.max_transition_s", max_transition_s, "s", true);
   detail::require_positive("SupervisorParams.normal_velocity_filter_s", normal_velocity_filter_s,
                            "s", true);
 }
@@ -109,6 +111,15 @@ std::optional<PhaseEvent> PhaseSupervisor::update(const SupervisorInput& in) noe
         impact_seen_ = true;
         first_impact_t_s_ = in.t_s;
         settled_since_s_ = kNaN;
+        // Landed without an impact: if the normal velocity is already in the
+        // "zero" band, the transition's exit condition holds and there is no
+        // impact energy to dissipate, so force control starts at once.
+        const double vn = std::fabs(v_n_filtered_);
+        if (std::isfinite(vn) && vn < params_.normal_speed_threshold_m_s)
+          return make_event(in.t_s, Phase::kConstrained, SwitchCause::kLandedAtA,
+                            "trajectory reached A without impact (f_n %.2f N), |v_n| %.4f m/s: "
+                            "already settled",
+                            in.f_n_n, vn);
         return make_event(in.t_s, to, SwitchCause::kLandedAtA,
                           "trajectory reached A without impact (f_n %.2f N <= %.2f N)",
                           in.f_n_n, params_.impact_force_threshold_n);
@@ -131,6 +142,12 @@ std::optional<PhaseEvent> PhaseSupervisor::update(const SupervisorInput& in) noe
         }
       } else {
         settled_since_s_ = kNaN;
+      }
+      if (params_.max_transition_s > 0.0 && std::isfinite(first_impact_t_s_) &&
+          in.t_s - first_impact_t_s_ >= params_.max_transition_s - 1e-9) {
+        return make_event(in.t_s, Phase::kConstrained, SwitchCause::kTransitionTimeout,
+                          "transition lasted %.3f s without settling (|filtered v_n| %.4f m/s)",
+                          params_.max_transition_s, vn);
       }
       return std::nullopt;
     }

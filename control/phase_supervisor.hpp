@@ -49,6 +49,10 @@ struct SupervisorParams {
   double normal_speed_threshold_m_s = 0.01;  ///< "normal velocity zero" band [m/s]
   double normal_velocity_filter_s = 0.02;    ///< low-pass time constant, 0 = none [s]
   double dwell_s = 0.1;                      ///< time inside the band before constrained [s]
+  /// Longest transition phase [s]: the sgn term of Eq. 25 chatters (sliding
+  /// mode with the bus delay); if the filtered normal velocity has not
+  /// settled by then, constrained control takes over anyway (0 = no limit).
+  double max_transition_s = 1.0;
   bool land_at_A = true;  ///< enter contact control at A if no impact was seen before
 
   /// Throws ConfigError unless thresholds > 0 and dwell >= 0, finite.
@@ -60,6 +64,7 @@ enum class SwitchCause {
   kFirstImpact,   ///< f_n above the impact threshold
   kLandedAtA,     ///< trajectory reached A without an impact above the threshold
   kSettled,       ///< |normal velocity| below threshold for the dwell time
+  kTransitionTimeout,  ///< transition lasted max_transition_s without settling
   kReachedB,      ///< trajectory left the surface at B
 };
 

@@ -1,5 +1,7 @@
 #include "control/transition_law.hpp"
 
+#include <algorithm>
+
 #include "control/gain_checks.hpp"
 
 namespace hil::control {
@@ -8,6 +10,7 @@ void TransitionGains::validate() const {
   detail::require_spd("TransitionGains.F_v", F_v);
   detail::require_positive("TransitionGains.lambda_in", lambda_in, "N·m", true);
   detail::require_positive("TransitionGains.lambda_p", lambda_p, "1/s");
+  detail::require_positive("TransitionGains.sgn_boundary_rad_s", sgn_boundary_rad_s, "rad/s", true);
 }
 
 TransitionLaw::TransitionLaw(const TransitionGains& gains) : gains_(gains) { gains_.validate(); }
@@ -32,7 +35,9 @@ LawOutput TransitionLaw::compute(const Measurement& m, const JointReference& ref
   const Vector2 qddot_r = ref.qddot_d_rad_s2 - gains_.lambda_p * e_dot;
   const Vector2 e_v = m.qdot_rad_s - qdot_r;
   const Vector2 e_vn = P_phi * e_v;
-  const Vector2 sgn_e_vn(sgn(e_vn(0)), sgn(e_vn(1)));
+  const double eps = gains_.sgn_boundary_rad_s;
+  auto relay = [eps](double x) { return eps > 0.0 ? std::clamp(x / eps, -1.0, 1.0) : sgn(x); };
+  const Vector2 sgn_e_vn(relay(e_vn(0)), relay(e_vn(1)));
   const Matrix23 Y = regressor(m.q_rad, m.qdot_rad_s, qdot_r, qddot_r, gains_.coriolis);
 
   out.tau_nm = Y * beta - gains_.F_v * e_v - gains_.lambda_in * (P_phi * sgn_e_vn);  // Eq. 25

@@ -22,6 +22,10 @@ struct TransitionGains {
   Matrix2 F_v = Vector2(10.0, 10.0).asDiagonal();  ///< [N·m·s/rad]
   double lambda_in = 0.6;  ///< discontinuous gain λ_in [N·m]
   double lambda_p = 15.0;  ///< position gain λ_p [1/s]
+  /// Boundary layer ε of the discontinuous term [rad/s]: sgn(e_vn) is
+  /// replaced by sat(e_vn/ε) (0 = the paper's pure sgn). On a sampled loop
+  /// with a bus delay the pure relay chatters (docs/control.md).
+  double sgn_boundary_rad_s = 0.0;
   CoriolisForm coriolis = CoriolisForm::kPaperEq42;
 
   /// Throws ConfigError unless F_v is SPD, λ_in >= 0, λ_p > 0, finite.

@@ -342,7 +342,7 @@ PlantConfig parse_plant_config(const std::string& text, const std::string& sourc
     d.sensor_streaming = s.boolean("sensor_streaming", false);
     d.master_heartbeat_ms = static_cast<std::uint16_t>(s.integer("master_heartbeat_ms", 20, 1, 65535));
     d.drive_heartbeat_ms = static_cast<std::uint16_t>(s.integer("drive_heartbeat_ms", 50, 0, 65535));
-    d.heartbeat_consumer_ms = static_cast<std::uint16_t>(s.integer("heartbeat_consumer_ms", 200, 0, 65535));
+    d.heartbeat_consumer_ms = static_cast<std::uint16_t>(s.integer("heartbeat_consumer_ms", 500, 0, 65535));
     const auto rated = s.fixed<2>("rated_torque_nm", {245.0, 40.0});
     if (!(rated[0] > 0 && rated[1] > 0)) s.fail("rated_torque_nm", "must be > 0");
     d.rated_torque_nm_base = rated[0];

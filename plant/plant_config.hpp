@@ -74,7 +74,7 @@ struct DevicesConfig {
   std::uint8_t sensor_base = 0x01;
   bool sensor_streaming = false;
   std::uint16_t drive_heartbeat_ms = 50;
-  std::uint16_t heartbeat_consumer_ms = 200;
+  std::uint16_t heartbeat_consumer_ms = 500;
   std::uint16_t master_heartbeat_ms = 20;
   double rated_torque_nm_base = 245.0;  ///< 0x6076 of drive 1 (permille reference)
   double rated_torque_nm_elbow = 40.0;

@@ -157,7 +157,11 @@ bool PdoEngine::load(bool tpdo, unsigned k, std::string* error) noexcept {
   Pdo& p = (tpdo ? tpdo_ : rpdo_)[k - 1];
   const std::uint16_t comm = comm_index(tpdo, k), map = map_index(tpdo, k);
   const std::uint32_t cob_raw = od_u32(od_, comm, od::kPdoCobId, cob::kInvalidBit);
+  const std::uint16_t trigger_index = p.trigger_index;  // the device's choice survives a remap
+  const std::uint8_t trigger_subindex = p.trigger_subindex;
   p = Pdo{};
+  p.trigger_index = trigger_index;
+  p.trigger_subindex = trigger_subindex;
   p.cob_id = cob_raw & 0x1FFFFFFFu;
   p.transmission_type = od_u8(od_, comm, od::kPdoTransmissionType, transmission::kEventProfile);
   p.inhibit_100us = tpdo ? od_u16(od_, comm, od::kPdoInhibitTime) : 0;

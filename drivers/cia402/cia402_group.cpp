@@ -78,9 +78,11 @@ void Cia402Group::enable_all() {
   unsigned settled = 0;
   while (true) {
     send_sync();
+    const auto budget_us =
+        config_.lockstep ? static_cast<double>(config_.lockstep_timeout_us)
+                         : config_.cycle_period_us * config_.enable_tpdo_deadline_fraction;
     const auto deadline =
-        clock_type::now() + std::chrono::microseconds(static_cast<std::int64_t>(
-                                config_.cycle_period_us * config_.enable_tpdo_deadline_fraction));
+        clock_type::now() + std::chrono::microseconds(static_cast<std::int64_t>(budget_us));
     wait_for_cycle(deadline);
     bool all_enabled = true;
     for (auto& d : drives_) {
@@ -90,7 +92,7 @@ void Cia402Group::enable_all() {
     }
     send_commands(zero);
     if (all_enabled && ++settled > config_.settle_cycles) return;
-    sleep_until_next(next);
+    if (!config_.lockstep) sleep_until_next(next);
   }
 }
 
@@ -174,7 +176,8 @@ bool Cia402Group::send_commands(std::span<const DriveCommand> commands) {
 void Cia402Group::shutdown() noexcept {
   try {
     std::vector<DriveCommand> zero(drives_.size());
-    const auto period = std::chrono::microseconds(config_.cycle_period_us);
+    const auto period = std::chrono::microseconds(config_.lockstep ? config_.lockstep_timeout_us
+                                                                   : config_.cycle_period_us);
     for (std::uint16_t cw : {kCmdQuickStop, kCmdDisableVoltage}) {
       for (auto& d : drives_) d->set_controlword(cw);
       send_commands(zero);

@@ -50,6 +50,12 @@ struct GroupConfig {
   /// Cycles with zero torque and "enable operation" after all drives report
   /// Operation enabled, before bring_up() returns (lets the drives settle).
   unsigned settle_cycles = 2;
+  /// Lockstep pacing (as the controller's): during the enable walk the next
+  /// SYNC follows as soon as the cycle's TPDOs arrived (or after
+  /// lockstep_timeout_us), instead of every cycle_period_us. A plant slower
+  /// than real time then cannot fall behind the walk.
+  bool lockstep = false;
+  std::uint32_t lockstep_timeout_us = 500000;
 };
 
 /// Result of wait_for_cycle().

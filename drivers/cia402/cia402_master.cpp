@@ -154,6 +154,8 @@ void Cia402Master::configure(const FrameSink& other_frames) {
                          " after writing 10 (CST) to 0x6060");
   }
   sdo.write<std::uint32_t>(canopen::od::kCommunicationCyclePeriod, 0, config_.cycle_period_us);
+  if (config_.sync_timeout_factor)
+    sdo.write<std::uint8_t>(obj::kSyncTimeoutFactor, 0, *config_.sync_timeout_factor);
   sdo.write<std::uint16_t>(canopen::od::kProducerHeartbeatTime, 0, config_.drive_heartbeat_ms);
   if (config_.master_heartbeat_timeout_ms != 0) {
     sdo.write<std::uint32_t>(canopen::od::kConsumerHeartbeatTime, 1,

@@ -70,6 +70,11 @@ struct DriveMasterConfig {
   /// (standard masters give each step 0.4 s).
   std::chrono::milliseconds step_timeout{400};
   std::uint32_t cycle_period_us = 4000;          ///< written to 0x1006
+  /// Written to the emulated drive's manufacturer object 0x2000 (SYNC loss
+  /// after this many 0x1006 periods, 0 = off) when set; lockstep runs on a
+  /// slow machine need more than the default 3. Leave unset for drives
+  /// without that object.
+  std::optional<std::uint8_t> sync_timeout_factor;
   std::uint16_t drive_heartbeat_ms = 50;         ///< written to 0x1017
   canopen::NodeId master_node_id = 0x7F;         ///< the heartbeat the drive watches
   std::uint16_t master_heartbeat_timeout_ms = 100;  ///< written to 0x1016:01 (0 = none)

@@ -123,8 +123,14 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
   c.geometry.l1_m = robot.number("link1_length_m", c.geometry.l1_m);
   c.geometry.l2_m = robot.number("link2_length_m", c.geometry.l2_m);
 
+  // The controlled point x(q) is the tool centre (TCP at the end of link 2);
+  // a probe tip or cutter of radius r touches the nominal surface y_s when
+  // the centre is at y_s − r, so that is the surface the centre follows.
+  Section tool(root, "tool", path, false);
+  const double tool_radius_m = tool.number("radius_m", 0.005);
+  if (!(tool_radius_m >= 0.0)) tool.fail("radius_m", "must be >= 0");
   Section workpiece(root, "workpiece", path, false);
-  c.trajectory.surface_y_m = workpiece.number("surface_y_m", c.trajectory.surface_y_m);
+  c.trajectory.surface_y_m = workpiece.number("surface_y_m", 0.55) - tool_radius_m;
 
   Section traj(root, "trajectory", path, true);
   auto& t = c.trajectory;
@@ -154,6 +160,7 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
   c.free_motion.adapt = ctl.boolean("adapt_parameters", true);
   c.transition.lambda_in = ctl.number("lambda_in_nm", c.transition.lambda_in);
   c.transition.lambda_p = ctl.number("lambda_p_transition_per_s", c.transition.lambda_p);
+  c.transition.sgn_boundary_rad_s = ctl.number("sgn_boundary_rad_s", c.transition.sgn_boundary_rad_s);
   c.constrained.beta_f = ctl.number("beta_f", c.constrained.beta_f);
   c.constrained.f_nd_n = ctl.number("f_nd_n", c.constrained.f_nd_n);
   c.constrained.Gamma_f = ctl.number("gamma_f", c.constrained.Gamma_f);
@@ -164,6 +171,9 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
   c.supervisor.normal_speed_threshold_m_s =
       ctl.number("normal_speed_threshold_m_s", c.supervisor.normal_speed_threshold_m_s);
   c.supervisor.dwell_s = ctl.number("dwell_s", c.supervisor.dwell_s);
+  c.supervisor.normal_velocity_filter_s =
+      ctl.number("normal_velocity_filter_s", c.supervisor.normal_velocity_filter_s);
+  c.supervisor.max_transition_s = ctl.number("max_transition_s", c.supervisor.max_transition_s);
   c.torque_limit_nm = ctl.vector<2>("torque_limit_nm", c.torque_limit_nm);
   // Pagilla & Yu's tangent t_P points against the feed (Sec. 5.2: with
   // ξ = 1.5 the grinding force opposes the motion); the plant applies
@@ -197,7 +207,7 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
   cfg.devices.master_heartbeat_ms = static_cast<std::uint16_t>(dev.integer("master_heartbeat_ms", 20, 1, 65535));
   cfg.devices.drive_heartbeat_ms = static_cast<std::uint16_t>(dev.integer("drive_heartbeat_ms", 50, 0, 65535));
   cfg.devices.heartbeat_consumer_ms =
-      static_cast<std::uint16_t>(dev.integer("heartbeat_consumer_ms", 200, 0, 65535));
+      static_cast<std::uint16_t>(dev.integer("heartbeat_consumer_ms", cfg.devices.heartbeat_consumer_ms, 0, 65535));
 
   try {
     c.validate();

@@ -4,7 +4,8 @@
 // error naming it): [trajectory] [controller] [pacing]. From the sections it
 // shares with the plant it reads only what it needs, type-checked:
 // [robot] link1_length_m, link2_length_m; [workpiece] surface_y_m (the
-// *nominal* surface: the controller never sees the true one);
+// *nominal* surface: the controller never sees the true one); [tool]
+// radius_m (the tool centre follows the surface offset by the radius);
 // [devices] drive_node_ids, master_node_id, sensor_base, sensor_streaming,
 // sensor_mount_angle_rad, master_heartbeat_ms, drive_heartbeat_ms,
 // heartbeat_consumer_ms, rated_torque_nm.
@@ -36,7 +37,7 @@ struct DevicesConfig {
   double sensor_mount_angle_rad = 0.0; ///< sensor x axis relative to link 2 (along the link)
   std::uint16_t master_heartbeat_ms = 20;
   std::uint16_t drive_heartbeat_ms = 50;
-  std::uint16_t heartbeat_consumer_ms = 200;  ///< drives fault if the master is silent this long
+  std::uint16_t heartbeat_consumer_ms = 500;  ///< drives fault if the master is silent this long
   int tare_samples = 25;              ///< sensor tare: mean of this many samples at start
 };
 

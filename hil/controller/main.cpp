@@ -7,6 +7,7 @@
 //   sample k -> law -> RPDO k (applied by the drives at SYNC k+1).
 #include <signal.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "control/surface_finishing_controller.hpp"
@@ -96,16 +98,16 @@ int run(const Options& opt) {
 
   std::vector<hil::cia402::DriveMasterConfig> drives;
   const auto T_us = static_cast<std::uint32_t>(std::lround(T * 1e6));
-  // 0x1006: the longest expected SYNC spacing. In lockstep there is no fixed
-  // period, so the drives' SYNC-loss supervision gets the lockstep deadline.
-  const auto comm_cycle_us = cfg.pacing.realtime
-                                 ? T_us
-                                 : std::max<std::uint32_t>(T_us, static_cast<std::uint32_t>(
-                                                                     cfg.pacing.lockstep_timeout_s * 1e6));
+  // 0x1006 is the nominal period (the plant integrates one per SYNC). In
+  // lockstep there is no fixed SYNC spacing, so the drives' SYNC-loss
+  // supervision (0x2000 × 0x1006) is widened to the lockstep deadline.
+  const auto lockstep_factor = static_cast<std::uint8_t>(
+      std::clamp<long>(std::lround(std::ceil(cfg.pacing.lockstep_timeout_s / T)) + 1, 3, 255));
   for (auto node : cfg.devices.drive_node_ids) {
     hil::cia402::DriveMasterConfig d;
     d.node_id = node;
-    d.cycle_period_us = comm_cycle_us;
+    d.cycle_period_us = T_us;
+    if (!cfg.pacing.realtime) d.sync_timeout_factor = lockstep_factor;
     d.drive_heartbeat_ms = cfg.devices.drive_heartbeat_ms;
     d.master_node_id = cfg.devices.master_node_id;
     d.master_heartbeat_timeout_ms = cfg.devices.heartbeat_consumer_ms;
@@ -115,6 +117,8 @@ int run(const Options& opt) {
   group_cfg.master_node_id = cfg.devices.master_node_id;
   group_cfg.master_heartbeat_ms = cfg.devices.master_heartbeat_ms;
   group_cfg.cycle_period_us = T_us;
+  group_cfg.lockstep = !cfg.pacing.realtime;
+  group_cfg.lockstep_timeout_us = static_cast<std::uint32_t>(cfg.pacing.lockstep_timeout_s * 1e6);
   group_cfg.drive_heartbeat_timeout_ms =
       static_cast<std::uint16_t>(std::max<int>(3 * cfg.devices.drive_heartbeat_ms, 150));
   std::unique_ptr<hil::cia402::Cia402Group> group;
@@ -326,6 +330,8 @@ int main(int argc, char** argv) {
   app.add_flag("--check", opt.check, "Only check the configuration and exit");
   app.add_option("--log-level", opt.log_level, "trace, debug, info, warn, error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  // Logs on stderr; stdout carries only the --progress lines and results.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("controller"));
   spdlog::set_level(spdlog::level::from_str(opt.log_level));
   spdlog::set_pattern("[controller] %^%l%$ %v");
   struct sigaction sa {};

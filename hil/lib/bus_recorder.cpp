@@ -47,7 +47,9 @@ void BusRecorder::run() {
                                rf->frame};
       log_ << hil::can::to_log_line(entry) << '\n';
       ++count_;
-      if (!rf->frame.extended && rf->frame.id == 0x080) ++syncs_;
+      const auto& f = rf->frame;
+      if (!f.extended && f.id == 0x080) ++syncs_;
+      if (!f.extended && f.id > 0x700 && f.id <= 0x77F && f.length == 1 && f.data[0] == 0x00) ++boot_ups_;
       std::lock_guard lock(mutex_);
       frames_.push_back(rf->frame);
     } else {

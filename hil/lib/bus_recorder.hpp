@@ -28,6 +28,8 @@ class BusRecorder {
   std::size_t frame_count() const { return count_.load(); }
   std::size_t sync_count() const { return syncs_.load(); }
   std::size_t error_events() const { return errors_.load(); }
+  /// CANopen boot-up messages seen (0x700 + node, one byte 0x00).
+  std::size_t boot_ups() const { return boot_ups_.load(); }
   /// Copy of every recorded frame (after stop(), for the bus-load metric).
   std::vector<hil::can::CanFrame> frames() const;
 
@@ -38,7 +40,7 @@ class BusRecorder {
   std::unique_ptr<hil::can::CanBus> bus_;
   std::ofstream log_;
   std::atomic<bool> stop_{false};
-  std::atomic<std::size_t> count_{0}, syncs_{0}, errors_{0};
+  std::atomic<std::size_t> count_{0}, syncs_{0}, errors_{0}, boot_ups_{0};
   mutable std::mutex mutex_;
   std::vector<hil::can::CanFrame> frames_;
   std::thread thread_;

@@ -31,6 +31,8 @@ ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv,
       ::close(err_fd);
       throw std::runtime_error(name_ + ": pipe failed: " + std::strerror(errno));
     }
+  } else if (stdout_path == stderr_path) {
+    out_fd = ::dup(err_fd);  // one log for both streams
   } else {
     out_fd = ::open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (out_fd < 0) {

@@ -12,8 +12,8 @@ namespace hil::runner {
 class ChildProcess {
  public:
   /// Starts `argv[0]` (a path) with `argv`. stderr goes to `stderr_path`;
-  /// stdout to `stdout_path`, or to a pipe readable with read_lines() when
-  /// `stdout_path` is empty. Throws std::runtime_error naming the program
+  /// stdout to `stdout_path` (the same file when the paths are equal), or to
+  /// a pipe readable with read_lines() when `stdout_path` is empty. Throws std::runtime_error naming the program
   /// when it cannot be started (e.g. not built: run cmake --build build).
   ChildProcess(std::string name, std::vector<std::string> argv, const std::string& stderr_path,
                const std::string& stdout_path = {});

@@ -87,11 +87,21 @@ Summary compute_summary(const CsvTable& ctl, const CsvTable& truth,
     }
   }
 
-  // peak_normal_force_n: largest measured f_n in [first contact, + impact window].
+  // The impact window: from the first contact until the steady constrained
+  // phase begins (constrained start + steady_after_s); without a constrained
+  // phase, impact_window_s after the first contact.
+  const double window_end = constrained_start >= 0 ? constrained_start + cfg.steady_after_s
+                                                   : first_contact + cfg.impact_window_s;
+  // peak_normal_force_n: the largest true contact normal force (ground truth,
+  // the plant's maximum over each row's window), as Table 1 compares;
+  // peak_measured_normal_force_n: the largest f_n the controller received.
   if (first_contact >= 0) {
+    for (std::size_t i = 0; i < tt.size(); ++i)
+      if (tt[i] >= first_contact && tt[i] <= window_end)
+        s.peak_normal_force_n = std::max(s.peak_normal_force_n, tfn[i]);
     for (std::size_t i = 0; i < t.size(); ++i)
-      if (t[i] >= first_contact && t[i] <= first_contact + cfg.impact_window_s)
-        s.peak_normal_force_n = std::max(s.peak_normal_force_n, fn[i]);
+      if (t[i] >= first_contact && t[i] <= window_end)
+        s.peak_measured_normal_force_n = std::max(s.peak_measured_normal_force_n, fn[i]);
   }
   // bounces: contact losses after the first contact, until the end of the
   // constrained phase (leaving the surface at B is not a bounce).
@@ -168,6 +178,7 @@ std::string Summary::to_json() const {
   o << "  \"f_nd_n\": " << num(f_nd_n) << ",\n";
   o << "  \"first_contact_s\": " << num(first_contact_s) << ",\n";
   o << "  \"peak_normal_force_n\": " << num(peak_normal_force_n) << ",\n";
+  o << "  \"peak_measured_normal_force_n\": " << num(peak_measured_normal_force_n) << ",\n";
   o << "  \"bounces\": " << bounces << ",\n";
   o << "  \"force_rms_error_n\": " << num(force_rms_error_n) << ",\n";
   o << "  \"force_mean_n\": " << num(force_mean_n) << ",\n";

@@ -14,7 +14,7 @@ namespace hil::runner {
 
 /// Windows and thresholds of the metric definitions ([measure] section).
 struct MeasureConfig {
-  double impact_window_s = 1.0;         ///< peak force: from first contact for this long
+  double impact_window_s = 1.0;         ///< peak force window when no constrained phase follows
   double steady_after_s = 1.0;          ///< steady phase starts this long after entering constrained
   double steady_end_margin_s = 0.2;     ///< ... and ends this long before leaving it
   double contact_on_n = 2.0;            ///< ground-truth contact when true f_n rises above this
@@ -27,7 +27,8 @@ struct MeasureConfig {
 
 struct Summary {
   std::string scenario;
-  double peak_normal_force_n = 0.0;
+  double peak_normal_force_n = 0.0;           ///< true contact force peak (ground truth)
+  double peak_measured_normal_force_n = 0.0;  ///< peak of the f_n the controller received
   int bounces = 0;
   double force_rms_error_n = 0.0;
   double force_mean_n = 0.0;

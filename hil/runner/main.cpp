@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "hil/runner/run_command.hpp"
@@ -52,6 +53,7 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("-j,--jobs", sweep.jobs, "Runs at once, each on its own interface (default: sweep.jobs)");
 
   CLI11_PARSE(app, argc, argv);
+  spdlog::set_default_logger(spdlog::stderr_color_mt("hil"));
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[hil] %^%l%$ %v");
   struct sigaction sa {};

@@ -42,9 +42,8 @@ std::string shell_join(const std::vector<std::string>& args) {
 // Runs `program --config FILE --check`, returns its stderr on failure.
 bool check_config(const std::string& name, const std::string& program, const std::string& config,
                   const std::string& out_dir, std::string& error) {
-  ChildProcess child(name + "-check", {program, "--config", config, "--check"},
-                     (fs::path(out_dir) / (name + "-check.log")).string(),
-                     (fs::path(out_dir) / (name + "-check.out")).string());
+  const std::string log = (fs::path(out_dir) / (name + "-check.log")).string();
+  ChildProcess child(name + "-check", {program, "--config", config, "--check"}, log, log);
   const auto status = child.wait_for(std::chrono::seconds(30));
   if (status && *status == 0) return true;
   error = child.stderr_tail(10);
@@ -129,10 +128,25 @@ int run_scenario(const RunOptions& opt) {
         std::vector<std::string>{plant_bin, "--can", opt.interface, "--config", config, "--truth",
                                  (out / "truth.csv").string(), "--profile",
                                  (out / "profile.csv").string()},
-        (out / "plant.log").string(), (out / "plant.out").string());
-    // The controller waits for the drives' boot-up (or resets them), so no
-    // sleep is needed for correctness; a short one keeps the log tidy.
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        (out / "plant.log").string(), (out / "plant.log").string());
+    // Start the controller once the plant is up: its two drives send their
+    // CANopen boot-up messages when the process has started (as a powered
+    // cell would be before the controller starts).
+    const auto boot_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (recorder->boot_ups() < 2 && std::chrono::steady_clock::now() < boot_deadline) {
+      if (auto st = plant->poll()) {
+        spdlog::error("plant ended at start-up ({}):\n{}", ChildProcess::describe_status(*st),
+                      plant->stderr_tail());
+        return 1;
+      }
+      if (stop_requested()) return 130;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (recorder->boot_ups() < 2) {
+      spdlog::error("the plant sent no boot-up messages on {} within 30 s:\n{}", opt.interface,
+                    plant->stderr_tail());
+      return 1;
+    }
     controller = std::make_unique<ChildProcess>(
         "controller",
         std::vector<std::string>{controller_bin, "--can", opt.interface, "--config", config,

@@ -64,7 +64,7 @@ TEST(PhaseSupervisor, ConstrainedOnlyAfterNormalVelocityStaysSmallForTheDwell) {
 
 TEST(PhaseSupervisor, FilterIgnoresZeroMeanChatterButNotARealBounce) {
   PhaseSupervisor s;  // default 20 ms filter
-  s.update(in(6.0, 0.0, 0.0, Segment::kFeedAB));  // landed at A → transition
+  s.update(in(6.0, 20.0, 0.0, Segment::kApproachDA));  // impact → transition
   ASSERT_EQ(s.phase(), Phase::kTransition);
   double t = 6.0;
   // ±0.02 m/s chatter with a 24 ms period (what Eq. 25 does with the bus delay).
@@ -77,17 +77,27 @@ TEST(PhaseSupervisor, FilterIgnoresZeroMeanChatterButNotARealBounce) {
   EXPECT_EQ(ev->to, Phase::kConstrained);
 
   PhaseSupervisor s2;
-  s2.update(in(6.0, 0.0, 0.0, Segment::kFeedAB));
+  s2.update(in(6.0, 20.0, 0.0, Segment::kApproachDA));
   t = 6.0;
   for (int k = 0; k < 100; ++k) {
     EXPECT_FALSE(s2.update(in(t += 0.004, 0.0, 0.05, Segment::kFeedAB)));  // leaving at 5 cm/s
   }
 }
 
-TEST(PhaseSupervisor, LandingAtAWithoutImpactEntersTransition) {
+TEST(PhaseSupervisor, LandingAtAAtRestWithoutImpactStartsForceControl) {
   PhaseSupervisor s;
   EXPECT_FALSE(s.update(in(5.996, 0.0, 0.0, Segment::kApproachDA)));
   const auto ev = s.update(in(6.0, 0.0, 0.0, Segment::kFeedAB));
+  ASSERT_TRUE(ev);
+  EXPECT_EQ(ev->kind, SwitchCause::kLandedAtA);
+  EXPECT_EQ(ev->to, Phase::kConstrained);  // v_n already in the band: nothing to dissipate
+}
+
+TEST(PhaseSupervisor, LandingAtAStillMovingEntersTransition) {
+  SupervisorParams p = unfiltered();
+  PhaseSupervisor s(p);
+  EXPECT_FALSE(s.update(in(5.996, 0.0, -0.05, Segment::kApproachDA)));
+  const auto ev = s.update(in(6.0, 0.0, -0.05, Segment::kFeedAB));
   ASSERT_TRUE(ev);
   EXPECT_EQ(ev->kind, SwitchCause::kLandedAtA);
   EXPECT_EQ(ev->to, Phase::kTransition);
@@ -126,6 +136,22 @@ TEST(PhaseSupervisor, TransitionAlsoEndsAtBIfContactNeverSettled) {
   ASSERT_TRUE(ev);
   EXPECT_EQ(ev->from, Phase::kTransition);
   EXPECT_EQ(ev->to, Phase::kFree);
+}
+
+TEST(PhaseSupervisor, TransitionThatNeverSettlesEndsAfterItsLimit) {
+  SupervisorParams p = unfiltered();
+  p.max_transition_s = 0.5;
+  PhaseSupervisor s(p);
+  ASSERT_TRUE(s.update(in(1.0, 20.0, -0.05, Segment::kApproachDA)));
+  // Chatter of +/-0.05 m/s never stays in the 0.01 m/s band.
+  for (int k = 1; k < 125; ++k) {
+    EXPECT_FALSE(s.update(in(1.0 + 0.004 * k, 20.0, (k % 2) ? 0.05 : -0.05, Segment::kFeedAB))) << k;
+  }
+  const auto ev = s.update(in(1.5, 20.0, 0.05, Segment::kFeedAB));
+  ASSERT_TRUE(ev);
+  EXPECT_EQ(ev->to, Phase::kConstrained);
+  EXPECT_EQ(ev->kind, SwitchCause::kTransitionTimeout);
+  EXPECT_NE(std::string(ev->cause()).find("0.500 s"), std::string::npos);
 }
 
 TEST(PhaseSupervisor, DirectSwitchGoesFromFreeToConstrainedAtTheFirstImpact) {

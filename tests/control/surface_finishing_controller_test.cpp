@@ -68,17 +68,17 @@ TEST(SurfaceFinishingController, DefaultConfigIsTheDocumentedOne) {
   EXPECT_EQ(cfg.torque_limit_nm, Vector2(245.0, 40.0));
 }
 
-TEST(SurfaceFinishingController, FullTaskAtZetaZeroPassesThePhasesInOrderAndReturnsHome) {
+TEST(SurfaceFinishingController, FullTaskAtZetaZeroLandsAtRestRegulatesTheForceAndReturnsHome) {
   const ControllerConfig cfg;
   const TaskRun run = run_task(cfg, 0.0);
-  ASSERT_EQ(run.events.size(), 3u);
+  // Lands at A at rest (ζ = 0: no impact), so force control starts at once.
+  ASSERT_EQ(run.events.size(), 2u);
   EXPECT_EQ(run.events[0].from, Phase::kFree);
-  EXPECT_EQ(run.events[0].to, Phase::kTransition);
+  EXPECT_EQ(run.events[0].to, Phase::kConstrained);
+  EXPECT_EQ(run.events[0].kind, SwitchCause::kLandedAtA);
   EXPECT_NEAR(run.events[0].t_s, 6.0, 0.05);  // lands at A
-  EXPECT_EQ(run.events[1].to, Phase::kConstrained);
-  EXPECT_LT(run.events[1].t_s, 6.5);
-  EXPECT_EQ(run.events[2].to, Phase::kFree);
-  EXPECT_NEAR(run.events[2].t_s, 10.0, 1e-9);
+  EXPECT_EQ(run.events[1].to, Phase::kFree);
+  EXPECT_NEAR(run.events[1].t_s, 10.0, 1e-9);
   EXPECT_EQ(run.contact_losses, 0);
   EXPECT_LT(run.peak_f_n, 1.5 * 45.0);
   EXPECT_LT(run.max_free_error_m, 0.01);
@@ -94,9 +94,9 @@ TEST(SurfaceFinishingController, FullTaskAtZetaZeroPassesThePhasesInOrderAndRetu
 
 TEST(SurfaceFinishingController, FullTaskAlsoWorksAtOneMillisecondPeriod) {
   const TaskRun run = run_task(ControllerConfig{}, 0.0, 13.0, 0.001);
-  ASSERT_EQ(run.events.size(), 3u);
-  EXPECT_EQ(run.events[1].to, Phase::kConstrained);
-  EXPECT_EQ(run.events[2].kind, SwitchCause::kReachedB);
+  ASSERT_EQ(run.events.size(), 2u);
+  EXPECT_EQ(run.events[0].to, Phase::kConstrained);
+  EXPECT_EQ(run.events[1].kind, SwitchCause::kReachedB);
   EXPECT_EQ(run.contact_losses, 0);
   EXPECT_LT(run.peak_f_n, 1.5 * 45.0);
   EXPECT_LT((run.final_x - Vector2(0.20, 0.35)).norm(), 2e-3);

@@ -40,7 +40,8 @@ TEST(Metrics, DefinitionsOnASyntheticRun) {
   const auto s = compute_summary(CsvTable::read(path_of("ctl.csv")), CsvTable::read(path_of("truth.csv")),
                                  std::nullopt, cfg);
   EXPECT_NEAR(s.first_contact_s, 1.0, 0.0041);
-  EXPECT_NEAR(s.peak_normal_force_n, 110.0, 1e-9);
+  EXPECT_NEAR(s.peak_normal_force_n, 110.0, 1e-9);           // truth
+  EXPECT_NEAR(s.peak_measured_normal_force_n, 110.0, 1e-9);  // controller log
   EXPECT_EQ(s.bounces, 1);  // the 1.1-1.15 s gap; leaving at 3.0 s is not a bounce
   EXPECT_NEAR(s.force_mean_n, 45.0, 0.05);
   EXPECT_NEAR(s.force_rms_error_n, 1.0, 1e-9);

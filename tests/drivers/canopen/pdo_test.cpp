@@ -171,6 +171,13 @@ TEST(Pdo, EventTriggerObjectLimitsSendingToItsOwnChanges) {
   ASSERT_EQ(frames.size(), 1u);
   EXPECT_EQ(get_le<std::uint16_t>(frames[0].data.data()), 0x0237);
   EXPECT_EQ(get_le<std::int16_t>(frames[0].data.data() + 2), 123);  // carries the current torque
+  // The trigger survives a reload of the mapping (a master remapping over SDO).
+  f.node.pdo().reload();
+  f.node.process(22000);  // a reloaded PDO sends its current values once
+  EXPECT_EQ(with_id(f.master_frames(), id).size(), 1u);
+  f.node.od().put<std::int16_t>(0x6077, 0, 99);
+  f.node.process(25000);
+  EXPECT_TRUE(with_id(f.master_frames(), id).empty());
   // A trigger object that is not mapped means "any mapped data" again.
   f.node.pdo().set_event_trigger(2, 0x2000, 0);
   f.node.od().put<std::int16_t>(0x6077, 0, 7);
