@@ -317,7 +317,7 @@ PlantConfig parse_plant_config(const std::string& text, const std::string& sourc
                "sensor_sample_period_s", "sensor_cutoff_hz", "sensor_noise_n", "sensor_noise_nm", "sensor_offset_n",
                "sensor_offset_nm", "sensor_range_n", "sensor_range_nm", "sensor_seed", "sensor_mount_angle_rad",
                "drive1_node_id", "drive2_node_id", "master_node_id", "sensor_base", "sensor_streaming",
-               "master_heartbeat_ms", "drive_heartbeat_ms", "heartbeat_consumer_ms", "rated_torque_nm"});
+               "master_heartbeat_ms", "drive_heartbeat_ms", "heartbeat_consumer_ms", "drive_heartbeat_timeout_ms", "rated_torque_nm"});
     auto& d = c.devices;
     const auto lim = s.fixed<2>("torque_limit_nm", {245.0, 40.0});
     const double Tt = s.non_negative("torque_time_constant_s", 0.001);

@@ -160,7 +160,9 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
   c.free_motion.adapt = ctl.boolean("adapt_parameters", true);
   c.transition.lambda_in = ctl.number("lambda_in_nm", c.transition.lambda_in);
   c.transition.lambda_p = ctl.number("lambda_p_transition_per_s", c.transition.lambda_p);
-  c.transition.sgn_boundary_rad_s = ctl.number("sgn_boundary_rad_s", c.transition.sgn_boundary_rad_s);
+  // Default boundary layer 0.1 rad/s: with the 4 ms bus delay the pure relay
+  // of Eq. 25 chatters at ~25 Hz and makes the tool bounce (docs/control.md).
+  c.transition.sgn_boundary_rad_s = ctl.number("sgn_boundary_rad_s", 0.1);
   c.constrained.beta_f = ctl.number("beta_f", c.constrained.beta_f);
   c.constrained.f_nd_n = ctl.number("f_nd_n", c.constrained.f_nd_n);
   c.constrained.Gamma_f = ctl.number("gamma_f", c.constrained.Gamma_f);
@@ -193,6 +195,9 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
   cfg.pacing.lockstep_timeout_s = pacing.number("lockstep_timeout_s", cfg.pacing.lockstep_timeout_s);
   pacing.positive("lockstep_timeout_s", cfg.pacing.lockstep_timeout_s);
   cfg.pacing.extra_time_s = pacing.number("extra_time_s", cfg.pacing.extra_time_s);
+  cfg.pacing.enable_step_timeout_s =
+      pacing.number("enable_step_timeout_s", cfg.pacing.realtime ? 0.4 : 2.0);
+  pacing.positive("enable_step_timeout_s", cfg.pacing.enable_step_timeout_s);
   pacing.finish();
 
   Section dev(root, "devices", path, false);
@@ -208,6 +213,8 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
   cfg.devices.drive_heartbeat_ms = static_cast<std::uint16_t>(dev.integer("drive_heartbeat_ms", 50, 0, 65535));
   cfg.devices.heartbeat_consumer_ms =
       static_cast<std::uint16_t>(dev.integer("heartbeat_consumer_ms", cfg.devices.heartbeat_consumer_ms, 0, 65535));
+  cfg.devices.drive_heartbeat_timeout_ms = static_cast<std::uint16_t>(
+      dev.integer("drive_heartbeat_timeout_ms", cfg.pacing.realtime ? 150 : 1000, 0, 65535));
 
   try {
     c.validate();

@@ -27,6 +27,9 @@ struct PacingConfig {
   double deadline_fraction = 0.8;    ///< realtime: feedback due within this fraction of T
   double lockstep_timeout_s = 0.5;   ///< lockstep: feedback due within this time [s]
   double extra_time_s = 0.0;         ///< run this long after the task ends [s]
+  /// Longest stay in one CiA 402 state while enabling [s] (standard masters
+  /// 0.4 s; lockstep runs on a slow machine get 2 s by default).
+  double enable_step_timeout_s = 0.4;
 };
 
 struct DevicesConfig {
@@ -38,6 +41,9 @@ struct DevicesConfig {
   std::uint16_t master_heartbeat_ms = 20;
   std::uint16_t drive_heartbeat_ms = 50;
   std::uint16_t heartbeat_consumer_ms = 500;  ///< drives fault if the master is silent this long
+  /// The master stops when a drive's heartbeat is silent this long (default
+  /// 150 ms realtime, 1000 ms lockstep).
+  std::uint16_t drive_heartbeat_timeout_ms = 150;
   int tare_samples = 25;              ///< sensor tare: mean of this many samples at start
 };
 

@@ -111,6 +111,7 @@ int run(const Options& opt) {
     d.drive_heartbeat_ms = cfg.devices.drive_heartbeat_ms;
     d.master_node_id = cfg.devices.master_node_id;
     d.master_heartbeat_timeout_ms = cfg.devices.heartbeat_consumer_ms;
+    d.step_timeout = std::chrono::milliseconds(std::lround(cfg.pacing.enable_step_timeout_s * 1e3));
     drives.push_back(d);
   }
   hil::cia402::GroupConfig group_cfg;
@@ -119,8 +120,7 @@ int run(const Options& opt) {
   group_cfg.cycle_period_us = T_us;
   group_cfg.lockstep = !cfg.pacing.realtime;
   group_cfg.lockstep_timeout_us = static_cast<std::uint32_t>(cfg.pacing.lockstep_timeout_s * 1e6);
-  group_cfg.drive_heartbeat_timeout_ms =
-      static_cast<std::uint16_t>(std::max<int>(3 * cfg.devices.drive_heartbeat_ms, 150));
+  group_cfg.drive_heartbeat_timeout_ms = cfg.devices.drive_heartbeat_timeout_ms;
   std::unique_ptr<hil::cia402::Cia402Group> group;
   try {
     group = std::make_unique<hil::cia402::Cia402Group>(*bus, drives, group_cfg);
