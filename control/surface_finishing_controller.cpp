@@ -5,6 +5,7 @@
 #include <string>
 
 #include "control/control_error.hpp"
+#include "control/gain_checks.hpp"
 
 namespace hil::control {
 
@@ -43,6 +44,7 @@ void ControllerConfig::validate() const {
   constrained.validate();
   supervisor.validate();
   nominal_surface(*this).validate();
+  detail::require_positive("ControllerConfig.f_nd_ramp_s", f_nd_ramp_s, "s", true);
   for (int i = 0; i < 2; ++i) {
     if (!std::isfinite(torque_limit_nm(i)) || torque_limit_nm(i) <= 0.0) {
       throw ConfigError("ControllerConfig.torque_limit_nm[" + std::to_string(i) +
@@ -60,7 +62,8 @@ SurfaceFinishingController::SurfaceFinishingController(const ControllerConfig& c
       free_law_(config_.free_motion),
       transition_law_(config_.transition),
       constrained_law_(config_.constrained),
-      supervisor_(config_.supervisor) {}
+      supervisor_(config_.supervisor),
+      f_nd_target_n_(config_.constrained.f_nd_n) {}
 
 void SurfaceFinishingController::reset() noexcept {
   free_law_.reset();
@@ -69,6 +72,7 @@ void SurfaceFinishingController::reset() noexcept {
   supervisor_.reset();
   constraint_.set_surface_point(nominal_surface(config_).surface_point_m);
   have_ref_ = false;
+  constrained_law_.set_f_nd_n(f_nd_target_n_);
 }
 
 Vector2 SurfaceFinishingController::home_joint_position_rad() const noexcept {
@@ -133,7 +137,11 @@ Output SurfaceFinishingController::step(const Measurement& m) noexcept {
       // constraint is where the tool is now (Sec. 3.2).
       constraint_.set_surface_point(x);
     }
-    if (out.event->to == Phase::kConstrained) constrained_law_.reset_force_integral();
+    if (out.event->to == Phase::kConstrained) {
+      constrained_law_.reset_force_integral();
+      constrained_since_s_ = m.t_s;
+      f_nd_ramp_start_n_ = std::max(0.0, m.f_n_n);
+    }
   }
   const Phase phase = supervisor_.phase();
 
@@ -163,9 +171,16 @@ Output SurfaceFinishingController::step(const Measurement& m) noexcept {
     case Phase::kTransition:
       law = transition_law_.compute(m, ref, free_law_.beta_hat(), constraint_);
       break;
-    case Phase::kConstrained:
+    case Phase::kConstrained: {
+      double w = 1.0;
+      if (config_.f_nd_ramp_s > 0.0) {
+        const double tau_r = std::clamp((m.t_s - constrained_since_s_) / config_.f_nd_ramp_s, 0.0, 1.0);
+        w = tau_r * tau_r * (3.0 - 2.0 * tau_r);  // smoothstep
+      }
+      constrained_law_.set_f_nd_n(f_nd_ramp_start_n_ + w * (f_nd_target_n_ - f_nd_ramp_start_n_));
       law = constrained_law_.compute(m, ref, free_law_.beta_hat(), constraint_);
       break;
+    }
   }
 
   // Clamp.

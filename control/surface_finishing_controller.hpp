@@ -43,6 +43,11 @@ struct ControllerConfig {
   ConstrainedGains constrained;
   SupervisorParams supervisor;
   Vector2 torque_limit_nm = Vector2(245.0, 40.0);  ///< |τ_i| clamp [N·m]
+  /// On entering constrained motion the desired force ramps from the
+  /// measured f_n (>= 0) to f_nd over this time with a smooth (C¹) step, so
+  /// the integral force term does not drive the tool into the part at speed
+  /// (0 = a step to f_nd, the paper's form) [s].
+  double f_nd_ramp_s = 0.3;
   /// Sign s of the surface tangent t = s·(1, 0) along which f_t and the
   /// grinding relation f_t = ξ f_n are taken (+1: CELL.md). See
   /// docs/control.md §Grinding sign before changing it.
@@ -109,7 +114,7 @@ class SurfaceFinishingController {
   const Vector3& beta_hat() const noexcept { return free_law_.beta_hat(); }
   double xi_hat() const noexcept { return constrained_law_.xi_hat(); }
   /// Desired normal force [N] of the constrained law; cycle-safe.
-  void set_f_nd_n(double f_nd_n) noexcept { constrained_law_.set_f_nd_n(f_nd_n); }
+  void set_f_nd_n(double f_nd_n) noexcept { f_nd_target_n_ = f_nd_n; }
 
  private:
   TaskSample adjusted_sample(const TaskSample& nominal) const noexcept;
@@ -124,6 +129,9 @@ class SurfaceFinishingController {
   PhaseSupervisor supervisor_;
   JointReference last_ref_;
   bool have_ref_ = false;
+  double f_nd_target_n_ = 45.0;      // f_nd the ramp ends at [N]
+  double f_nd_ramp_start_n_ = 0.0;   // f_n when constrained motion began [N]
+  double constrained_since_s_ = 0.0; // when constrained motion began [s]
 };
 
 }  // namespace hil::control

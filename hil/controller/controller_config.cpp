@@ -165,6 +165,7 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
   c.transition.sgn_boundary_rad_s = ctl.number("sgn_boundary_rad_s", 0.1);
   c.constrained.beta_f = ctl.number("beta_f", c.constrained.beta_f);
   c.constrained.f_nd_n = ctl.number("f_nd_n", c.constrained.f_nd_n);
+  c.f_nd_ramp_s = ctl.number("f_nd_ramp_s", c.f_nd_ramp_s);
   c.constrained.Gamma_f = ctl.number("gamma_f", c.constrained.Gamma_f);
   c.constrained.xi_hat_0 = ctl.number("xi_hat0", c.constrained.xi_hat_0);
   c.constrained.adapt_xi = ctl.boolean("adapt_xi", true);

@@ -1,6 +1,7 @@
 #include "hil/lib/bus_load.hpp"
 
 #include <algorithm>
+#include <vector>
 
 namespace hil::runner {
 
@@ -14,11 +15,13 @@ BusLoad compute_bus_load(std::span<const hil::can::CanFrame> frames, double peri
                          double bitrate_bps, double max_utilisation) {
   BusLoad load;
   double current = 0.0, total = 0.0;
+  std::vector<double> per_cycle;
   bool in_cycle = false;
   auto close_cycle = [&] {
     if (!in_cycle) return;
     ++load.cycles;
     total += current;
+    per_cycle.push_back(current);
     load.bits_per_cycle_worst = std::max(load.bits_per_cycle_worst, current);
   };
   for (const auto& f : frames) {
@@ -33,7 +36,11 @@ BusLoad compute_bus_load(std::span<const hil::can::CanFrame> frames, double peri
   // The last cycle may be cut short by the end of the recording: count it
   // only if it is the only one.
   if (load.cycles == 0) close_cycle();
-  if (load.cycles > 0) load.bits_per_cycle_mean = total / static_cast<double>(load.cycles);
+  if (load.cycles > 0) {
+    load.bits_per_cycle_mean = total / static_cast<double>(load.cycles);
+    std::nth_element(per_cycle.begin(), per_cycle.begin() + per_cycle.size() / 2, per_cycle.end());
+    load.bits_per_cycle_median = per_cycle[per_cycle.size() / 2];
+  }
   if (load.bits_per_cycle_worst > 0) {
     load.max_rate_hz = max_utilisation * bitrate_bps / load.bits_per_cycle_worst;
     load.utilisation_at_period = load.bits_per_cycle_worst / (bitrate_bps * period_s);

@@ -22,6 +22,7 @@ struct BusLoad {
   std::size_t cycles = 0;               ///< control cycles (SYNC frames) seen
   double bits_per_cycle_worst = 0.0;    ///< largest sum over one cycle
   double bits_per_cycle_mean = 0.0;
+  double bits_per_cycle_median = 0.0;   ///< the typical cycle (heartbeats and bring-up aside)
   double max_rate_hz = 0.0;             ///< highest cycle rate under `max_utilisation`
   double utilisation_at_period = 0.0;   ///< worst cycle's bits / (bitrate · period)
 };

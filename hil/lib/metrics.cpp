@@ -197,6 +197,7 @@ std::string Summary::to_json() const {
   o << "  \"max_cycle_compute_us\": " << num(max_cycle_compute_us) << ",\n";
   o << "  \"bus_load_worst_case\": {\"bits_per_cycle\": " << num(bus_load.bits_per_cycle_worst)
     << ", \"bits_per_cycle_mean\": " << num(bus_load.bits_per_cycle_mean)
+    << ", \"bits_per_cycle_median\": " << num(bus_load.bits_per_cycle_median)
     << ", \"utilisation_at_period\": " << num(bus_load.utilisation_at_period)
     << ", \"max_rate_hz_at_70_percent\": " << num(bus_load.max_rate_hz)
     << ", \"cycles\": " << bus_load.cycles << "},\n";

@@ -34,6 +34,7 @@ TEST(BusLoad, IssueExampleCycleGives765BitsAnd915Hz) {
   const auto load = compute_bus_load(frames, 0.004);
   EXPECT_EQ(load.cycles, 2u);  // the last cycle may be cut by the end of a recording: not counted
   EXPECT_DOUBLE_EQ(load.bits_per_cycle_worst, 765.0);
+  EXPECT_DOUBLE_EQ(load.bits_per_cycle_median, 765.0);
   EXPECT_NEAR(load.max_rate_hz, 0.7e6 / 765.0, 1e-9);  // 915.0 Hz
   EXPECT_NEAR(load.utilisation_at_period, 765.0 / 4000.0, 1e-12);
 }
