@@ -182,8 +182,7 @@ TEST(ControllerRealtime, RunsTheTaskAt4msAndReportsOverruns) {
   ASSERT_TRUE(std::regex_search(r.output, m, std::regex(R"(overruns (\d+) of (\d+) cycles)"))) << r.output;
   EXPECT_EQ(std::stoi(m[2]), 1525);
   std::printf("realtime 4 ms: %s overruns of %s cycles\n", m[1].str().c_str(), m[2].str().c_str());
-  // The log's cycle_us column: every cycle finished (SYNC to RPDO) — and the
-  // SYNC spacing is the period: t_s advances by exactly 4 ms per cycle.
+  // Every cycle was logged.
   std::ifstream in(log);
   std::string line;
   std::getline(in, line);
