@@ -105,6 +105,25 @@ TEST(Cia402Group, ErrorNamesTheDriveAndTheStateItIsStuckIn) {
   }
 }
 
+TEST(Cia402Group, TorqueActualAloneDoesNotSendTheEventTpdo2) {
+  const std::uint32_t rated_mnm = 40'000;
+  DriveBench b;
+  b.add_drive(drive_params(1, rated_mnm));
+  b.drive(0).set_cycle_callback([&](Cia402Drive& d, const canopen::SyncEvent&) {
+    d.set_feedback(0.0, 0.0, d.applied_torque_nm());
+  });
+  RealtimeDrives rt(b);
+  Cia402Group group(*b.master_bus, {master_config(1)}, group_config());  // TPDO2 type 0xFF
+  group.bring_up();
+  const double before = group.state(0).torque_actual_nm;
+  const DriveCommand cmd[1] = {{12.5}};
+  for (int k = 0; k < 4; ++k) run_cycle(group, cmd);
+  // The drive applies 12.52 N·m, but its statusword did not change: no TPDO2.
+  EXPECT_NEAR(b.drive(0).applied_torque_nm(), 313.0 * 40.0 / 1000.0, 1e-12);
+  EXPECT_DOUBLE_EQ(group.state(0).torque_actual_nm, before);
+  group.shutdown();
+}
+
 TEST(Cia402Group, CyclicExchangeConvertsUnitsAtTheEdge) {
   const std::uint32_t rated_mnm = 40'000;  // 40 N·m
   DriveBench b;
@@ -114,7 +133,11 @@ TEST(Cia402Group, CyclicExchangeConvertsUnitsAtTheEdge) {
     d.set_feedback(q, qd, d.applied_torque_nm());
   });
   RealtimeDrives rt(b);
-  Cia402Group group(*b.master_bus, {master_config(1)}, group_config());
+  // TPDO2 {statusword, torque actual} every SYNC here, so the torque actual
+  // follows the command (by default it goes out on a statusword change only).
+  auto mc = master_config(1);
+  mc.tpdo2_transmission_type = 1;
+  Cia402Group group(*b.master_bus, {mc}, group_config());
   group.bring_up();
   const DriveCommand cmd[1] = {{12.5}};
   run_cycle(group, cmd);  // RPDO k sent; applied at SYNC k+1
