@@ -28,6 +28,8 @@ def load_csv(path):
         return None
     with open(path) as f:
         header = f.readline().strip().split(",")
+        if not f.readline().strip():
+            return None  # header only: nothing to plot
     data = np.genfromtxt(path, delimiter=",", skip_header=1, dtype=None, encoding="utf-8",
                          names=header)
     if data.size == 0:
