@@ -25,9 +25,6 @@ BusLoad compute_bus_load(std::span<const hil::can::CanFrame> frames, double peri
     load.bits_per_cycle_worst = std::max(load.bits_per_cycle_worst, current);
   };
   for (const auto& f : frames) {
-    // Heartbeats (0x701..0x77F) are periodic in wall-clock time, not per
-    // control cycle: they are not part of the cycle's budget.
-    if (!f.extended && f.id > 0x700 && f.id <= 0x77F) continue;
     const bool is_sync = !f.extended && f.id == 0x080;
     if (is_sync) {
       close_cycle();

@@ -6,8 +6,6 @@
 // e.g. SYNC (n = 0) 55 bits, a 4-byte RPDO 95, an 8-byte TPDO 135.
 // CAN FD frames are counted at the nominal rate with the same formula over
 // their payload (a conservative upper bound without bit-rate switching).
-// Heartbeats (0x701..0x77F) are not counted: they are periodic in time (a
-// 65-bit frame every 20 or 50 ms), not part of a control cycle.
 #pragma once
 
 #include <cstddef>

@@ -39,15 +39,6 @@ TEST(BusLoad, IssueExampleCycleGives765BitsAnd915Hz) {
   EXPECT_NEAR(load.utilisation_at_period, 765.0 / 4000.0, 1e-12);
 }
 
-TEST(BusLoad, HeartbeatsAreNotPartOfTheCycle) {
-  std::vector<CanFrame> frames = {CanFrame::classic(0x080, {}), CanFrame::classic(0x77F, {5}),
-                                  CanFrame::classic(0x701, {5}), CanFrame::classic(0x080, {}),
-                                  CanFrame::classic(0x080, {})};
-  const auto load = compute_bus_load(frames, 0.004);
-  EXPECT_EQ(load.cycles, 2u);
-  EXPECT_DOUBLE_EQ(load.bits_per_cycle_worst, 55.0);
-}
-
 TEST(BusLoad, BringUpBeforeTheFirstSyncIsNotCounted) {
   std::vector<CanFrame> frames = {CanFrame::classic(0x601, {0, 0, 0, 0, 0, 0, 0, 0}),
                                   CanFrame::classic(0x080, {}), CanFrame::classic(0x201, {0, 0})};

@@ -98,11 +98,17 @@ TEST(HilRun, SurfaceFollowingRegulatesTheNormalForce) {
   EXPECT_EQ(number(json, "cycles"), 1500.0 + 25.0) << json;
   // Bus: SYNC + READ_SG + 2 TPDO1 + 2 sensor replies + 2 RPDO1 at least.
   EXPECT_GE(number(json, "bits_per_cycle"), 55.0 + 55.0 + 2 * 135.0 + 135.0 + 115.0 + 2 * 95.0);
-  // The typical cycle is exactly that, 820 bits: TPDO2 goes out only on a
-  // statusword change, not with every new torque value (+2 x 95 bits).
-  // (Heartbeats are wall-clock periodic, so their share per lockstep cycle
-  // depends on the machine's speed: the mean is not checked.)
-  EXPECT_DOUBLE_EQ(number(json, "bits_per_cycle_median"), 820.0) << json;
+  // TPDO2 {statusword, torque actual} goes out on a statusword change only,
+  // not with every new torque value: a handful per drive (the enable walk,
+  // the shutdown), not one per cycle.
+  {
+    std::ifstream bus(out / "bus.log");
+    std::string line;
+    int tpdo2 = 0;
+    while (std::getline(bus, line))
+      if (line.find(" 281#") != std::string::npos || line.find(" 282#") != std::string::npos) ++tpdo2;
+    EXPECT_LT(tpdo2, 30) << "TPDO2 frames in bus.log";
+  }
   for (const char* f : {"controller.csv", "truth.csv", "bus.log", "scenario.toml"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   // The recorded bus log is candump -l text that candump's parsers accept.
