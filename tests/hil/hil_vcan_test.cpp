@@ -171,16 +171,20 @@ TEST(HilRun, ADyingChildFailsTheRunWithItsError) {
 // overrun count is a measurement (quoted in the notes), not asserted.
 TEST(ControllerRealtime, RunsTheTaskAt4msAndReportsOverruns) {
   const std::string b = kBin + "/";
+  // All on one CPU: under TCG a wake-up across vCPUs costs milliseconds, on
+  // one vCPU a frame round trip is ~0.2 ms (bench_socketcan).
+  const std::string one_cpu = "taskset -c 0 ";
   // Joint angles of home C = (0.20, 0.35) m, elbow up; load inertias close
   // to the arm's diagonal of M at C (p1 + 2 p3 cos q2 ≈ 3.0, p2 = 0.12 kg·m²).
   const std::string devices =
-      b + "drive-emu --can vcan0 --node-id 1 --inertia-kgm2 3.0 --viscous-nms 1 --rated-torque-nm 245 "
+      one_cpu + b + "drive-emu --can vcan0 --node-id 1 --inertia-kgm2 3.0 --viscous-nms 1 --rated-torque-nm 245 "
           "--initial-position-rad 0.157748598617655 >/dev/null 2>&1 & " +
-      b + "drive-emu --can vcan0 --node-id 2 --inertia-kgm2 0.12 --viscous-nms 0.1 --rated-torque-nm 40 "
+      one_cpu + b + "drive-emu --can vcan0 --node-id 2 --inertia-kgm2 0.12 --viscous-nms 0.1 --rated-torque-nm 40 "
           "--initial-position-rad 2.237946866091115 >/dev/null 2>&1 & " +
-      b + "ft-emu --can vcan0 --base 1 >/dev/null 2>&1 & sleep 1; ";
+      one_cpu + b + "ft-emu --can vcan0 --base 1 >/dev/null 2>&1 & sleep 1; ";
   const auto log = fs::temp_directory_path() / "controller_realtime.csv";
-  const auto r = run(devices + b + "controller --can vcan0 --config " + kShort + " --pacing realtime --log " +
+  const auto r = run(devices + one_cpu + b + "controller --can vcan0 --config " + kSrc +
+                     "/tests/hil/realtime_4ms.toml --log " +
                      log.string() + "; rc=$?; pkill -f '^" + b + "drive-emu'; pkill -f '^" + b +
                      "ft-emu'; exit $rc");
   ASSERT_EQ(r.status, 0) << r.output;
