@@ -199,6 +199,7 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
   cfg.pacing.enable_step_timeout_s =
       pacing.number("enable_step_timeout_s", cfg.pacing.realtime ? 0.4 : 2.0);
   pacing.positive("enable_step_timeout_s", cfg.pacing.enable_step_timeout_s);
+  cfg.pacing.max_late_cycles = static_cast<int>(pacing.integer("max_late_cycles", 2, 0, 100));
   pacing.finish();
 
   Section dev(root, "devices", path, false);

@@ -30,6 +30,10 @@ struct PacingConfig {
   /// Longest stay in one CiA 402 state while enabling [s] (standard masters
   /// 0.4 s; lockstep runs on a slow machine get 2 s by default).
   double enable_step_timeout_s = 0.4;
+  /// Feedback (TPDOs, wrench) missing its deadline this many cycles in a
+  /// row is tolerated (the last measurement is held; counted as overruns);
+  /// one more is a fault.
+  int max_late_cycles = 2;
 };
 
 struct DevicesConfig {

@@ -151,6 +151,8 @@ int run(const Options& opt) {
   int exit_code = 0;
   std::string fault;
   long overruns = 0;
+  long late_cycles = 0;
+  int consecutive_late = 0;
   std::array<hil::cia402::DriveCommand, 2> command{};
   hil::ati::FtSample last_sample;
   double next_progress_s = 0.0;
@@ -184,21 +186,38 @@ int run(const Options& opt) {
       return sample.has_value();
     });
     if (!sample) sample = sensor.poll_result();
+    bool late = false;
     if (!st.complete || !sample) {
       const double budget_ms = std::chrono::duration<double, std::milli>(feedback_budget).count();
+      std::string what;
       if (!st.complete) {
-        fault = "cycle " + std::to_string(k) + ": no TPDO from drive(s)";
+        what = "no TPDO from drive(s)";
         for (std::size_t i = 0; i < 2; ++i)
-          if (st.missing_mask & (1u << i)) fault += " " + std::to_string(cfg.devices.drive_node_ids[i]);
+          if (st.missing_mask & (1u << i)) what += " " + std::to_string(cfg.devices.drive_node_ids[i]);
       } else {
-        sensor.missing();
-        fault = "cycle " + std::to_string(k) + ": no F/T sensor reply (base 0x" +
-                fmt::format("{:02X}", cfg.devices.sensor_base) + ")";
+        what = "no F/T sensor reply (base 0x" + fmt::format("{:02X}", cfg.devices.sensor_base) + ")";
       }
-      fault += fmt::format(" within {:.1f} ms of SYNC; is the plant (or the drive) running on {}?",
-                           budget_ms, opt.interface);
-      exit_code = 1;
-      break;
+      if (!sample) sensor.missing();
+      // A late frame is tolerated for a few cycles in a row (the last
+      // measurement is held, the cycle counts as an overrun); more is a fault.
+      if (++consecutive_late > cfg.pacing.max_late_cycles) {
+        fault = fmt::format("cycle {}: {} within {:.1f} ms of SYNC, {} cycles in a row; is the plant "
+                            "(or the drive) running on {}?",
+                            k, what, budget_ms, consecutive_late, opt.interface);
+        exit_code = 1;
+        break;
+      }
+      late = true;
+      ++late_cycles;
+      if (!sample) {
+        sample = last_sample;
+        if (!sample->usable()) {  // late in the very first cycle: no force yet
+          sample->status = hil::ati::SampleStatus::kOk;
+          sample->wrench = hil::ati::Wrench{};
+        }
+      }
+    } else {
+      consecutive_late = 0;
     }
     if (st.any_fault) {
       for (std::size_t i = 0; i < 2; ++i) {
@@ -247,12 +266,13 @@ int run(const Options& opt) {
       spdlog::info("t = {:.3f} s: {} -> {} ({})", out.event->t_s, hil::control::to_string(out.event->from),
                    hil::control::to_string(out.event->to), out.event->cause());
 
-    int overrun = 0;
+    int overrun = late ? 1 : 0;
+    if (late) ++overruns;
     if (cfg.pacing.realtime) {
       next_sync += period;
       if (done > next_sync) {
+        if (!overrun) ++overruns;
         overrun = 1;
-        ++overruns;
         // Do not try to catch up with a burst of SYNCs: skip to the next slot.
         while (next_sync < done) next_sync += period;
       }
@@ -302,8 +322,8 @@ int run(const Options& opt) {
     spdlog::error("{}; torque set to zero, drives disabled", fault);
     return exit_code;
   }
-  spdlog::info("task done: {} cycles in {:.2f} s wall ({:.1f}x real time), {} overruns", total_cycles, wall_s,
-               static_cast<double>(total_cycles) * T / wall_s, overruns);
+  spdlog::info("task done: {} cycles in {:.2f} s wall ({:.1f}x real time), {} overruns ({} with late feedback)",
+               total_cycles, wall_s, static_cast<double>(total_cycles) * T / wall_s, overruns, late_cycles);
   if (cfg.pacing.realtime) std::printf("overruns %ld of %ld cycles\n", overruns, total_cycles);
   return 0;
 }

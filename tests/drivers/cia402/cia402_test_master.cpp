@@ -61,10 +61,6 @@ int main(int argc, char** argv) {
       c.step_timeout = std::chrono::milliseconds(step_timeout_ms);
       c.sdo_timeout = std::chrono::milliseconds(2000);
       c.boot_timeout = std::chrono::milliseconds(10000);
-      // TPDO2 {statusword, torque actual} every SYNC: the kill test reads the
-      // torque actual before and after the fault from the candump log (by
-      // default TPDO2 goes out on a statusword change only).
-      c.tpdo2_transmission_type = 1;
       configs.push_back(c);
     }
     cia402::GroupConfig g;

@@ -234,14 +234,19 @@ TEST_F(Cia402Vcan, KillingTheMasterMakesBothDrivesFaultWithEmcyAndZeroTorque) {
   };
   for (const Expect e : {Expect{1, 0x8100}, Expect{2, 0x8130}}) {
     SCOPED_TRACE("node " + std::to_string(e.node));
-    // Before the kill the drive produced torque (offset 3 N·m).
-    std::size_t before = std::string::npos;
+    // Before the kill the drive was enabled (its last TPDO2, sent on the
+    // statusword change, says Operation enabled) and commanded torque (the
+    // master's last RPDO1 carries the 3 N·m offset). TPDO2 goes out on a
+    // statusword change only, so the torque actual shows at the fault.
+    std::size_t before = std::string::npos, command = std::string::npos;
     for (std::size_t i = 0; i < last_master; ++i) {
       if (is(log[i].frame, 0x280u + e.node) && log[i].frame.length == 4) before = i;
+      if (is(log[i].frame, 0x200u + e.node) && log[i].frame.length == 4) command = i;
     }
     ASSERT_NE(before, std::string::npos);
+    ASSERT_NE(command, std::string::npos);
     EXPECT_EQ(u16(log[before].frame, 0) & 0x6F, 0x27) << "Operation enabled before the kill";
-    EXPECT_GT(i16(log[before].frame, 2), 0) << "torque actual before the kill";
+    EXPECT_GT(i16(log[command].frame, 2), 0) << "target torque before the kill";
 
     const std::size_t emcy = find_from(log, last_master, [&](auto& f) {
       return is(f, 0x080u + e.node) && f.length == 8 && u16(f, 0) == e.emcy_code;
