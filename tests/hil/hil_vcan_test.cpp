@@ -172,15 +172,17 @@ TEST(HilRun, ADyingChildFailsTheRunWithItsError) {
 TEST(ControllerRealtime, RunsTheTaskAt4msAndReportsOverruns) {
   const std::string b = kBin + "/";
   // All on one CPU: under TCG a wake-up across vCPUs costs milliseconds, on
-  // one vCPU a frame round trip is ~0.2 ms (bench_socketcan).
+  // one vCPU a frame round trip is ~0.2 ms (bench_socketcan). The drives'
+  // SYNC-loss supervision is widened to 25 periods (100 ms) for the VM's
+  // scheduling hiccups; the controller tolerates 2 late cycles in a row.
   const std::string one_cpu = "taskset -c 0 ";
   // Joint angles of home C = (0.20, 0.35) m, elbow up; load inertias close
   // to the arm's diagonal of M at C (p1 + 2 p3 cos q2 ≈ 3.0, p2 = 0.12 kg·m²).
   const std::string devices =
       one_cpu + b + "drive-emu --can vcan0 --node-id 1 --inertia-kgm2 3.0 --viscous-nms 1 --rated-torque-nm 245 "
-          "--initial-position-rad 0.157748598617655 >/dev/null 2>&1 & " +
+          "--initial-position-rad 0.157748598617655 --sync-timeout-factor 25 >/dev/null 2>&1 & " +
       one_cpu + b + "drive-emu --can vcan0 --node-id 2 --inertia-kgm2 0.12 --viscous-nms 0.1 --rated-torque-nm 40 "
-          "--initial-position-rad 2.237946866091115 >/dev/null 2>&1 & " +
+          "--initial-position-rad 2.237946866091115 --sync-timeout-factor 25 >/dev/null 2>&1 & " +
       one_cpu + b + "ft-emu --can vcan0 --base 1 >/dev/null 2>&1 & sleep 1; ";
   const auto log = fs::temp_directory_path() / "controller_realtime.csv";
   const auto r = run(devices + one_cpu + b + "controller --can vcan0 --config " + kSrc +
