@@ -180,12 +180,19 @@ int run(const Options& opt) {
       break;
     }
     std::optional<hil::ati::FtSample> sample;
+    // The sensor's results, skipping the "missing" markers of samples that
+    // were already handled as late in an earlier cycle.
+    auto next_sample = [&] {
+      auto r = sensor.poll_result();
+      while (r && r->status == hil::ati::SampleStatus::kMissing) r = sensor.poll_result();
+      return r;
+    };
     const auto deadline = sync_time + feedback_budget;
     const auto st = group->wait_for_cycle(deadline, [&] {
-      if (!sample) sample = sensor.poll_result();
+      if (!sample) sample = next_sample();
       return sample.has_value();
     });
-    if (!sample) sample = sensor.poll_result();
+    if (!sample) sample = next_sample();
     bool late = false;
     if (!st.complete || !sample) {
       const double budget_ms = std::chrono::duration<double, std::milli>(feedback_budget).count();
