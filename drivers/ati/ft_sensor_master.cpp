@@ -281,13 +281,13 @@ bool FtSensorMaster::handle(const can::CanFrame& frame) {
       return true;
     }
     if (state_ == State::kWaitSecond) {
+      // The earlier first half never got its second (lost, or stale from a
+      // late reply): this one supersedes it. The protocol has no sequence
+      // number; replies of one board arrive in order, so the newer first
+      // half belongs to the newest request.
       ++counters_.out_of_order;
-      push(make_event(SampleStatus::kOutOfOrder));
-      if (config_.streaming) {
-        first_ = *first;  // a new streamed sample starts here
-        return true;
-      }
-      state_ = State::kIdle;
+      if (config_.streaming) push(make_event(SampleStatus::kOutOfOrder));  // that SYNC's sample is lost
+      first_ = *first;
       return true;
     }
     if (state_ == State::kWaitFirst || config_.streaming) {
@@ -310,9 +310,10 @@ bool FtSensorMaster::handle(const can::CanFrame& frame) {
       return true;
     }
     if (state_ == State::kWaitFirst) {
+      // A second half before any first half: the tail of an earlier reply
+      // that came after its deadline (missing() was called). Dropped; the
+      // current request's reply is still to come.
       ++counters_.out_of_order;
-      push(make_event(SampleStatus::kOutOfOrder));
-      if (!config_.streaming) state_ = State::kIdle;
       return true;
     }
     ++counters_.unexpected;

@@ -9,7 +9,10 @@
 // Cycle (never throws, no clock, no allocation):
 //   request()        after SYNC k: sends READ_SG (streaming mode: sends
 //                    nothing, only arms the wait for the unasked replies)
-//   handle(frame)    feed every received frame; collects opcode 0x0 then 0x1
+//   handle(frame)    feed every received frame; collects opcode 0x0 then 0x1.
+//                    After a late reply it resynchronises by itself: a 0x1
+//                    with no 0x0 before it is a stale tail (dropped), a new
+//                    0x0 supersedes an unfinished one (both counted).
 //   poll_result()    the finished sample (or a kMissing/kOutOfOrder event)
 //   missing()        the caller's deadline for sample k has passed
 //
@@ -39,7 +42,7 @@ enum class SampleStatus : std::uint8_t {
   kSaturated,    ///< a gauge at the rail (|sg| >= 32767): wrench not trustworthy
   kSensorFault,  ///< a critical status bit is set: stop operation (the board keeps sending)
   kMissing,      ///< no complete reply before the caller's deadline (missing() called)
-  kOutOfOrder,   ///< reply frames in the wrong order (0x1 before 0x0, or 0x0 while waiting for 0x1)
+  kOutOfOrder,   ///< streaming only: a first half (0x0) came while waiting for 0x1, so that SYNC's sample is lost
 };
 
 /// "ok", "warning", "saturated", "sensor fault", "missing", "out of order".
@@ -83,7 +86,7 @@ struct FtSensorMasterCounters {
   std::uint64_t requests = 0;        ///< request() calls
   std::uint64_t samples = 0;         ///< complete samples (any status from the board)
   std::uint64_t missing = 0;
-  std::uint64_t out_of_order = 0;
+  std::uint64_t out_of_order = 0;    ///< 0x1 while waiting for 0x0 (stale, dropped) or 0x0 while waiting for 0x1 (superseded)
   std::uint64_t malformed = 0;       ///< sensor-ID frames with a wrong length
   std::uint64_t unexpected = 0;      ///< well-formed replies nobody waited for (late, duplicate, other opcodes)
   std::uint64_t send_failures = 0;

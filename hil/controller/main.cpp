@@ -180,11 +180,14 @@ int run(const Options& opt) {
       break;
     }
     std::optional<hil::ati::FtSample> sample;
-    // The sensor's results, skipping the "missing" markers of samples that
-    // were already handled as late in an earlier cycle.
+    // The sensor's results, skipping the markers of samples already handled
+    // as late in an earlier cycle (missing) and of streamed samples whose
+    // second frame was lost (out of order): this cycle's sample may follow.
     auto next_sample = [&] {
       auto r = sensor.poll_result();
-      while (r && r->status == hil::ati::SampleStatus::kMissing) r = sensor.poll_result();
+      while (r && (r->status == hil::ati::SampleStatus::kMissing ||
+                   r->status == hil::ati::SampleStatus::kOutOfOrder))
+        r = sensor.poll_result();
       return r;
     };
     const auto deadline = sync_time + feedback_budget;

@@ -3,6 +3,7 @@
 // against the physics, and the runner's failure paths are exercised.
 #include <gtest/gtest.h>
 
+#include <stdlib.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -55,8 +57,19 @@ double number(const std::string& json, const std::string& key) {
   return std::stod(m[1]);
 }
 
+// One folder per test process (mkdtemp), so two runs of the suite at once
+// (two CI checkouts, a developer and CI) cannot write over each other.
+const fs::path& test_root() {
+  static const fs::path root = [] {
+    std::string t = (fs::temp_directory_path() / "hil_vcan_test_XXXXXX").string();
+    if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp " + t + " failed");
+    return fs::path(t);
+  }();
+  return root;
+}
+
 fs::path out_dir(const std::string& name) {
-  auto d = fs::temp_directory_path() / ("hil_vcan_test_" + name);
+  auto d = test_root() / name;
   fs::remove_all(d);
   return d;
 }
@@ -146,7 +159,7 @@ TEST(HilRun, MissingInterfaceIsNamedWithTheFix) {
 }
 
 TEST(HilRun, BadScenarioNamesTheField) {
-  const auto bad = fs::temp_directory_path() / "hil_bad_scenario.toml";
+  const auto bad = test_root() / "bad_scenario.toml";
   std::ofstream(bad) << "[controller]\nlamda_in_nm = 0.6\n";
   const auto r = run(hil_run(bad.string(), "vcan0", out_dir("bad")));
   EXPECT_EQ(r.status, 2) << r.output;
@@ -168,29 +181,28 @@ TEST(HilRun, ADyingChildFailsTheRunWithItsError) {
 // The realtime pacing against two drive-emu processes and an ft-emu (light
 // devices, so the machine keeps up): the controller sends SYNC every 4 ms on
 // the monotonic clock, runs the whole task and reports its overruns. The
-// overrun count is a measurement (quoted in the notes), not asserted.
-// Disabled: under TCG (tools/vcan-vm) the 4 ms realtime loop could not be
-// held reliably on 2026-12-14 (measured failures: TPDOs 3 cycles late in a
-// row, a drive heartbeat silent > 150 ms, F/T replies out of order after a
-// late cycle). Run it where vcan is native:
-//   ctest --test-dir build -R ControllerRealtime -L vcan --gtest_also_run_disabled_tests
-TEST(ControllerRealtime, DISABLED_RunsTheTaskAt4msAndReportsOverruns) {
+// overrun count is a measurement (printed, quoted in the notes), not
+// asserted; what is asserted is that every cycle ran and was logged and that
+// the SYNCs were paced by the clock (the run cannot end sooner than
+// cycles × 4 ms, which lockstep pacing would).
+// In the TCG VM (tools/vcan-vm boots with clocksource=tsc: reading the
+// emulated HPET costs tens of microseconds) a cycle takes ~1.5 ms median
+// from SYNC to torques out; pinning every process to one vCPU made it
+// worse (half the cycles overran), so the processes are not pinned.
+TEST(ControllerRealtime, RunsTheTaskAt4msAndReportsOverruns) {
   const std::string b = kBin + "/";
-  // All on one CPU: under TCG a wake-up across vCPUs costs milliseconds, on
-  // one vCPU a frame round trip is ~0.2 ms (bench_socketcan). The drives'
-  // SYNC-loss supervision is widened to 25 periods (100 ms) for the VM's
-  // scheduling hiccups; the controller tolerates 2 late cycles in a row.
-  const std::string one_cpu = "taskset -c 0 ";
   // Joint angles of home C = (0.20, 0.35) m, elbow up; load inertias close
   // to the arm's diagonal of M at C (p1 + 2 p3 cos q2 ≈ 3.0, p2 = 0.12 kg·m²).
+  // The drives' SYNC-loss supervision is widened to 25 periods (100 ms) for
+  // the VM's scheduling hiccups.
   const std::string devices =
-      one_cpu + b + "drive-emu --can vcan0 --node-id 1 --inertia-kgm2 3.0 --viscous-nms 1 --rated-torque-nm 245 "
+      b + "drive-emu --can vcan0 --node-id 1 --inertia-kgm2 3.0 --viscous-nms 1 --rated-torque-nm 245 "
           "--initial-position-rad 0.157748598617655 --sync-timeout-factor 25 >/dev/null 2>&1 & " +
-      one_cpu + b + "drive-emu --can vcan0 --node-id 2 --inertia-kgm2 0.12 --viscous-nms 0.1 --rated-torque-nm 40 "
+      b + "drive-emu --can vcan0 --node-id 2 --inertia-kgm2 0.12 --viscous-nms 0.1 --rated-torque-nm 40 "
           "--initial-position-rad 2.237946866091115 --sync-timeout-factor 25 >/dev/null 2>&1 & " +
-      one_cpu + b + "ft-emu --can vcan0 --base 1 >/dev/null 2>&1 & sleep 1; ";
-  const auto log = fs::temp_directory_path() / "controller_realtime.csv";
-  const auto r = run(devices + one_cpu + b + "controller --can vcan0 --config " + kSrc +
+      b + "ft-emu --can vcan0 --base 1 >/dev/null 2>&1 & sleep 1; ";
+  const auto log = test_root() / "controller_realtime.csv";
+  const auto r = run(devices + b + "controller --can vcan0 --config " + kSrc +
                      "/tests/hil/realtime_4ms.toml --log " +
                      log.string() + "; rc=$?; pkill -f '^" + b + "drive-emu'; pkill -f '^" + b +
                      "ft-emu'; exit $rc");
@@ -204,6 +216,15 @@ TEST(ControllerRealtime, DISABLED_RunsTheTaskAt4msAndReportsOverruns) {
   std::string line;
   std::getline(in, line);
   long rows = 0;
-  while (std::getline(in, line)) ++rows;
+  std::string last;
+  while (std::getline(in, line)) {
+    ++rows;
+    last = line;
+  }
   EXPECT_EQ(rows, 1525);
+  ASSERT_FALSE(last.empty());
+  // Paced by the clock: the last cycle started no sooner than 1524 periods
+  // after the first (wall_s is the last column, seconds since the first SYNC).
+  const double last_wall_s = std::stod(last.substr(last.rfind(',') + 1));
+  EXPECT_GE(last_wall_s, 1524 * 0.004) << last;
 }

@@ -1,6 +1,7 @@
 #include "hil/lib/metrics.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -10,7 +11,7 @@ using namespace hil::runner;
 
 namespace {
 std::string path_of(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / name).string();
+  return (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name)).string();
 }
 
 // A synthetic run: free until 1.0 s, contact at 1.0 s with a 100 N peak,

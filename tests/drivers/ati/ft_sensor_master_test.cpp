@@ -221,31 +221,65 @@ TEST(AtiFtSensorMaster, RequestWhileStillWaitingReportsTheOldSampleMissing) {
   EXPECT_EQ(s->sequence, 1u);
 }
 
-TEST(AtiFtSensorMaster, SecondReplyBeforeFirstIsOutOfOrder) {
+TEST(AtiFtSensorMaster, StaleSecondReplyBeforeTheFirstIsDroppedAndTheSampleStillCompletes) {
   Bench b({}, quick());
   b.start();
   b.master.request();
+  const auto stale = encode_sg_reply(0x01, 0, Gauges{9, 9, 9, 9, 9, 9});
   const auto frames = encode_sg_reply(0x01, 0, Gauges{1, 2, 3, 4, 5, 6});
-  EXPECT_TRUE(b.master.handle(frames[1]));
-  EXPECT_TRUE(b.master.handle(frames[0]));
+  EXPECT_TRUE(b.master.handle(stale[1]));  // tail of a reply that came after its deadline
+  EXPECT_FALSE(b.master.poll_result());
+  EXPECT_TRUE(b.master.waiting());
+  b.master.handle(frames[0]);
+  b.master.handle(frames[1]);
   auto s = b.master.poll_result();
   ASSERT_TRUE(s);
-  EXPECT_EQ(s->status, SampleStatus::kOutOfOrder);
-  EXPECT_FALSE(b.master.poll_result());  // the stray first frame makes no sample
+  EXPECT_EQ(s->status, SampleStatus::kOk);
+  EXPECT_EQ(s->gauges, (Gauges{1, 2, 3, 4, 5, 6}));
   EXPECT_EQ(b.master.counters().out_of_order, 1u);
 }
 
-TEST(AtiFtSensorMaster, NewFirstReplyWhileWaitingForSecondIsOutOfOrder) {
+TEST(AtiFtSensorMaster, NewFirstReplySupersedesAnUnfinishedOne) {
   Bench b({}, quick());
   b.start();
   b.master.request();
+  const auto stale = encode_sg_reply(0x01, 0, Gauges{9, 9, 9, 9, 9, 9});
   const auto frames = encode_sg_reply(0x01, 0, Gauges{1, 2, 3, 4, 5, 6});
+  b.master.handle(stale[0]);  // its second half was lost
   b.master.handle(frames[0]);
-  b.master.handle(frames[0]);
+  EXPECT_FALSE(b.master.poll_result());
+  EXPECT_TRUE(b.master.waiting());
+  b.master.handle(frames[1]);
   auto s = b.master.poll_result();
   ASSERT_TRUE(s);
-  EXPECT_EQ(s->status, SampleStatus::kOutOfOrder);
-  EXPECT_FALSE(b.master.waiting());
+  EXPECT_EQ(s->status, SampleStatus::kOk);
+  EXPECT_EQ(s->gauges, (Gauges{1, 2, 3, 4, 5, 6}));  // no half of the stale reply in it
+  EXPECT_EQ(b.master.counters().out_of_order, 1u);
+}
+
+TEST(AtiFtSensorMaster, ALateReplyStraddlingTheNextRequestDoesNotCorruptIt) {
+  // Cycle k: the reply misses its deadline; its second half arrives only
+  // after request k+1 went out. Sample k+1 must be k+1's gauges.
+  Bench b({}, quick());
+  b.start();
+  b.master.request();
+  EXPECT_TRUE(b.master.missing());
+  const auto late = encode_sg_reply(0x01, 0, Gauges{9, 9, 9, 9, 9, 9});
+  b.master.handle(late[0]);  // after the deadline: nobody waits
+  b.master.request();
+  b.master.handle(late[1]);
+  const auto frames = encode_sg_reply(0x01, 0, Gauges{1, 2, 3, 4, 5, 6});
+  b.master.handle(frames[0]);
+  b.master.handle(frames[1]);
+  auto s = b.master.poll_result();
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->status, SampleStatus::kMissing);
+  s = b.master.poll_result();
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->status, SampleStatus::kOk);
+  EXPECT_EQ(s->gauges, (Gauges{1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(s->sequence, 2u);
+  EXPECT_FALSE(b.master.poll_result());
 }
 
 TEST(AtiFtSensorMaster, WrongLengthReplyIsIgnoredAndCounted) {
