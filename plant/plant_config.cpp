@@ -349,11 +349,15 @@ PlantConfig parse_plant_config(const std::string& text, const std::string& sourc
     d.rated_torque_nm_elbow = rated[1];
   }
   {  // [plant]
-    Section s(root, "plant", source, {"step_s", "impact_substeps", "contact_theta", "truth_period_s"});
+    Section s(root, "plant", source,
+              {"step_s", "impact_substeps", "contact_theta", "truth_period_s", "sensor_request_wait_s"});
     c.sim.step_s = s.positive("step_s", c.sim.step_s);
     c.sim.impact_substeps = static_cast<int>(s.integer("impact_substeps", c.sim.impact_substeps, 1, 1000));
     c.sim.contact_theta = s.number("contact_theta", c.sim.contact_theta);
     c.sim.truth_period_s = s.positive("truth_period_s", c.sim.truth_period_s);
+    c.sim.sensor_request_wait_s = s.number("sensor_request_wait_s", c.sim.sensor_request_wait_s);
+    if (!(c.sim.sensor_request_wait_s >= 0.0 && c.sim.sensor_request_wait_s <= 1.0))
+      s.fail("sensor_request_wait_s", "must be in [0, 1] s");
   }
   if (const toml::node* pacing = root.get("pacing")) {  // only the period; the controller owns [pacing]
     if (const toml::table* t = pacing->as_table()) {

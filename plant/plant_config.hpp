@@ -86,6 +86,10 @@ struct SimConfig {
   double contact_theta = 0.5;    ///< see contact_law.hpp
   double period_s = 0.004;       ///< control period (from [pacing] period_s)
   double truth_period_s = 0.001; ///< ground-truth row every this long
+  /// Wall-clock wait after SYNC for the polled sensor's READ_SG before the
+  /// period is integrated (the reply is sent first; see plant_host.hpp).
+  /// Affects latency only, never the physics.
+  double sensor_request_wait_s = 0.002;
 };
 
 struct PlantConfig {

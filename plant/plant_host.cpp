@@ -38,6 +38,7 @@ PlantHost::PlantHost(can::CanBus& bus, const PlantConfig& config) : bus_(bus), c
   ati::FtSensorDeviceConfig sc;
   sc.base = config.devices.sensor_base;
   sc.streaming = config.devices.sensor_streaming;
+  sensor_streaming_ = sc.streaming;
   sc.noise_counts = 0.0;  // the plant's sensor physics adds the noise (seeded)
   sensor_ = std::make_unique<ati::FtSensorDevice>(bus_, ati::GaugeModel::mini45_like(), sc);
 }
@@ -48,6 +49,7 @@ void PlantHost::start(std::uint64_t t_us) {
 
 void PlantHost::handle(const can::CanFrame& frame, std::uint64_t t_us) {
   const bool is_sync = frame.id == 0x080 && !frame.extended && !frame.rtr && frame.length <= 1;
+  if (is_sync) integrate_pending();  // the previous period, if the owner has not yet
   if (is_sync) {
     const auto& w = cell_.ft_sample().wrench;
     ati::Wrench wrench;
@@ -60,8 +62,19 @@ void PlantHost::handle(const can::CanFrame& frame, std::uint64_t t_us) {
   if (is_sync) on_sync();
 }
 
+bool PlantHost::awaiting_sensor_request() const noexcept {
+  return pending_ && !sensor_streaming_ && sensor_->counters().requests == sensor_requests_at_sync_;
+}
+
 void PlantHost::on_sync() {
-  cell_.set_torque_commands(tau_nm_);
+  cell_.set_torque_commands(tau_nm_);  // the torques that apply from t_k (cycle.md step 1)
+  sensor_requests_at_sync_ = sensor_->counters().requests;
+  pending_ = true;
+}
+
+void PlantHost::integrate_pending() {
+  if (!pending_) return;
+  pending_ = false;
   const double T = static_cast<double>(drives_[0]->od().get<std::uint32_t>(canopen::od::kCommunicationCyclePeriod, 0)) * 1e-6;
   const double period = T > 0.0 ? T : cell_.config().sim.period_s;
   if (cell_.advance_period(period) != AdvanceStatus::kOk) {

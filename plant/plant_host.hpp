@@ -42,8 +42,21 @@ class PlantHost {
 
   /// Boot-up of the drives (boot-up messages, NMT pre-operational). Never throws.
   void start(std::uint64_t t_us);
-  /// One received frame. Never throws; cycle-safe.
+  /// One received frame. Never throws; cycle-safe. A SYNC latches the
+  /// torques and the samples (TPDOs and a streamed wrench go out at once)
+  /// and leaves the period [t_k, t_k + T] pending; a SYNC that finds the
+  /// previous period still pending integrates it first.
   void handle(const can::CanFrame& frame, std::uint64_t t_us);
+  /// True between a SYNC and integrate_pending().
+  bool integration_pending() const noexcept { return pending_; }
+  /// A polled sensor has not yet had a request since the last SYNC: the
+  /// owner may wait a little for the READ_SG and answer it before
+  /// integrating, so the controller is not kept waiting for the physics.
+  bool awaiting_sensor_request() const noexcept;
+  /// Integrates the pending period with the torques latched at its SYNC
+  /// (no-op if none). Where it runs between frames changes nothing in the
+  /// physics: the inputs were fixed at SYNC. Never throws.
+  void integrate_pending();
   /// Drive supervision between frames (call about every 1 ms). Never throws.
   void process(std::uint64_t now_us);
 
@@ -58,6 +71,9 @@ class PlantHost {
 
  private:
   void on_sync();
+  bool pending_ = false;
+  bool sensor_streaming_ = false;
+  std::uint64_t sensor_requests_at_sync_ = 0;
 
   can::CanBus& bus_;
   Cell cell_;

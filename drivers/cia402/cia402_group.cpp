@@ -106,6 +106,13 @@ void Cia402Group::bring_up() {
 // ----------------------------------------------------------------- cyclic
 
 std::optional<std::uint64_t> Cia402Group::send_sync() {
+  // Frames that came after the last wait ended (a late TPDO, the sensor's
+  // late reply) belong to the cycle before this SYNC: handle them first.
+  try {
+    while (const auto rf = bus_.receive_frame(std::chrono::microseconds(0))) dispatch(*rf);
+  } catch (const std::exception&) {
+    // bus failure: the SYNC send below reports it
+  }
   for (auto& d : drives_) d->begin_cycle();
   if (!sync_.send(clock_.now_us())) return std::nullopt;
   return ++cycle_;
@@ -154,6 +161,8 @@ CycleStatus Cia402Group::wait_for_cycle(clock_type::time_point deadline,
   } catch (const std::exception&) {
     // bus failure: report the cycle as incomplete
   }
+  if (!all_done())
+    for (auto& d : drives_) d->end_cycle_wait();
   check_heartbeats();
   st.complete = all_done();
   for (std::size_t i = 0; i < drives_.size(); ++i) {

@@ -101,8 +101,10 @@ class Cia402Group {
 
   // ---- cyclic (never throw) ----
 
-  /// Sends SYNC k and starts cycle k (clears the fresh flags). Returns k,
-  /// or nullopt if the send failed.
+  /// Handles the frames already received (they belong to cycle k−1), then
+  /// sends SYNC k and starts cycle k (clears the fresh flags; see
+  /// Cia402Master::begin_cycle for a drive that answered k−1 late). Returns
+  /// k, or nullopt if the send failed.
   std::optional<std::uint64_t> send_sync();
   /// Receives until every drive's synchronous TPDOs of this cycle arrived
   /// (and `extra_complete()`, if given, is true) or `deadline` passes.

@@ -193,7 +193,16 @@ bool Cia402Master::handle(const can::CanFrame& f, std::uint64_t now_us) {
     if (!p.assign(f.payload())) return true;  // short TPDO: ignored, keep the old values
     apply_tpdo(p);
     state_.last_tpdo_us = now_us;
-    if (&p == &tpdo1_) tpdo1_seen_ = true;
+    if (&p == &tpdo1_) {
+      tpdo1_ever_ = true;
+      if (tpdo1_owed_) {  // the previous cycle's late answer (see begin_cycle)
+        tpdo1_owed_ = false;
+        tpdo1_held_ = true;
+        ++late_tpdos_;
+      } else {
+        tpdo1_seen_ = true;
+      }
+    }
     if (&p == &tpdo2_) tpdo2_seen_ = true;
     state_.fresh = cycle_complete();
     return true;
@@ -247,9 +256,19 @@ bool Cia402Master::tpdo_is_synchronous(unsigned k) const {
 }
 
 void Cia402Master::begin_cycle() {
+  tpdo1_owed_ = tpdo1_ever_ && tpdo_is_synchronous(1) && !tpdo1_seen_ && !tpdo1_held_;
+  tpdo1_held_ = false;
   tpdo1_seen_ = false;
   tpdo2_seen_ = false;
   state_.fresh = false;
+}
+
+void Cia402Master::end_cycle_wait() {
+  tpdo1_owed_ = false;
+  if (tpdo1_held_ && !tpdo1_seen_) {
+    tpdo1_seen_ = true;
+    state_.fresh = cycle_complete();
+  }
 }
 
 bool Cia402Master::cycle_complete() const {

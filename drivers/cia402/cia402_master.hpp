@@ -137,10 +137,21 @@ class Cia402Master {
   /// Consumes this drive's TPDOs, EMCY and heartbeat. True if consumed.
   /// Cycle-safe.
   bool handle(const can::CanFrame& frame, std::uint64_t now_us);
-  /// Start of cycle k (the SYNC was sent): clears the fresh flags.
+  /// Start of cycle k (call just before its SYNC goes out, after the frames
+  /// already received were handled): clears the fresh flags. If the drive
+  /// has been answering SYNCs but cycle k−1's TPDO1 never came, that TPDO is
+  /// probably still on its way (a late drive answers every SYNC, in order):
+  /// the first TPDO1 of cycle k is then taken as k−1's (its values are
+  /// applied, it does not complete the cycle) and the second completes it.
   void begin_cycle();
   /// True when every synchronous TPDO of this cycle arrived.
   bool cycle_complete() const;
+  /// The cycle's deadline passed: a TPDO1 held back as the late one of the
+  /// previous cycle is accepted as this cycle's after all (it may have been
+  /// the only one: the previous cycle's frame was lost). Cycle-safe.
+  void end_cycle_wait();
+  /// TPDO1 frames taken as the previous cycle's late answer (counter).
+  std::uint64_t late_tpdos() const { return late_tpdos_; }
   /// The RPDO1 frame with the current controlword and `command` (torque
   /// converted to per mille, saturated). Cycle-safe.
   can::CanFrame rpdo_frame(const DriveCommand& command) const;
@@ -184,6 +195,10 @@ class Cia402Master {
   DriveState state_;
   bool tpdo1_seen_ = false;
   bool tpdo2_seen_ = false;
+  bool tpdo1_ever_ = false;    // the drive has answered a SYNC with TPDO1
+  bool tpdo1_owed_ = false;    // the previous cycle's TPDO1 is still on its way
+  bool tpdo1_held_ = false;    // this cycle's first TPDO1 was taken as that late one
+  std::uint64_t late_tpdos_ = 0;
   bool emcy_active_ = false;
   // enable walk
   std::optional<PowerState> step_state_;

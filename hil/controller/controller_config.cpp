@@ -200,6 +200,8 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
       pacing.number("enable_step_timeout_s", cfg.pacing.realtime ? 0.4 : 2.0);
   pacing.positive("enable_step_timeout_s", cfg.pacing.enable_step_timeout_s);
   cfg.pacing.max_late_cycles = static_cast<int>(pacing.integer("max_late_cycles", 2, 0, 100));
+  cfg.pacing.drive_sync_timeout_periods =
+      static_cast<int>(pacing.integer("drive_sync_timeout_periods", 0, 0, 255));
   pacing.finish();
 
   Section dev(root, "devices", path, false);

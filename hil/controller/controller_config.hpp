@@ -34,6 +34,9 @@ struct PacingConfig {
   /// row is tolerated (the last measurement is held; counted as overruns);
   /// one more is a fault.
   int max_late_cycles = 2;
+  /// Realtime: the drives' SYNC-loss supervision (0x2000) in periods; 0
+  /// leaves the drive's own setting. Lockstep derives it from the timeout.
+  int drive_sync_timeout_periods = 0;
 };
 
 struct DevicesConfig {

@@ -108,6 +108,8 @@ int run(const Options& opt) {
     d.node_id = node;
     d.cycle_period_us = T_us;
     if (!cfg.pacing.realtime) d.sync_timeout_factor = lockstep_factor;
+    else if (cfg.pacing.drive_sync_timeout_periods > 0)
+      d.sync_timeout_factor = static_cast<std::uint8_t>(cfg.pacing.drive_sync_timeout_periods);
     d.drive_heartbeat_ms = cfg.devices.drive_heartbeat_ms;
     d.master_node_id = cfg.devices.master_node_id;
     d.master_heartbeat_timeout_ms = cfg.devices.heartbeat_consumer_ms;

@@ -235,8 +235,8 @@ int run_scenario(const RunOptions& opt) {
     const auto frames = recorder->frames();
     summary.bus_load = compute_bus_load(frames, scenario.period_s, scenario.measure.bitrate_bps);
     std::ofstream(out / "summary.json") << summary.to_json();
-    spdlog::info("{} cycles, {:.2f} s simulated in {:.2f} s wall ({:.1f}x real time), {} frames",
-                 summary.cycles, summary.sim_s, wall_s, summary.sim_s / wall_s, frames.size());
+    spdlog::info("{} cycles, {:.2f} s simulated in {:.2f} s wall ({:.1f}x real time), {} frames, {} overruns",
+                 summary.cycles, summary.sim_s, wall_s, summary.sim_s / wall_s, frames.size(), summary.overruns);
     spdlog::info("peak f_n {:.1f} N, bounces {}, steady f_n {:.2f} N (RMS error {:.2f} N), xi_hat {:.3f}",
                  summary.peak_normal_force_n, summary.bounces, summary.force_mean_n,
                  summary.force_rms_error_n, summary.xi_estimate);

@@ -7,6 +7,7 @@
 // Ends on SIGINT/SIGTERM (exit 0, after flushing the ground truth and the
 // finished profile) and, with --exit-on-nmt-stop, when both drives have been
 // put in NMT Stopped. --check validates the configuration and exits.
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -88,11 +89,42 @@ int main(int argc, char** argv) {
                  config.devices.sensor_base, config.workpiece.zeta_m,
                  config.workpiece.workpiece_stiffness_n_per_m(), config.sim.step_s);
     bool seen_operational = false;
+    // After SYNC k the TPDOs are out at once; the period is integrated when
+    // the polled sensor's READ_SG has been answered (or after
+    // plant.sensor_request_wait_s), so the controller computes while the
+    // physics runs instead of after it. The inputs were fixed at SYNC: the
+    // order changes the latency, never the result.
+    const auto request_wait_us = static_cast<std::uint64_t>(config.sim.sensor_request_wait_s * 1e6);
+    std::uint64_t sync_seen_us = 0;
+    double integrate_total_s = 0.0, integrate_max_s = 0.0;  // wall time of the physics, for the log
+    std::uint64_t integrations = 0;
+    std::uint64_t pending_after = ~std::uint64_t{0};  // stats().syncs when the pending SYNC was first seen
     while (!g_stop) {
+      std::chrono::microseconds timeout(1000);
+      if (host.integration_pending()) {
+        const std::uint64_t now = clock.now_us();
+        if (host.stats().syncs != pending_after) {  // a new SYNC is pending
+          pending_after = host.stats().syncs;
+          sync_seen_us = now;
+        }
+        const std::uint64_t waited = now - sync_seen_us;
+        if (!host.awaiting_sensor_request() || waited >= request_wait_us) {
+          const auto t0 = std::chrono::steady_clock::now();
+          host.integrate_pending();
+          const double dt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          integrate_total_s += dt_s;
+          integrate_max_s = std::max(integrate_max_s, dt_s);
+          ++integrations;
+          timeout = std::chrono::microseconds(0);  // frames that came meanwhile first
+        } else {
+          timeout = std::chrono::microseconds(std::min<std::uint64_t>(1000, request_wait_us - waited));
+        }
+      }
       can::BusErrorEvent error;
-      const auto rf = bus->receive_frame(std::chrono::microseconds(1000), &error);
+      const auto rf = bus->receive_frame(timeout, &error);
       if (rf) host.handle(rf->frame, clock.now_us());
       if (!error.description.empty()) spdlog::warn("bus error: {}", error.description);
+      if (!rf && timeout.count() == 0) continue;  // nothing queued: back to the wait
       host.process(clock.now_us());
       if (host.drive(0).nmt_state() == canopen::NmtState::kOperational) seen_operational = true;
       if (exit_on_nmt_stop && seen_operational && host.drives_stopped()) {
@@ -100,9 +132,19 @@ int main(int argc, char** argv) {
         break;
       }
     }
+    host.integrate_pending();  // the last SYNC's period, as if the loop had run on
     if (truth) truth->flush();
     if (!profile_path.empty())
       host.cell().profile().write_csv(profile_path, config.process.target_height_m, config.workpiece.thickness_m);
+    if (integrations > 0) {
+      const double mean_s = integrate_total_s / static_cast<double>(integrations);
+      const double period_s = config.sim.period_s;
+      spdlog::info("physics per period: mean {:.3f} ms, max {:.3f} ms wall for {:.1f} ms simulated ({:.1f}x real time)",
+                   mean_s * 1e3, integrate_max_s * 1e3, period_s * 1e3, period_s / mean_s);
+      if (mean_s > 0.8 * period_s)
+        spdlog::warn("the physics alone takes {:.0f} % of the period on this machine: realtime pacing cannot be "
+                     "held here (use lockstep, a larger plant.step_s or a faster machine)", 100.0 * mean_s / period_s);
+    }
     spdlog::info("stopped after {} SYNCs, t = {:.3f} s, removed {:.4g} m³", host.stats().syncs,
                  host.cell().time_s(), host.cell().removed_volume_m3());
   } catch (const std::exception& e) {

@@ -178,6 +178,28 @@ TEST(HilRun, ADyingChildFailsTheRunWithItsError) {
   EXPECT_NE(r.output.find("plant ended during the run (killed by SIGKILL)"), std::string::npos) << r.output;
 }
 
+// The realtime pacing against the ODE plant: SYNC every 4 ms on the
+// controller's clock, the task completes and the summary reports the
+// overruns. Under TCG the physics takes about half the period and the VM
+// stalls now and then (realtime_plant.toml says how it copes), so the overrun
+// count is printed, not asserted; the physics of the steady phase is.
+TEST(HilRun, RealtimeRunAgainstThePlantReportsItsOverruns) {
+  const auto out = out_dir("realtime_plant");
+  const auto r = run(hil_run(kSrc + "/tests/hil/realtime_plant.toml", "vcan0", out));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string json = read_file(out / "summary.json");
+  EXPECT_EQ(number(json, "cycles"), 1525) << json;
+  const double overruns = number(json, "overruns");
+  EXPECT_GE(overruns, 0) << json;
+  EXPECT_LE(overruns, 1525) << json;
+  EXPECT_NEAR(number(json, "force_mean_n"), 45.0, 2.0) << json;
+  EXPECT_LT(number(json, "force_rms_error_n"), 2.0) << json;
+  std::printf("realtime 4 ms against the plant: %.0f overruns of 1525 cycles, peak f_n %.1f N, %.0f bounces\n",
+              overruns, number(json, "peak_normal_force_n"), number(json, "bounces"));
+  // The controller said so too.
+  EXPECT_NE(read_file(out / "controller.log").find("overruns"), std::string::npos);
+}
+
 // The realtime pacing against two drive-emu processes and an ft-emu (light
 // devices, so the machine keeps up): the controller sends SYNC every 4 ms on
 // the monotonic clock, runs the whole task and reports its overruns. The

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "drivers/ati/protocol.hpp"
 #include "drivers/can/loopback_bus.hpp"
 #include "scripted_master.hpp"
 
@@ -20,7 +21,12 @@ struct Rig {
   std::uint64_t t_us = 0;
   std::unique_ptr<ScriptedMaster> master;
 
-  explicit Rig(const PlantConfig& c) {
+  /// Where the pending period is integrated: as plant/app/main.cpp does
+  /// (once the queue is empty), or at once after each SYNC.
+  enum class Integrate { kWhenIdle, kRightAfterSync };
+  Integrate when = Integrate::kWhenIdle;
+
+  explicit Rig(const PlantConfig& c, Integrate w = Integrate::kWhenIdle) : when(w) {
     host = std::make_unique<PlantHost>(*plant_bus, c);
     host->start(0);
     master = std::make_unique<ScriptedMaster>(*master_bus, [this] { pump(); }, std::chrono::milliseconds(2000));
@@ -29,7 +35,9 @@ struct Rig {
     while (auto rf = plant_bus->receive_frame(std::chrono::microseconds(0))) {
       if (rf->frame.id == 0x080) t_us += 4000;  // supervision time: one period per SYNC
       host->handle(rf->frame, t_us);
+      if (when == Integrate::kRightAfterSync) host->integrate_pending();
     }
+    host->integrate_pending();
     host->process(t_us);
   }
 };
@@ -106,6 +114,52 @@ TEST(PlantHost, TwoRunsPutTheSameFramesOnTheBus) {
   const std::string a = run(), b = run();
   EXPECT_GT(a.size(), 1000u);
   EXPECT_EQ(a, b);
+}
+
+TEST(PlantHost, WhenThePeriodIsIntegratedChangesNoFrame) {
+  // The main loop answers READ_SG before integrating; the inputs of the
+  // period are fixed at SYNC, so the bus must carry the same bytes as when
+  // the period is integrated the moment SYNC arrives.
+  auto run = [](Rig::Integrate when) {
+    PlantConfig c;
+    Rig rig(c, when);
+    rig.master->enable();
+    for (int k = 0; k < 100; ++k) rig.master->cycle(0x0F, static_cast<std::int16_t>(k % 7 - 3), 40);
+    return rig.master->log();
+  };
+  const std::string a = run(Rig::Integrate::kWhenIdle), b = run(Rig::Integrate::kRightAfterSync);
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, b);
+}
+
+TEST(PlantHost, SyncLeavesThePeriodPendingUntilTheSensorRequestIsAnswered) {
+  PlantConfig c;
+  auto net = can::LoopbackNetwork::create();
+  auto plant_bus = net->endpoint();
+  auto master_bus = net->endpoint();
+  PlantHost host(*plant_bus, c);
+  host.start(0);
+  EXPECT_FALSE(host.integration_pending());
+  host.handle(can::CanFrame::classic(0x080, {}), 4000);
+  EXPECT_TRUE(host.integration_pending());
+  EXPECT_TRUE(host.awaiting_sensor_request());
+  EXPECT_DOUBLE_EQ(host.cell().time_s(), 0.0);
+  // READ_SG (opcode 0x0, no data) on the sensor's request ID: answered now.
+  host.handle(ati::encode_request(ati::kCellBase, ati::Opcode::kReadSg), 4100);
+  EXPECT_FALSE(host.awaiting_sensor_request());
+  EXPECT_TRUE(host.integration_pending());
+  int replies = 0;
+  while (auto rf = master_bus->receive_frame(std::chrono::microseconds(0)))
+    if ((rf->frame.id == 0x010 || rf->frame.id == 0x011) && rf->frame.length > 0) ++replies;
+  EXPECT_EQ(replies, 2) << "both reply frames out before the physics ran";
+  host.integrate_pending();
+  EXPECT_FALSE(host.integration_pending());
+  EXPECT_NEAR(host.cell().time_s(), c.sim.period_s, 1e-12);
+  // A SYNC that finds a period pending integrates it first.
+  host.handle(can::CanFrame::classic(0x080, {}), 8000);
+  host.handle(can::CanFrame::classic(0x080, {}), 12000);
+  EXPECT_NEAR(host.cell().time_s(), 2 * c.sim.period_s, 1e-12);
+  EXPECT_EQ(host.stats().syncs, 2u);
 }
 
 }  // namespace

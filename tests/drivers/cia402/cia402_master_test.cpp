@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "drivers/can/loopback_bus.hpp"
 #include "tests/drivers/cia402/drive_bench.hpp"
 
 namespace hil::cia402 {
@@ -172,6 +173,65 @@ TEST(Cia402Group, InjectedFaultIsSurfacedWithItsCode) {
   EXPECT_TRUE(group.state(0).fault);
   EXPECT_EQ(group.state(0).fault_code, 0x2310);
   EXPECT_EQ(group.state(0).state, PowerState::kFault);
+}
+
+// TPDO1 of node 1 with the default mapping {0x6064 position, 0x606C velocity}.
+can::CanFrame tpdo1(std::int32_t position_counts) {
+  std::vector<std::uint8_t> d(8, 0);
+  for (int i = 0; i < 4; ++i) d[i] = static_cast<std::uint8_t>(static_cast<std::uint32_t>(position_counts) >> (8 * i));
+  return can::CanFrame::classic(0x181, d);
+}
+
+TEST(Cia402Master, ALateTpdoCountsForThePreviousCycleAndTheNextOneCompletesThisCycle) {
+  auto net = can::LoopbackNetwork::create();
+  auto bus = net->endpoint();
+  Cia402Master m(*bus, master_config(1));
+  const double rad_per_count = 2.0 * M_PI / 156400.0;
+  // Before the drive answers at all (bring-up), a cycle without TPDO owes nothing.
+  m.begin_cycle();
+  m.end_cycle_wait();
+  m.begin_cycle();
+  m.handle(tpdo1(100), 0);
+  EXPECT_TRUE(m.cycle_complete());
+  // Cycle k: no TPDO1 by the deadline.
+  m.begin_cycle();
+  m.end_cycle_wait();
+  EXPECT_FALSE(m.cycle_complete());
+  // Cycle k+1: the first TPDO1 is k's late answer, the second is k+1's.
+  m.begin_cycle();
+  m.handle(tpdo1(200), 0);
+  EXPECT_FALSE(m.cycle_complete());
+  EXPECT_NEAR(m.state().position_rad, 200 * rad_per_count, 1e-12);  // newest values are applied
+  m.handle(tpdo1(300), 0);
+  EXPECT_TRUE(m.cycle_complete());
+  EXPECT_NEAR(m.state().position_rad, 300 * rad_per_count, 1e-12);
+  EXPECT_EQ(m.late_tpdos(), 1u);
+  // Cycle k+2 is back to one TPDO per cycle.
+  m.begin_cycle();
+  m.handle(tpdo1(400), 0);
+  EXPECT_TRUE(m.cycle_complete());
+}
+
+TEST(Cia402Master, AHeldTpdoIsAcceptedAtTheDeadlineWhenNoSecondComes) {
+  // The previous cycle's frame was lost, not late: the one TPDO of this
+  // cycle is its own, so the deadline must not leave the cycle incomplete
+  // (nor make the next cycle owe a frame again).
+  auto net = can::LoopbackNetwork::create();
+  auto bus = net->endpoint();
+  Cia402Master m(*bus, master_config(1));
+  m.begin_cycle();
+  m.handle(tpdo1(100), 0);
+  m.begin_cycle();  // lost
+  m.end_cycle_wait();
+  m.begin_cycle();
+  m.handle(tpdo1(300), 0);
+  EXPECT_FALSE(m.cycle_complete());
+  m.end_cycle_wait();
+  EXPECT_TRUE(m.cycle_complete());
+  EXPECT_TRUE(m.state().fresh);
+  m.begin_cycle();
+  m.handle(tpdo1(400), 0);
+  EXPECT_TRUE(m.cycle_complete()) << "no frame owed after the accepted one";
 }
 
 TEST(Cia402Master, NonCia402DeviceIsRefusedNamingTheDeviceType) {
