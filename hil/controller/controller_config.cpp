@@ -5,102 +5,14 @@
 
 #include <toml++/toml.h>
 
+#include "plant/toml_section.hpp"
+
 namespace hil::controller {
 namespace {
 
-// Reads one [section]; with strict = true every key must be consumed.
-class Section {
- public:
-  Section(const toml::table& root, std::string name, std::string file, bool strict)
-      : name_(std::move(name)), file_(std::move(file)), strict_(strict) {
-    if (const auto* n = root.get(name_)) {
-      table_ = n->as_table();
-      if (!table_) fail("", "must be a [section]");
-    }
-  }
-
-  double number(const std::string& key, double fallback) {
-    const auto* n = find(key);
-    if (!n) return fallback;
-    if (auto v = n->value<double>()) return *v;
-    fail(key, "must be a number");
-  }
-  bool boolean(const std::string& key, bool fallback) {
-    const auto* n = find(key);
-    if (!n) return fallback;
-    if (auto v = n->value<bool>()) return *v;
-    fail(key, "must be true or false");
-  }
-  std::string text(const std::string& key, const std::string& fallback,
-                   const std::set<std::string>& allowed) {
-    const auto* n = find(key);
-    if (!n) return fallback;
-    auto v = n->value<std::string>();
-    if (!v) fail(key, "must be a string");
-    if (!allowed.empty() && !allowed.count(*v)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
-      fail(key, "= \"" + *v + "\" is not one of " + list);
-    }
-    return *v;
-  }
-  template <int N>
-  Eigen::Matrix<double, N, 1> vector(const std::string& key, const Eigen::Matrix<double, N, 1>& fallback) {
-    const auto* n = find(key);
-    if (!n) return fallback;
-    const auto* arr = n->as_array();
-    if (!arr || arr->size() != static_cast<std::size_t>(N))
-      fail(key, "must be an array of " + std::to_string(N) + " numbers");
-    Eigen::Matrix<double, N, 1> v;
-    for (int i = 0; i < N; ++i) {
-      auto x = (*arr)[static_cast<std::size_t>(i)].value<double>();
-      if (!x) fail(key, "must be an array of " + std::to_string(N) + " numbers");
-      v[i] = *x;
-    }
-    return v;
-  }
-  long integer(const std::string& key, long fallback, long lo, long hi) {
-    const auto* n = find(key);
-    if (!n) return fallback;
-    auto v = n->value<long long>();
-    if (!v || !n->is_integer()) fail(key, "must be an integer");
-    if (*v < lo || *v > hi)
-      fail(key, "= " + std::to_string(*v) + " is out of range [" + std::to_string(lo) + ", " +
-                    std::to_string(hi) + "]");
-    return static_cast<long>(*v);
-  }
-  void positive(const std::string& key, double v) {
-    if (!(v > 0.0)) fail(key, "must be > 0");
-  }
-  /// Throws on the first key that was never read (strict sections only).
-  void finish() const {
-    if (!table_ || !strict_) return;
-    for (const auto& [k, v] : *table_) {
-      const std::string key(k.str());
-      if (!used_.count(key)) {
-        std::string list;
-        for (const auto& u : known_) list += (list.empty() ? "" : ", ") + u;
-        throw std::runtime_error(file_ + ": unknown key " + name_ + "." + key + " (known: " + list + ")");
-      }
-    }
-  }
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw std::runtime_error(file_ + ": " + name_ + (key.empty() ? "" : "." + key) + " " + what);
-  }
-
- private:
-  const toml::node* find(const std::string& key) {
-    known_.insert(key);
-    if (!table_) return nullptr;
-    const auto* n = table_->get(key);
-    if (n) used_.insert(key);
-    return n;
-  }
-  std::string name_, file_;
-  bool strict_;
-  const toml::table* table_ = nullptr;
-  std::set<std::string> used_, known_;
-};
+// Strict TOML sections (plant/toml_section.hpp): a key no one reads in a
+// strict section is an error naming it, with the nearest known key.
+using Section = hil::plant::TomlSection<std::runtime_error>;
 
 hil::control::Matrix2 diag(const hil::control::Vector2& v) { return v.asDiagonal(); }
 
@@ -188,17 +100,14 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
 
   Section pacing(root, "pacing", path, true);
   cfg.pacing.realtime = pacing.text("mode", "lockstep", {"lockstep", "realtime"}) == "realtime";
-  cfg.pacing.period_s = pacing.number("period_s", cfg.pacing.period_s);
-  pacing.positive("period_s", cfg.pacing.period_s);
+  cfg.pacing.period_s = pacing.positive("period_s", cfg.pacing.period_s);
   cfg.pacing.deadline_fraction = pacing.number("deadline_fraction", cfg.pacing.deadline_fraction);
   if (!(cfg.pacing.deadline_fraction > 0.0 && cfg.pacing.deadline_fraction <= 1.0))
     pacing.fail("deadline_fraction", "must be in (0, 1]");
-  cfg.pacing.lockstep_timeout_s = pacing.number("lockstep_timeout_s", cfg.pacing.lockstep_timeout_s);
-  pacing.positive("lockstep_timeout_s", cfg.pacing.lockstep_timeout_s);
+  cfg.pacing.lockstep_timeout_s = pacing.positive("lockstep_timeout_s", cfg.pacing.lockstep_timeout_s);
   cfg.pacing.extra_time_s = pacing.number("extra_time_s", cfg.pacing.extra_time_s);
   cfg.pacing.enable_step_timeout_s =
-      pacing.number("enable_step_timeout_s", cfg.pacing.realtime ? 0.4 : 2.0);
-  pacing.positive("enable_step_timeout_s", cfg.pacing.enable_step_timeout_s);
+      pacing.positive("enable_step_timeout_s", cfg.pacing.realtime ? 0.4 : 2.0);
   cfg.pacing.max_late_cycles = static_cast<int>(pacing.integer("max_late_cycles", 2, 0, 100));
   cfg.pacing.drive_sync_timeout_periods =
       static_cast<int>(pacing.integer("drive_sync_timeout_periods", 0, 0, 255));
