@@ -1,6 +1,6 @@
-add_library(hil_controller_lib controller_config.cpp cycle_log.cpp)
+add_library(hil_controller_lib controller_config.cpp cycle_log.cpp bus_setup.cpp)
 target_include_directories(hil_controller_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_controller_lib PUBLIC hil::control tomlplusplus::tomlplusplus)
+target_link_libraries(hil_controller_lib PUBLIC hil::control hil::drivers tomlplusplus::tomlplusplus)
 
 add_executable(controller main.cpp)
 target_link_libraries(controller PRIVATE hil_controller_lib hil::drivers CLI11::CLI11 spdlog::spdlog)

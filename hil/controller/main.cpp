@@ -23,6 +23,7 @@
 #include "drivers/ati/ft_sensor_master.hpp"
 #include "drivers/can/bus_factory.hpp"
 #include "drivers/cia402/cia402_group.hpp"
+#include "hil/controller/bus_setup.hpp"
 #include "hil/controller/controller_config.hpp"
 #include "hil/controller/cycle_log.hpp"
 
@@ -91,41 +92,12 @@ int run(const Options& opt) {
   hil::controller::CycleLog log(opt.log_path);
 
   // ---- bring-up (may throw; nothing is enabled yet) ----------------------
-  hil::ati::FtSensorMasterConfig sensor_cfg;
-  sensor_cfg.base = cfg.devices.sensor_base;
-  sensor_cfg.streaming = cfg.devices.sensor_streaming;
+  const auto setup = hil::controller::bus_setup(cfg);
+  const auto& sensor_cfg = setup.sensor;
   hil::ati::FtSensorMaster sensor(*bus, sensor_cfg);
-
-  std::vector<hil::cia402::DriveMasterConfig> drives;
-  const auto T_us = static_cast<std::uint32_t>(std::lround(T * 1e6));
-  // 0x1006 is the nominal period (the plant integrates one per SYNC). In
-  // lockstep there is no fixed SYNC spacing, so the drives' SYNC-loss
-  // supervision (0x2000 × 0x1006) is widened to the lockstep deadline.
-  const auto lockstep_factor = static_cast<std::uint8_t>(
-      std::clamp<long>(std::lround(std::ceil(cfg.pacing.lockstep_timeout_s / T)) + 1, 3, 255));
-  for (auto node : cfg.devices.drive_node_ids) {
-    hil::cia402::DriveMasterConfig d;
-    d.node_id = node;
-    d.cycle_period_us = T_us;
-    if (!cfg.pacing.realtime) d.sync_timeout_factor = lockstep_factor;
-    else if (cfg.pacing.drive_sync_timeout_periods > 0)
-      d.sync_timeout_factor = static_cast<std::uint8_t>(cfg.pacing.drive_sync_timeout_periods);
-    d.drive_heartbeat_ms = cfg.devices.drive_heartbeat_ms;
-    d.master_node_id = cfg.devices.master_node_id;
-    d.master_heartbeat_timeout_ms = cfg.devices.heartbeat_consumer_ms;
-    d.step_timeout = std::chrono::milliseconds(std::lround(cfg.pacing.enable_step_timeout_s * 1e3));
-    drives.push_back(d);
-  }
-  hil::cia402::GroupConfig group_cfg;
-  group_cfg.master_node_id = cfg.devices.master_node_id;
-  group_cfg.master_heartbeat_ms = cfg.devices.master_heartbeat_ms;
-  group_cfg.cycle_period_us = T_us;
-  group_cfg.lockstep = !cfg.pacing.realtime;
-  group_cfg.lockstep_timeout_us = static_cast<std::uint32_t>(cfg.pacing.lockstep_timeout_s * 1e6);
-  group_cfg.drive_heartbeat_timeout_ms = cfg.devices.drive_heartbeat_timeout_ms;
   std::unique_ptr<hil::cia402::Cia402Group> group;
   try {
-    group = std::make_unique<hil::cia402::Cia402Group>(*bus, drives, group_cfg);
+    group = std::make_unique<hil::cia402::Cia402Group>(*bus, setup.drives, setup.group);
     group->set_frame_sink([&](const hil::can::ReceivedFrame& f) { sensor.handle(f.frame); });
     group->start_heartbeat();
     const auto& info = sensor.start();
