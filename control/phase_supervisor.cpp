@@ -38,6 +38,7 @@ void SupervisorParams::validate() const {
   detail::require_positive("SupervisorParams.normal_speed_threshold_m_s",
                            normal_speed_threshold_m_s, "m/s");
   detail::require_positive("SupervisorParams.dwell_s", dwell_s, "s", true);
+  detail::require_positive("SupervisorParams.contact_force_n", contact_force_n, "N", true);
   detail::require_positive("SupervisorParams.max_transition_s", max_transition_s, "s", true);
   detail::require_positive("SupervisorParams.normal_velocity_filter_s", normal_velocity_filter_s,
                            "s", true);
@@ -133,12 +134,13 @@ std::optional<PhaseEvent> PhaseSupervisor::update(const SupervisorInput& in) noe
                           in.t_s, in.f_n_n);
       }
       const double vn = std::fabs(v_n_filtered_);
-      if (std::isfinite(vn) && vn < params_.normal_speed_threshold_m_s) {
+      const bool in_contact = params_.contact_force_n <= 0.0 || in.f_n_n >= params_.contact_force_n;
+      if (std::isfinite(vn) && vn < params_.normal_speed_threshold_m_s && in_contact) {
         if (std::isnan(settled_since_s_)) settled_since_s_ = in.t_s;
         if (in.t_s - settled_since_s_ >= params_.dwell_s - 1e-9) {
           return make_event(in.t_s, Phase::kConstrained, SwitchCause::kSettled,
-                            "normal velocity below %.4f m/s for %.3f s",
-                            params_.normal_speed_threshold_m_s, params_.dwell_s);
+                            "|v_n| below %.4f m/s and f_n at least %.2f N for the dwell",
+                            params_.normal_speed_threshold_m_s, params_.contact_force_n);
         }
       } else {
         settled_since_s_ = kNaN;

@@ -49,6 +49,12 @@ struct SupervisorParams {
   double normal_speed_threshold_m_s = 0.01;  ///< "normal velocity zero" band [m/s]
   double normal_velocity_filter_s = 0.02;    ///< low-pass time constant, 0 = none [s]
   double dwell_s = 0.1;                      ///< time inside the band before constrained [s]
+  /// "Stable contact" (Sec. 3.2: the transition ends when the robot is in
+  /// stable contact): during the dwell the measured f_n must also stay at or
+  /// above this [N]. A tool that bounced off and came to rest next to the
+  /// part is not in contact. 0 = the normal velocity alone (the paper's
+  /// literal test).
+  double contact_force_n = 1.0;
   /// Longest transition phase [s]: the sgn term of Eq. 25 chatters (sliding
   /// mode with the bus delay); if the filtered normal velocity has not
   /// settled by then, constrained control takes over anyway (0 = no limit).

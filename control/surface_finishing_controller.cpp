@@ -45,6 +45,8 @@ void ControllerConfig::validate() const {
   supervisor.validate();
   nominal_surface(*this).validate();
   detail::require_positive("ControllerConfig.f_nd_ramp_s", f_nd_ramp_s, "s", true);
+  detail::require_positive("ControllerConfig.transition_approach_speed_m_s", transition_approach_speed_m_s, "m/s",
+                           true);
   for (int i = 0; i < 2; ++i) {
     if (!std::isfinite(torque_limit_nm(i)) || torque_limit_nm(i) <= 0.0) {
       throw ConfigError("ControllerConfig.torque_limit_nm[" + std::to_string(i) +
@@ -72,6 +74,7 @@ void SurfaceFinishingController::reset() noexcept {
   supervisor_.reset();
   constraint_.set_surface_point(nominal_surface(config_).surface_point_m);
   have_ref_ = false;
+  approach_depth_m_ = 0.0;
   constrained_law_.set_f_nd_n(f_nd_target_n_);
 }
 
@@ -136,6 +139,7 @@ Output SurfaceFinishingController::step(const Measurement& m) noexcept {
       // First impact (or landing at A): the actual location of the
       // constraint is where the tool is now (Sec. 3.2).
       constraint_.set_surface_point(x);
+      approach_depth_m_ = 0.0;
     }
     if (out.event->to == Phase::kConstrained) {
       constrained_law_.reset_force_integral();
@@ -146,7 +150,14 @@ Output SurfaceFinishingController::step(const Measurement& m) noexcept {
   const Phase phase = supervisor_.phase();
 
   // Reference.
-  const TaskSample s = adjusted_sample(nominal);
+  TaskSample s = adjusted_sample(nominal);
+  if (phase == Phase::kTransition && config_.transition_approach_speed_m_s > 0.0) {
+    const SupervisorParams& sp = config_.supervisor;
+    const bool quiet = std::fabs(supervisor_.filtered_normal_velocity_m_s()) < sp.normal_speed_threshold_m_s;
+    if (quiet && m.f_n_n < sp.contact_force_n)
+      approach_depth_m_ = std::min(approach_depth_m_ + config_.transition_approach_speed_m_s * m.period_s, 0.005);
+    s.x_d_m -= approach_depth_m_ * constraint_.n();  // n points out of the part: −n is into it
+  }
   JointReference ref;
   if (trajectory_.joint_reference(s, ref)) {
     last_ref_ = ref;

@@ -48,6 +48,13 @@ struct ControllerConfig {
   /// the integral force term does not drive the tool into the part at speed
   /// (0 = a step to f_nd, the paper's form) [s].
   double f_nd_ramp_s = 0.3;
+  /// Transition control only: once the impacts have died down (filtered
+  /// |v_n| inside the supervisor's band) but the tool rests off the part
+  /// (f_n below supervisor.contact_force_n), the transition reference moves
+  /// into the surface at this speed until contact is made, so constrained
+  /// control starts in stable contact instead of closing a gap under force
+  /// control [m/s] (0 = the paper's fixed reference). Capped at 5 mm depth.
+  double transition_approach_speed_m_s = 0.0015;
   /// Sign s of the surface tangent t = s·(1, 0) along which f_t and the
   /// grinding relation f_t = ξ f_n are taken (+1: CELL.md). See
   /// docs/control.md §Grinding sign before changing it.
@@ -132,6 +139,7 @@ class SurfaceFinishingController {
   double f_nd_target_n_ = 45.0;      // f_nd the ramp ends at [N]
   double f_nd_ramp_start_n_ = 0.0;   // f_n when constrained motion began [N]
   double constrained_since_s_ = 0.0; // when constrained motion began [s]
+  double approach_depth_m_ = 0.0;    // transition reference moved into the surface [m]
 };
 
 }  // namespace hil::control

@@ -86,6 +86,9 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
   c.supervisor.normal_speed_threshold_m_s =
       ctl.number("normal_speed_threshold_m_s", c.supervisor.normal_speed_threshold_m_s);
   c.supervisor.dwell_s = ctl.number("dwell_s", c.supervisor.dwell_s);
+  c.supervisor.contact_force_n = ctl.non_negative("contact_force_n", c.supervisor.contact_force_n);
+  c.transition_approach_speed_m_s =
+      ctl.non_negative("transition_approach_speed_m_s", c.transition_approach_speed_m_s);
   c.supervisor.normal_velocity_filter_s =
       ctl.number("normal_velocity_filter_s", c.supervisor.normal_velocity_filter_s);
   c.supervisor.max_transition_s = ctl.number("max_transition_s", c.supervisor.max_transition_s);

@@ -16,6 +16,7 @@ constexpr const char* kFn = "f_n_n";
 constexpr const char* kEt = "e_t_m";
 constexpr const char* kEn = "e_n_m";
 constexpr const char* kTruthFn = "contact_normal_force_n";
+constexpr const char* kTruthPenetration = "penetration_m";  // tool into the true surface, < 0: gap
 
 double rms(const std::vector<double>& v) {
   if (v.empty()) return 0.0;
@@ -56,9 +57,15 @@ Summary compute_summary(const CsvTable& ctl, const CsvTable& truth,
   if (ctl.rows() == 0) throw std::runtime_error("controller log has no cycles");
   s.sim_s = t.back() + cfg.period_s;
 
-  // Ground-truth contact with hysteresis: on above contact_on_n, off below contact_off_n.
+  // Ground-truth contact with hysteresis: on when the true f_n rises above
+  // contact_on_n; lost when the tool has separated by more than bounce_gap_m
+  // (penetration_m below −gap), or, for a truth without penetration_m, when
+  // the true f_n falls below contact_off_n.
   const auto& tt = truth.numbers(kT);
   const auto& tfn = truth.numbers(kTruthFn);
+  const bool have_gap = truth.has(kTruthPenetration);
+  const std::vector<double> no_gap;
+  const auto& pen = have_gap ? truth.numbers(kTruthPenetration) : no_gap;
   bool in_contact = false;
   double first_contact = -1.0;
   std::vector<double> contact_loss_times;
@@ -66,7 +73,7 @@ Summary compute_summary(const CsvTable& ctl, const CsvTable& truth,
     if (!in_contact && tfn[i] > cfg.contact_on_n) {
       in_contact = true;
       if (first_contact < 0) first_contact = tt[i];
-    } else if (in_contact && tfn[i] < cfg.contact_off_n) {
+    } else if (in_contact && (have_gap ? pen[i] < -cfg.bounce_gap_m : tfn[i] < cfg.contact_off_n)) {
       in_contact = false;
       contact_loss_times.push_back(tt[i]);
     }

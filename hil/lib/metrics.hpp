@@ -18,7 +18,12 @@ struct MeasureConfig {
   double steady_after_s = 1.0;          ///< steady phase starts this long after entering constrained
   double steady_end_margin_s = 0.2;     ///< ... and ends this long before leaving it
   double contact_on_n = 2.0;            ///< ground-truth contact when true f_n rises above this
-  double contact_off_n = 0.5;           ///< ... and lost when it falls below this (hysteresis)
+  double contact_off_n = 0.5;           ///< ... and lost when it falls below this (truth without penetration_m)
+  /// With the truth's penetration_m: contact is lost only when the tool has
+  /// separated from the part by more than this gap [m] (a tool resting at
+  /// a fraction of a newton is in contact; 10 µm is below what the arm's
+  /// encoders resolve at the tool, ~25 µm).
+  double bounce_gap_m = 1e-5;
   double f_nd_n = 45.0;                 ///< desired normal force (from [controller])
   std::array<double, 2> torque_limit_nm{245.0, 40.0};
   double period_s = 0.004;

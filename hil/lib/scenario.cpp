@@ -76,7 +76,7 @@ void Scenario::check_and_extract() {
   check_keys(table, "scenario", {"name", "description", "timeout_s"}, path);
   check_keys(table, "measure",
              {"impact_window_s", "steady_after_s", "steady_end_margin_s", "contact_on_n",
-              "contact_off_n", "bitrate_bps"},
+              "contact_off_n", "bounce_gap_m", "bitrate_bps"},
              path);
   name = text(table, "scenario", "name", std::filesystem::path(path).stem().string(), path);
   timeout_s = number(table, "scenario", "timeout_s", 600.0, path);
@@ -92,6 +92,8 @@ void Scenario::check_and_extract() {
   measure.steady_end_margin_s = number(table, "measure", "steady_end_margin_s", 0.2, path);
   measure.contact_on_n = number(table, "measure", "contact_on_n", 2.0, path);
   measure.contact_off_n = number(table, "measure", "contact_off_n", 0.5, path);
+  measure.bounce_gap_m = number(table, "measure", "bounce_gap_m", 1e-5, path);
+  if (!(measure.bounce_gap_m >= 0.0)) throw ScenarioError(path + ": measure.bounce_gap_m must be >= 0");
   measure.bitrate_bps = number(table, "measure", "bitrate_bps", 1e6, path);
   if (measure.contact_off_n >= measure.contact_on_n)
     throw ScenarioError(path + ": measure.contact_off_n must be below measure.contact_on_n");

@@ -55,6 +55,37 @@ TEST(Metrics, DefinitionsOnASyntheticRun) {
   EXPECT_NE(s.to_json().find("\"bounces\": 1"), std::string::npos);
 }
 
+TEST(Metrics, ABounceIsASeparationBeyondTheGapNotALightTouch) {
+  // Contact from 1.0 s; at 1.2-1.3 s the force drops to 0.3 N while the tool
+  // still touches (penetration 3 nm); at 1.5-1.6 s it leaves by 20 µm: one
+  // bounce. Constrained from 1.0 s to 3.0 s.
+  std::ofstream c(path_of("ctl_gap.csv"));
+  c << "k,t_s,phase,f_n_n,e_t_m,e_n_m,tau1_nm,tau2_nm,p1_hat,p2_hat,p3_hat,xi_hat,overrun\n";
+  std::ofstream t(path_of("truth_gap.csv"));
+  t << "t_s,contact_normal_force_n,penetration_m\n";
+  for (int k = 0; k < 1000; ++k) {
+    const double ts = k * 0.004;
+    const std::string phase = ts < 1.0 ? "free" : ts <= 3.0 ? "constrained" : "free";
+    double f = 0.0, pen = -1e-3;
+    if (ts >= 1.0 && ts <= 3.0) f = 45.0, pen = 4.5e-7;
+    if (ts >= 1.2 && ts < 1.3) f = 0.3, pen = 3e-9;
+    if (ts >= 1.5 && ts < 1.6) f = 0.0, pen = -2e-5;
+    c << k << "," << ts << "," << phase << "," << f << ",0,0,0,0,3,0.1,0.2,0,0\n";
+    t << ts << "," << f << "," << pen << "\n";
+  }
+  c.close();
+  t.close();
+  MeasureConfig cfg;
+  cfg.f_nd_n = 45.0;
+  auto s = compute_summary(CsvTable::read(path_of("ctl_gap.csv")), CsvTable::read(path_of("truth_gap.csv")),
+                           std::nullopt, cfg);
+  EXPECT_EQ(s.bounces, 1);
+  cfg.bounce_gap_m = 5e-5;  // a 20 µm separation is below this gap
+  s = compute_summary(CsvTable::read(path_of("ctl_gap.csv")), CsvTable::read(path_of("truth_gap.csv")),
+                      std::nullopt, cfg);
+  EXPECT_EQ(s.bounces, 0);
+}
+
 TEST(Metrics, MissingColumnIsNamed) {
   std::ofstream(path_of("bad.csv")) << "k,t_s\n0,0\n";
   std::ofstream(path_of("truth2.csv")) << "t_s,contact_normal_force_n\n0,0\n";
