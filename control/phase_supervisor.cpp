@@ -55,6 +55,7 @@ void PhaseSupervisor::reset() noexcept {
   left_surface_ = false;
   first_impact_t_s_ = kNaN;
   settled_since_s_ = kNaN;
+  quiet_since_s_ = kNaN;
   v_n_filtered_ = 0.0;
   last_t_s_ = kNaN;
   n_events_ = 0;
@@ -100,10 +101,24 @@ std::optional<PhaseEvent> PhaseSupervisor::update(const SupervisorInput& in) noe
       const Phase to = params_.strategy == SwitchingStrategy::kDirectSwitch
                            ? Phase::kConstrained
                            : Phase::kTransition;
+      const double vn_abs = std::fabs(v_n_filtered_);
+      if (std::isfinite(vn_abs) && vn_abs < params_.normal_speed_threshold_m_s) {
+        if (std::isnan(quiet_since_s_)) quiet_since_s_ = in.t_s;
+      } else {
+        quiet_since_s_ = kNaN;
+      }
       if (std::isfinite(in.f_n_n) && in.f_n_n > params_.impact_force_threshold_n) {
         impact_seen_ = true;
         first_impact_t_s_ = in.t_s;
         settled_since_s_ = kNaN;
+        // The force rose while the tool was at rest (its impacts, if any,
+        // were too short for the sensor samples, or it was pressed on slowly):
+        // the transition's exit condition already holds, as for landing at A.
+        if (to == Phase::kTransition && !std::isnan(quiet_since_s_) &&
+            in.t_s - quiet_since_s_ >= params_.dwell_s - 1e-9)
+          return make_event(in.t_s, Phase::kConstrained, SwitchCause::kFirstImpact,
+                            "first impact: f_n %.2f N > %.2f N with the tool at rest: already settled",
+                            in.f_n_n, params_.impact_force_threshold_n);
         return make_event(in.t_s, to, SwitchCause::kFirstImpact,
                           "first impact: f_n %.2f N > %.2f N", in.f_n_n,
                           params_.impact_force_threshold_n);

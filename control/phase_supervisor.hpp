@@ -135,6 +135,7 @@ class PhaseSupervisor {
   bool left_surface_ = false;
   double first_impact_t_s_;
   double settled_since_s_;  // NaN when outside the band
+  double quiet_since_s_;    // free motion: |filtered v_n| inside the band since (NaN: not)
   double v_n_filtered_ = 0.0;
   double last_t_s_;         // NaN before the first update
   std::array<PhaseEvent, kEventCapacity> events_{};

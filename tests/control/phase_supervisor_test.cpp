@@ -62,6 +62,59 @@ TEST(PhaseSupervisor, ConstrainedOnlyAfterNormalVelocityStaysSmallForTheDwell) {
   EXPECT_NEAR(ev->t_s - t_in, 0.1, 1e-9);
 }
 
+TEST(PhaseSupervisor, AToolAtRestNextToThePartIsNotInStableContact) {
+  PhaseSupervisor s(unfiltered());  // contact_force_n 1 N, dwell 0.1 s
+  s.update(in(5.0, 20.0, -0.05, Segment::kApproachDA));
+  double t = 5.0;
+  // Bounced off and at rest 0.2 mm away: no normal velocity, 0.2 N of noise.
+  for (int k = 0; k < 100; ++k) EXPECT_FALSE(s.update(in(t += 0.004, 0.2, 0.0, Segment::kFeedAB)));
+  EXPECT_EQ(s.phase(), Phase::kTransition);
+  // Touching with 1.5 N: the dwell starts now.
+  const double t_in = t + 0.004;
+  std::optional<PhaseEvent> ev;
+  for (int k = 0; k < 40 && !ev; ++k) ev = s.update(in(t += 0.004, 1.5, 0.0, Segment::kFeedAB));
+  ASSERT_TRUE(ev);
+  EXPECT_EQ(ev->kind, SwitchCause::kSettled);
+  EXPECT_NEAR(ev->t_s - t_in, 0.1, 1e-9);
+}
+
+TEST(PhaseSupervisor, ZeroContactForceIsThePapersVelocityOnlyTest) {
+  SupervisorParams p = unfiltered();
+  p.contact_force_n = 0.0;
+  PhaseSupervisor s(p);
+  s.update(in(5.0, 20.0, -0.05, Segment::kApproachDA));
+  double t = 5.0;
+  std::optional<PhaseEvent> ev;
+  for (int k = 0; k < 40 && !ev; ++k) ev = s.update(in(t += 0.004, 0.0, 0.0, Segment::kFeedAB));
+  ASSERT_TRUE(ev);
+  EXPECT_EQ(ev->kind, SwitchCause::kSettled);
+  EXPECT_NEAR(ev->t_s - 5.004, 0.1, 1e-9);
+}
+
+TEST(PhaseSupervisor, AForceRisingOnAToolAtRestNeedsNoTransition) {
+  // Impacts too short for the sensor samples, then the free-motion law
+  // presses the resting tool on: when f_n crosses the threshold the tool has
+  // been still for longer than the dwell, so force control starts at once.
+  PhaseSupervisor s(unfiltered());
+  double t = 5.0;
+  for (int k = 0; k < 30; ++k) EXPECT_FALSE(s.update(in(t += 0.004, 3.0, 0.001, Segment::kApproachDA)));
+  const auto ev = s.update(in(t += 0.004, 5.5, 0.001, Segment::kApproachDA));
+  ASSERT_TRUE(ev);
+  EXPECT_EQ(ev->to, Phase::kConstrained);
+  EXPECT_EQ(ev->kind, SwitchCause::kFirstImpact);
+  EXPECT_NE(std::string(ev->cause()).find("at rest"), std::string::npos) << ev->cause();
+}
+
+TEST(PhaseSupervisor, AnImpactAfterAShortQuietSpellStillStartsTheTransition) {
+  PhaseSupervisor s(unfiltered());
+  double t = 5.0;
+  for (int k = 0; k < 10; ++k) s.update(in(t += 0.004, 0.0, -0.02, Segment::kApproachDA));  // approaching
+  for (int k = 0; k < 5; ++k) s.update(in(t += 0.004, 0.0, 0.002, Segment::kApproachDA));   // 20 ms quiet
+  const auto ev = s.update(in(t += 0.004, 12.0, 0.0, Segment::kApproachDA));
+  ASSERT_TRUE(ev);
+  EXPECT_EQ(ev->to, Phase::kTransition);
+}
+
 TEST(PhaseSupervisor, FilterIgnoresZeroMeanChatterButNotARealBounce) {
   PhaseSupervisor s;  // default 20 ms filter
   s.update(in(6.0, 20.0, 0.0, Segment::kApproachDA));  // impact → transition

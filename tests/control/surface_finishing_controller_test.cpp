@@ -165,6 +165,57 @@ TEST(SurfaceFinishingController, ConstraintIsRelocatedToTheFirstContact) {
   EXPECT_NEAR(o.xdot_d_m_s(1), 0.0, 1e-15);
 }
 
+TEST(SurfaceFinishingController, AtRestOffThePartTheTransitionReferenceSeeksItAtTheApproachSpeed) {
+  ControllerConfig cfg;
+  cfg.supervisor.normal_velocity_filter_s = 0.0;
+  SurfaceFinishingController ctl(cfg);
+  Measurement m;
+  m.t_s = 5.0;
+  ASSERT_TRUE(ctl.trajectory().kinematics().inverse({-0.3, 0.546}, Elbow::kPositive, m.q_rad));
+  m.f_n_n = 20.0;
+  Output o = ctl.step(m);  // first impact at y = 0.546: transition
+  ASSERT_EQ(o.phase, Phase::kTransition);
+  EXPECT_NEAR(o.x_d_m(1), 0.546, 1e-12);  // in contact: the reference stays on the surface
+  // Bounced off, at rest: f_n 0. The reference goes into the part (+y, −n)
+  // by v·T per cycle.
+  m.f_n_n = 0.0;
+  const double step_m = cfg.transition_approach_speed_m_s * m.period_s;
+  for (int k = 1; k <= 10; ++k) {
+    m.t_s += m.period_s;
+    o = ctl.step(m);
+    ASSERT_EQ(o.phase, Phase::kTransition);
+    EXPECT_NEAR(o.x_d_m(1), 0.546 + k * step_m, 1e-12) << k;
+  }
+  // Touching again (f_n above supervisor.contact_force_n): the reference stays.
+  m.f_n_n = 1.5;
+  const double held = o.x_d_m(1);
+  for (int k = 0; k < 5; ++k) {
+    m.t_s += m.period_s;
+    o = ctl.step(m);
+    EXPECT_NEAR(o.x_d_m(1), held, 1e-12);
+  }
+}
+
+TEST(SurfaceFinishingController, WithoutTheApproachSpeedTheTransitionReferenceIsThePapers) {
+  ControllerConfig cfg;
+  cfg.supervisor.normal_velocity_filter_s = 0.0;
+  cfg.transition_approach_speed_m_s = 0.0;
+  SurfaceFinishingController ctl(cfg);
+  Measurement m;
+  m.t_s = 5.0;
+  ASSERT_TRUE(ctl.trajectory().kinematics().inverse({-0.3, 0.546}, Elbow::kPositive, m.q_rad));
+  m.f_n_n = 20.0;
+  ctl.step(m);
+  m.f_n_n = 0.0;
+  Output o;
+  for (int k = 0; k < 10; ++k) {
+    m.t_s += m.period_s;
+    o = ctl.step(m);
+  }
+  EXPECT_EQ(o.phase, Phase::kTransition);
+  EXPECT_NEAR(o.x_d_m(1), 0.546, 1e-12);
+}
+
 TEST(SurfaceFinishingController, InvalidMeasurementGivesZeroTorqueAndAStatus) {
   SurfaceFinishingController ctl;
   Measurement m;
