@@ -1,6 +1,7 @@
 #include "plant/plant_host.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <spdlog/spdlog.h>
 
@@ -39,6 +40,7 @@ PlantHost::PlantHost(can::CanBus& bus, const PlantConfig& config) : bus_(bus), c
   sc.base = config.devices.sensor_base;
   sc.streaming = config.devices.sensor_streaming;
   sensor_streaming_ = sc.streaming;
+  request_wait_us_ = static_cast<std::uint64_t>(std::llround(config.sim.sensor_request_wait_s * 1e6));
   sc.noise_counts = 0.0;  // the plant's sensor physics adds the noise (seeded)
   sensor_ = std::make_unique<ati::FtSensorDevice>(bus_, ati::GaugeModel::mini45_like(), sc);
 }
@@ -49,8 +51,9 @@ void PlantHost::start(std::uint64_t t_us) {
 
 void PlantHost::handle(const can::CanFrame& frame, std::uint64_t t_us) {
   const bool is_sync = frame.id == 0x080 && !frame.extended && !frame.rtr && frame.length <= 1;
-  if (is_sync) integrate_pending();  // the previous period, if the owner has not yet
   if (is_sync) {
+    integrate_pending();  // the previous period, if the owner has not yet
+    sync_us_ = t_us;
     const auto& w = cell_.ft_sample().wrench;
     ati::Wrench wrench;
     wrench.force_n = Eigen::Vector3d(w[0], w[1], w[2]);
@@ -84,6 +87,19 @@ void PlantHost::integrate_pending() {
     cell_.advance_period(cell_.config().sim.period_s);
   }
   ++stats_.syncs;
+}
+
+bool PlantHost::integrate_if_due(std::uint64_t now_us) {
+  if (!pending_ || us_until_due(now_us) > 0) return false;
+  integrate_pending();
+  return true;
+}
+
+std::uint64_t PlantHost::us_until_due(std::uint64_t now_us) const noexcept {
+  if (!pending_) return std::numeric_limits<std::uint64_t>::max();
+  if (!awaiting_sensor_request()) return 0;
+  const std::uint64_t waited = now_us > sync_us_ ? now_us - sync_us_ : 0;
+  return waited >= request_wait_us_ ? 0 : request_wait_us_ - waited;
 }
 
 void PlantHost::process(std::uint64_t now_us) {

@@ -57,6 +57,13 @@ class PlantHost {
   /// (no-op if none). Where it runs between frames changes nothing in the
   /// physics: the inputs were fixed at SYNC. Never throws.
   void integrate_pending();
+  /// The owner's loop: integrates the pending period once it is due, i.e.
+  /// the polled sensor's request was answered or plant.sensor_request_wait_s
+  /// has passed since the SYNC (its `t_us` in handle()). True if it ran.
+  bool integrate_if_due(std::uint64_t now_us);
+  /// Microseconds until the pending period is due (0: due now), or
+  /// UINT64_MAX with none pending: a receive timeout for the owner's loop.
+  std::uint64_t us_until_due(std::uint64_t now_us) const noexcept;
   /// Drive supervision between frames (call about every 1 ms). Never throws.
   void process(std::uint64_t now_us);
 
@@ -73,6 +80,8 @@ class PlantHost {
   void on_sync();
   bool pending_ = false;
   bool sensor_streaming_ = false;
+  std::uint64_t sync_us_ = 0;          // t_us of the pending SYNC
+  std::uint64_t request_wait_us_ = 0;  // plant.sensor_request_wait_s
   std::uint64_t sensor_requests_at_sync_ = 0;
 
   can::CanBus& bus_;

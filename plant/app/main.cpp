@@ -94,37 +94,21 @@ int main(int argc, char** argv) {
     // plant.sensor_request_wait_s), so the controller computes while the
     // physics runs instead of after it. The inputs were fixed at SYNC: the
     // order changes the latency, never the result.
-    const auto request_wait_us = static_cast<std::uint64_t>(config.sim.sensor_request_wait_s * 1e6);
-    std::uint64_t sync_seen_us = 0;
     double integrate_total_s = 0.0, integrate_max_s = 0.0;  // wall time of the physics, for the log
     std::uint64_t integrations = 0;
-    std::uint64_t pending_after = ~std::uint64_t{0};  // stats().syncs when the pending SYNC was first seen
     while (!g_stop) {
-      std::chrono::microseconds timeout(1000);
-      if (host.integration_pending()) {
-        const std::uint64_t now = clock.now_us();
-        if (host.stats().syncs != pending_after) {  // a new SYNC is pending
-          pending_after = host.stats().syncs;
-          sync_seen_us = now;
-        }
-        const std::uint64_t waited = now - sync_seen_us;
-        if (!host.awaiting_sensor_request() || waited >= request_wait_us) {
-          const auto t0 = std::chrono::steady_clock::now();
-          host.integrate_pending();
-          const double dt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          integrate_total_s += dt_s;
-          integrate_max_s = std::max(integrate_max_s, dt_s);
-          ++integrations;
-          timeout = std::chrono::microseconds(0);  // frames that came meanwhile first
-        } else {
-          timeout = std::chrono::microseconds(std::min<std::uint64_t>(1000, request_wait_us - waited));
-        }
+      const auto t0 = std::chrono::steady_clock::now();
+      if (host.integrate_if_due(clock.now_us())) {
+        const double dt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        integrate_total_s += dt_s;
+        integrate_max_s = std::max(integrate_max_s, dt_s);
+        ++integrations;
       }
+      const std::chrono::microseconds timeout(std::min<std::uint64_t>(1000, host.us_until_due(clock.now_us())));
       can::BusErrorEvent error;
       const auto rf = bus->receive_frame(timeout, &error);
       if (rf) host.handle(rf->frame, clock.now_us());
       if (!error.description.empty()) spdlog::warn("bus error: {}", error.description);
-      if (!rf && timeout.count() == 0) continue;  // nothing queued: back to the wait
       host.process(clock.now_us());
       if (host.drive(0).nmt_state() == canopen::NmtState::kOperational) seen_operational = true;
       if (exit_on_nmt_stop && seen_operational && host.drives_stopped()) {

@@ -19,6 +19,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -46,19 +47,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 const std::string kScenario = std::string(HIL_SOURCE_DIR) + "/tests/hil/short_following.toml";
 
-// The plant's loop as in plant/app/main.cpp: frames first, the period
-// integrated once the polled sensor's request was answered.
+// The plant's loop as in plant/app/main.cpp.
 void plant_loop(hil::plant::PlantHost& host, hil::can::CanBus& bus, const std::atomic<bool>& stop) {
   hil::canopen::WallClock clock;
   host.start(clock.now_us());
   while (!stop) {
-    if (host.integration_pending() && !host.awaiting_sensor_request()) host.integrate_pending();
-    const auto timeout = std::chrono::microseconds(host.integration_pending() ? 200 : 1000);
-    if (const auto rf = bus.receive_frame(timeout)) {
-      host.handle(rf->frame, clock.now_us());
-    } else {
-      host.integrate_pending();  // no request came: integrate anyway
-    }
+    host.integrate_if_due(clock.now_us());
+    const std::chrono::microseconds timeout(std::min<std::uint64_t>(1000, host.us_until_due(clock.now_us())));
+    if (const auto rf = bus.receive_frame(timeout)) host.handle(rf->frame, clock.now_us());
     host.process(clock.now_us());
   }
 }

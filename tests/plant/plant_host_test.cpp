@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "drivers/ati/protocol.hpp"
 #include "drivers/can/loopback_bus.hpp"
 #include "scripted_master.hpp"
@@ -145,8 +147,11 @@ TEST(PlantHost, SyncLeavesThePeriodPendingUntilTheSensorRequestIsAnswered) {
   EXPECT_TRUE(host.awaiting_sensor_request());
   EXPECT_DOUBLE_EQ(host.cell().time_s(), 0.0);
   // READ_SG (opcode 0x0, no data) on the sensor's request ID: answered now.
+  EXPECT_EQ(host.us_until_due(5000), 1000u);  // plant.sensor_request_wait_s = 2 ms after the SYNC
+  EXPECT_FALSE(host.integrate_if_due(5000));
   host.handle(ati::encode_request(ati::kCellBase, ati::Opcode::kReadSg), 4100);
   EXPECT_FALSE(host.awaiting_sensor_request());
+  EXPECT_EQ(host.us_until_due(4100), 0u);  // answered: due at once
   EXPECT_TRUE(host.integration_pending());
   int replies = 0;
   while (auto rf = master_bus->receive_frame(std::chrono::microseconds(0)))
@@ -155,11 +160,16 @@ TEST(PlantHost, SyncLeavesThePeriodPendingUntilTheSensorRequestIsAnswered) {
   host.integrate_pending();
   EXPECT_FALSE(host.integration_pending());
   EXPECT_NEAR(host.cell().time_s(), c.sim.period_s, 1e-12);
+  EXPECT_EQ(host.us_until_due(5000), std::numeric_limits<std::uint64_t>::max());  // nothing pending
   // A SYNC that finds a period pending integrates it first.
   host.handle(can::CanFrame::classic(0x080, {}), 8000);
   host.handle(can::CanFrame::classic(0x080, {}), 12000);
   EXPECT_NEAR(host.cell().time_s(), 2 * c.sim.period_s, 1e-12);
   EXPECT_EQ(host.stats().syncs, 2u);
+  // No request after this SYNC: due once the wait has passed.
+  EXPECT_FALSE(host.integrate_if_due(13999));
+  EXPECT_TRUE(host.integrate_if_due(14000));
+  EXPECT_NEAR(host.cell().time_s(), 3 * c.sim.period_s, 1e-12);
 }
 
 }  // namespace
