@@ -26,6 +26,7 @@
 #include "hil/controller/bus_setup.hpp"
 #include "hil/controller/controller_config.hpp"
 #include "hil/controller/cycle_log.hpp"
+#include "hil/controller/sensor_frame.hpp"
 
 namespace {
 
@@ -45,14 +46,6 @@ struct Options {
   bool check = false;
   std::string log_level = "info";
 };
-
-// f = R(θ)·f_S with θ = q1 + q2 + mount: the sensor frame turns with link 2.
-Vector2 wrench_to_world(const hil::ati::Wrench& w, const Vector2& q, double mount_rad) {
-  const double th = q[0] + q[1] + mount_rad;
-  const double c = std::cos(th), s = std::sin(th);
-  const auto& f = w.force_n;
-  return {c * f[0] - s * f[1], s * f[0] + c * f[1]};
-}
 
 int run(const Options& opt) {
   hil::controller::ControllerProgramConfig cfg;
@@ -227,7 +220,7 @@ int run(const Options& opt) {
     m.t_s = k < tare_cycles ? 0.0 : static_cast<double>(k - tare_cycles) * T;
     m.q_rad = Vector2(group->state(0).position_rad, group->state(1).position_rad);
     m.qdot_rad_s = Vector2(group->state(0).velocity_rad_s, group->state(1).velocity_rad_s);
-    const Vector2 f_world = wrench_to_world(sample->wrench, m.q_rad, cfg.devices.sensor_mount_angle_rad);
+    const Vector2 f_world = hil::controller::wrench_to_world(sample->wrench, m.q_rad, cfg.devices.sensor_mount_angle_rad);
     m.f_n_n = law->constraint().n().dot(f_world);
     m.f_t_n = law->constraint().t().dot(f_world);
     if (k == 0) {

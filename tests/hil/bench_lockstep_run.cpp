@@ -39,6 +39,7 @@
 #include "drivers/cia402/cia402_group.hpp"
 #include "hil/controller/bus_setup.hpp"
 #include "hil/controller/controller_config.hpp"
+#include "hil/controller/sensor_frame.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/plant_host.hpp"
 
@@ -111,9 +112,8 @@ void BM_LockstepRunInProcess(benchmark::State& state) {
       m.t_s = k < tare ? 0.0 : static_cast<double>(k - tare) * T;
       m.q_rad = Vector2(group.state(0).position_rad, group.state(1).position_rad);
       m.qdot_rad_s = Vector2(group.state(0).velocity_rad_s, group.state(1).velocity_rad_s);
-      const double th = m.q_rad[0] + m.q_rad[1];  // sensor frame = link 2
-      const auto& f = sample->wrench.force_n;
-      const Vector2 f_world(std::cos(th) * f[0] - std::sin(th) * f[1], std::sin(th) * f[0] + std::cos(th) * f[1]);
+      const Vector2 f_world =
+          hil::controller::wrench_to_world(sample->wrench, m.q_rad, cfg.devices.sensor_mount_angle_rad);
       m.f_n_n = law.constraint().n().dot(f_world);
       m.f_t_n = law.constraint().t().dot(f_world);
       const auto out = law.step(m);
