@@ -5,6 +5,8 @@
 #include <set>
 #include <sstream>
 
+#include "plant/toml_section.hpp"
+
 namespace hil::runner {
 namespace {
 
@@ -12,39 +14,8 @@ const std::set<std::string> kSections = {"scenario", "robot",      "tool",   "wo
                                          "process",  "trajectory", "controller", "pacing",
                                          "devices",  "plant",      "measure"};
 
-double number(const toml::table& t, const std::string& section, const std::string& key,
-              double fallback, const std::string& file) {
-  const auto* s = t[section].as_table();
-  if (!s) return fallback;
-  const auto node = (*s)[key];
-  if (!node) return fallback;
-  if (auto v = node.value<double>()) return *v;
-  throw ScenarioError(file + ": " + section + "." + key + " must be a number");
-}
-
-std::string text(const toml::table& t, const std::string& section, const std::string& key,
-                 const std::string& fallback, const std::string& file) {
-  const auto* s = t[section].as_table();
-  if (!s) return fallback;
-  const auto node = (*s)[key];
-  if (!node) return fallback;
-  if (auto v = node.value<std::string>()) return *v;
-  throw ScenarioError(file + ": " + section + "." + key + " must be a string");
-}
-
-void check_keys(const toml::table& t, const std::string& section,
-                const std::set<std::string>& known, const std::string& file) {
-  const auto* s = t[section].as_table();
-  if (!s) return;
-  for (const auto& [k, v] : *s) {
-    if (!known.count(std::string(k.str()))) {
-      std::string list;
-      for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
-      throw ScenarioError(file + ": unknown key " + section + "." + std::string(k.str()) +
-                          " (known: " + list + ")");
-    }
-  }
-}
+// The strict section reader the plant and the controller use.
+using Section = hil::plant::TomlSection<ScenarioError>;
 
 }  // namespace
 
@@ -73,31 +44,29 @@ void Scenario::check_and_extract() {
     }
     if (!v.is_table()) throw ScenarioError(path + ": '" + key + "' must be a [section]");
   }
-  check_keys(table, "scenario", {"name", "description", "timeout_s"}, path);
-  check_keys(table, "measure",
-             {"impact_window_s", "steady_after_s", "steady_end_margin_s", "contact_on_n",
-              "contact_off_n", "bounce_gap_m", "bitrate_bps"},
-             path);
-  name = text(table, "scenario", "name", std::filesystem::path(path).stem().string(), path);
-  timeout_s = number(table, "scenario", "timeout_s", 600.0, path);
-  pacing = text(table, "pacing", "mode", "lockstep", path);
-  if (pacing != "lockstep" && pacing != "realtime")
-    throw ScenarioError(path + ": pacing.mode = \"" + pacing +
-                        "\" (expected \"lockstep\" or \"realtime\")");
-  period_s = number(table, "pacing", "period_s", 0.004, path);
-  if (!(period_s > 0.0)) throw ScenarioError(path + ": pacing.period_s must be > 0");
+  // [scenario] and [measure] are the runner's (every key checked); of the
+  // controller's [pacing] and [controller] it reads only what it needs.
+  const Section sc(table, "scenario", path, {"name", "description", "timeout_s"});
+  const Section ms(table, "measure", path,
+                   {"impact_window_s", "steady_after_s", "steady_end_margin_s", "contact_on_n", "contact_off_n",
+                    "bounce_gap_m", "bitrate_bps"});
+  const Section pc(table, "pacing", path, false);
+  const Section ctl(table, "controller", path, false);
+  name = sc.text("name", std::filesystem::path(path).stem().string(), {});
+  sc.text("description", "", {});  // free text, but it must be a string
+  timeout_s = sc.number("timeout_s", 600.0);
+  pacing = pc.text("mode", "lockstep", {"lockstep", "realtime"});
+  period_s = pc.positive("period_s", 0.004);
   measure.period_s = period_s;
-  measure.impact_window_s = number(table, "measure", "impact_window_s", 1.0, path);
-  measure.steady_after_s = number(table, "measure", "steady_after_s", 1.0, path);
-  measure.steady_end_margin_s = number(table, "measure", "steady_end_margin_s", 0.2, path);
-  measure.contact_on_n = number(table, "measure", "contact_on_n", 2.0, path);
-  measure.contact_off_n = number(table, "measure", "contact_off_n", 0.5, path);
-  measure.bounce_gap_m = number(table, "measure", "bounce_gap_m", 1e-5, path);
-  if (!(measure.bounce_gap_m >= 0.0)) throw ScenarioError(path + ": measure.bounce_gap_m must be >= 0");
-  measure.bitrate_bps = number(table, "measure", "bitrate_bps", 1e6, path);
-  if (measure.contact_off_n >= measure.contact_on_n)
-    throw ScenarioError(path + ": measure.contact_off_n must be below measure.contact_on_n");
-  measure.f_nd_n = number(table, "controller", "f_nd_n", 45.0, path);
+  measure.impact_window_s = ms.number("impact_window_s", 1.0);
+  measure.steady_after_s = ms.number("steady_after_s", 1.0);
+  measure.steady_end_margin_s = ms.number("steady_end_margin_s", 0.2);
+  measure.contact_on_n = ms.number("contact_on_n", 2.0);
+  measure.contact_off_n = ms.number("contact_off_n", 0.5);
+  measure.bounce_gap_m = ms.non_negative("bounce_gap_m", 1e-5);
+  measure.bitrate_bps = ms.number("bitrate_bps", 1e6);
+  if (measure.contact_off_n >= measure.contact_on_n) ms.fail("contact_off_n", "must be below measure.contact_on_n");
+  measure.f_nd_n = ctl.number("f_nd_n", 45.0);
 }
 
 void Scenario::set(const std::string& dotted, const std::string& value) {
