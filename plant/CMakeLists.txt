@@ -13,6 +13,7 @@ add_library(hil_plant
   impact_calibration.cpp
   cell.cpp
   plant_host.cpp
+  warm_up.cpp
 )
 target_include_directories(hil_plant PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_plant

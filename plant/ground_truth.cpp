@@ -1,7 +1,10 @@
 #include "plant/ground_truth.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 
+#include "drivers/rt/csv_row.hpp"
 #include "plant/plant_error.hpp"
 
 namespace hil::plant {
@@ -16,41 +19,64 @@ const char* TruthCsvWriter::header() noexcept {
 }
 
 std::string TruthCsvWriter::format(const TruthSample& s) {
-  char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
-                "%.9g,%.9g,%.9g,%d,%d,%llu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d",
-                s.t_s, s.q_rad[0], s.q_rad[1], s.qd_rad_s[0], s.qd_rad_s[1], s.tau_command_nm[0],
-                s.tau_command_nm[1], s.tau_applied_nm[0], s.tau_applied_nm[1], s.tool_x_m, s.tool_y_m,
-                s.tool_vx_m_s, s.tool_vy_m_s, s.contact_normal_force_n, s.contact_normal_force_now_n,
-                s.contact_tangential_force_n, s.process_normal_force_n, s.process_tangential_force_n,
-                s.penetration_m, s.max_penetration_m, s.surface_penetration_m, s.tool_deflection_m,
-                s.in_contact ? 1 : 0, s.contact_phase, static_cast<unsigned long long>(s.contact_episodes),
-                s.impact_speed_m_s, s.depth_of_cut_m, s.removed_volume_m3, s.sensor_wrench[0], s.sensor_wrench[1],
-                s.sensor_wrench[2], s.sensor_wrench[3], s.sensor_wrench[4], s.sensor_wrench[5],
-                s.sensor_overload ? 1 : 0);
-  return buf;
+  rt::CsvRow row;
+  row.f(s.t_s, 6);
+  for (const double v : {s.q_rad[0], s.q_rad[1], s.qd_rad_s[0], s.qd_rad_s[1], s.tau_command_nm[0],
+                         s.tau_command_nm[1], s.tau_applied_nm[0], s.tau_applied_nm[1], s.tool_x_m, s.tool_y_m,
+                         s.tool_vx_m_s, s.tool_vy_m_s, s.contact_normal_force_n, s.contact_normal_force_now_n,
+                         s.contact_tangential_force_n, s.process_normal_force_n, s.process_tangential_force_n,
+                         s.penetration_m, s.max_penetration_m, s.surface_penetration_m, s.tool_deflection_m})
+    row.g(v, 9);
+  row.i(s.in_contact ? 1 : 0).i(s.contact_phase).i(static_cast<long long>(s.contact_episodes));
+  for (const double v : {s.impact_speed_m_s, s.depth_of_cut_m, s.removed_volume_m3, s.sensor_wrench[0],
+                         s.sensor_wrench[1], s.sensor_wrench[2], s.sensor_wrench[3], s.sensor_wrench[4],
+                         s.sensor_wrench[5]})
+    row.g(v, 9);
+  row.i(s.sensor_overload ? 1 : 0);
+  return std::string(row.view());
 }
 
-TruthCsvWriter::TruthCsvWriter(const std::string& path, int decimation) : out_(path), decimation_(decimation) {
-  if (!out_) throw PlantError("cannot write the ground-truth CSV " + path);
+TruthCsvWriter::TruthCsvWriter(const std::string& path, int decimation) : path_(path), decimation_(decimation) {
   if (decimation < 1) throw PlantError("truth CSV decimation must be >= 1 (got " + std::to_string(decimation) + ")");
-  out_ << header() << '\n';
+  file_ = std::fopen(path.c_str(), "w");
+  if (!file_) throw PlantError("cannot write the ground-truth CSV " + path + ": " + std::strerror(errno));
+  std::setvbuf(file_, nullptr, _IOFBF, 1 << 16);
+  if (std::fprintf(file_, "%s\n", header()) < 0) write_error_ = true;
+  writer_ = std::make_unique<rt::BackgroundWriter<TruthSample>>(
+      kQueueRows,
+      [this](const TruthSample& s) {
+        if (std::fprintf(file_, "%s\n", format(s).c_str()) < 0) write_error_ = true;
+      },
+      [this] {
+        if (std::fflush(file_) != 0) write_error_ = true;
+      });
+}
+
+TruthCsvWriter::~TruthCsvWriter() {
+  try {
+    close();
+  } catch (...) {
+    // close() is called explicitly where the error can be reported.
+  }
 }
 
 void TruthCsvWriter::record(const TruthSample& s) noexcept {
-  if (n_++ % static_cast<std::uint64_t>(decimation_) != 0) return;
-  try {
-    out_ << format(s) << '\n';
-  } catch (...) {
-  }
+  if (!writer_ || n_++ % static_cast<std::uint64_t>(decimation_) != 0) return;
+  ++queued_;
+  writer_->push(s);
 }
 
-void TruthCsvWriter::flush() noexcept {
-  try {
-    out_.flush();
-  } catch (...) {
-  }
+void TruthCsvWriter::close() {
+  if (!file_) return;
+  writer_->finish();
+  const std::uint64_t lost = writer_->dropped();
+  if (std::fclose(file_) != 0) write_error_ = true;
+  file_ = nullptr;
+  if (lost > 0)
+    throw PlantError("ground-truth CSV " + path_ + ": " + std::to_string(lost) + " of " + std::to_string(queued_) +
+                     " rows lost (the writer fell " + std::to_string(kQueueRows) +
+                     " rows behind: is it on slow or network storage?)");
+  if (write_error_) throw PlantError("ground-truth CSV " + path_ + ": write failed (" + std::strerror(errno) + ")");
 }
 
 }  // namespace hil::plant

@@ -8,8 +8,11 @@
 
 #include <array>
 #include <cstdint>
-#include <fstream>
+#include <cstdio>
+#include <memory>
 #include <string>
+
+#include "drivers/rt/background_writer.hpp"
 
 namespace hil::plant {
 
@@ -48,21 +51,37 @@ class TruthSink {
   virtual void record(const TruthSample& s) noexcept = 0;
 };
 
-/// Writes every `decimation`-th row to a CSV file with a header.
+/// Writes every `decimation`-th row to a CSV file with a header. record()
+/// only queues the row (hil::rt::BackgroundWriter); a writer thread formats
+/// and writes it, so a slow file system never delays the physics or the
+/// devices' replies. close() reports rows lost to a full queue or a failed
+/// write.
 class TruthCsvWriter final : public TruthSink {
  public:
+  /// Rows the queue holds while the writer is held up (at 1 ms rows, 32 s).
+  static constexpr std::size_t kQueueRows = 1 << 15;
+
   /// Throws PlantError if the file cannot be opened or decimation < 1.
   TruthCsvWriter(const std::string& path, int decimation = 1);
+  ~TruthCsvWriter() override;
+  TruthCsvWriter(const TruthCsvWriter&) = delete;
+  TruthCsvWriter& operator=(const TruthCsvWriter&) = delete;
   void record(const TruthSample& s) noexcept override;
-  void flush() noexcept;
+  /// Writes what is queued and closes the file; throws PlantError naming the
+  /// path if a row was lost or a write failed. Idempotent.
+  void close();
   static const char* header() noexcept;
   /// One CSV line (no newline) for s.
   static std::string format(const TruthSample& s);
 
  private:
-  std::ofstream out_;
+  std::string path_;
+  std::FILE* file_ = nullptr;
   int decimation_;
-  std::uint64_t n_ = 0;
+  std::uint64_t n_ = 0;       // rows offered (the physics' thread)
+  std::uint64_t queued_ = 0;  // rows after decimation
+  bool write_error_ = false;  // writer thread; read after finish()
+  std::unique_ptr<rt::BackgroundWriter<TruthSample>> writer_;
 };
 
 }  // namespace hil::plant

@@ -9,11 +9,18 @@
 //   tau1_nm, tau2_nm (commanded), compute_us (law + supervisor time),
 //   cycle_us (SYNC to RPDO written), overrun (1 when the realtime deadline
 //   was missed), wall_s (since the first SYNC)
-// Written with a large buffer; flushed at the end and every 256 rows.
+// The cycle only queues the record (hil::rt::BackgroundWriter, no I/O, no
+// formatting); a writer thread formats and writes it, so a slow file system
+// never stretches a cycle. Rows that do not fit the queue are counted and
+// close() reports them: a log is complete or the run says it is not.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
+
+#include "drivers/rt/background_writer.hpp"
 
 namespace hil::controller {
 
@@ -36,18 +43,31 @@ struct CycleRecord {
 
 class CycleLog {
  public:
+  /// Rows the queue holds while the writer is held up (at 4 ms, 65 s).
+  static constexpr std::size_t kQueueRows = 1 << 14;
+
   /// Opens `path` (empty: no log). Throws std::runtime_error naming the path.
   explicit CycleLog(const std::string& path);
   ~CycleLog();
   CycleLog(const CycleLog&) = delete;
   CycleLog& operator=(const CycleLog&) = delete;
-  /// Appends one row. Cycle-safe (no allocation).
-  void write(const CycleRecord& r);
-  void flush();
+  /// Queues one row. Cycle-safe: no allocation, no I/O, never blocks.
+  void write(const CycleRecord& r) noexcept;
+  /// Writes what is queued and closes the file. Throws std::runtime_error
+  /// naming the path if a row was lost (queue full) or a write failed.
+  /// Idempotent.
+  void close();
+
+  /// One CSV row (with its newline) for r, as written.
+  static std::string format(const CycleRecord& r);
+  static const char* header() noexcept;
 
  private:
+  std::string path_;
   std::FILE* file_ = nullptr;
-  long rows_ = 0;
+  std::uint64_t rows_ = 0;    // rows queued or lost (the cycle's thread)
+  bool write_error_ = false;  // set on the writer thread, read after finish()
+  std::unique_ptr<rt::BackgroundWriter<CycleRecord>> writer_;
 };
 
 }  // namespace hil::controller

@@ -120,6 +120,7 @@ int run(const Options& opt) {
   long overruns = 0;
   long late_cycles = 0;
   int consecutive_late = 0;
+  int longest_late_run = 0;  // most late cycles in a row (against pacing.max_late_cycles)
   std::array<hil::cia402::DriveCommand, 2> command{};
   hil::ati::FtSample last_sample;
   double next_progress_s = 0.0;
@@ -167,7 +168,9 @@ int run(const Options& opt) {
     if (!st.complete || !sample) {
       const double budget_ms = std::chrono::duration<double, std::milli>(feedback_budget).count();
       std::string what;
-      if (!st.complete) {
+      // st.complete also waits for the sensor: a cycle whose drives all
+      // answered is missing the sensor's reply.
+      if (!st.complete && st.missing_mask != 0) {
         what = "no TPDO from drive(s)";
         for (std::size_t i = 0; i < 2; ++i)
           if (st.missing_mask & (1u << i)) what += " " + std::to_string(cfg.devices.drive_node_ids[i]);
@@ -186,6 +189,7 @@ int run(const Options& opt) {
       }
       late = true;
       ++late_cycles;
+      longest_late_run = std::max(longest_late_run, consecutive_late);
       if (!sample) {
         sample = last_sample;
         if (!sample->usable()) {  // late in the very first cycle: no force yet
@@ -288,19 +292,30 @@ int run(const Options& opt) {
       next_progress_s += 0.25;
     }
   }
-  log.flush();
-
   // ---- stop: zero torque, quick stop, disable, NMT stop ------------------
   group->send_commands(std::array<hil::cia402::DriveCommand, 2>{});
   group->shutdown();
   group->stop_heartbeat();
+  // The drives are safe; now the log's writer may take its time.
+  try {
+    log.close();
+  } catch (const std::exception& e) {
+    if (fault.empty()) {
+      fault = e.what();
+      exit_code = 1;
+    } else {
+      spdlog::error("{}", e.what());
+    }
+  }
   const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   if (!fault.empty()) {
     spdlog::error("{}; torque set to zero, drives disabled", fault);
     return exit_code;
   }
-  spdlog::info("task done: {} cycles in {:.2f} s wall ({:.1f}x real time), {} overruns ({} with late feedback)",
-               total_cycles, wall_s, static_cast<double>(total_cycles) * T / wall_s, overruns, late_cycles);
+  spdlog::info("task done: {} cycles in {:.2f} s wall ({:.1f}x real time), {} overruns ({} with late feedback, "
+               "at most {} in a row of the {} allowed)",
+               total_cycles, wall_s, static_cast<double>(total_cycles) * T / wall_s, overruns, late_cycles,
+               longest_late_run, cfg.pacing.max_late_cycles);
   if (cfg.pacing.realtime) std::printf("overruns %ld of %ld cycles\n", overruns, total_cycles);
   return 0;
 }

@@ -21,6 +21,7 @@
 #include "drivers/can/bus_factory.hpp"
 #include "drivers/canopen/wall_clock.hpp"
 #include "plant/ground_truth.hpp"
+#include "plant/warm_up.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/plant_host.hpp"
 
@@ -74,6 +75,12 @@ int main(int argc, char** argv) {
   }
   try {
     std::unique_ptr<can::CanBus> bus = can::open_bus(can_spec);
+    // Before the bus is served: the first periods' one-off costs (page
+    // faults, cold caches, an emulator's code translation) on a scratch cell.
+    const plant::WarmUpReport warm = plant::warm_up(config);
+    spdlog::info("warmed up: {} periods ({}) in {:.1f} ms", warm.periods,
+                 warm.contact ? "free motion and contact" : "free motion; the surface is out of reach",
+                 warm.wall_s * 1e3);
     plant::PlantHost host(*bus, config);
     std::unique_ptr<plant::TruthCsvWriter> truth;
     if (!truth_path.empty()) {
@@ -95,13 +102,18 @@ int main(int argc, char** argv) {
     // physics runs instead of after it. The inputs were fixed at SYNC: the
     // order changes the latency, never the result.
     double integrate_total_s = 0.0, integrate_max_s = 0.0;  // wall time of the physics, for the log
+    double integrate_max_at_s = 0.0, integrate_first_s = 0.0;
     std::uint64_t integrations = 0;
     while (!g_stop) {
       const auto t0 = std::chrono::steady_clock::now();
       if (host.integrate_if_due(clock.now_us())) {
         const double dt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         integrate_total_s += dt_s;
-        integrate_max_s = std::max(integrate_max_s, dt_s);
+        if (integrations == 0) integrate_first_s = dt_s;
+        if (dt_s > integrate_max_s) {
+          integrate_max_s = dt_s;
+          integrate_max_at_s = host.cell().time_s();  // the end of the slowest period
+        }
         ++integrations;
       }
       const std::chrono::microseconds timeout(std::min<std::uint64_t>(1000, host.us_until_due(clock.now_us())));
@@ -117,20 +129,22 @@ int main(int argc, char** argv) {
       }
     }
     host.integrate_pending();  // the last SYNC's period, as if the loop had run on
-    if (truth) truth->flush();
     if (!profile_path.empty())
       host.cell().profile().write_csv(profile_path, config.process.target_height_m, config.workpiece.thickness_m);
     if (integrations > 0) {
       const double mean_s = integrate_total_s / static_cast<double>(integrations);
       const double period_s = config.sim.period_s;
-      spdlog::info("physics per period: mean {:.3f} ms, max {:.3f} ms wall for {:.1f} ms simulated ({:.1f}x real time)",
-                   mean_s * 1e3, integrate_max_s * 1e3, period_s * 1e3, period_s / mean_s);
+      spdlog::info("physics per period: mean {:.3f} ms, max {:.3f} ms (period ending t = {:.3f} s), first {:.3f} ms "
+                   "wall for {:.1f} ms simulated ({:.1f}x real time)",
+                   mean_s * 1e3, integrate_max_s * 1e3, integrate_max_at_s, integrate_first_s * 1e3, period_s * 1e3,
+                   period_s / mean_s);
       if (mean_s > 0.8 * period_s)
         spdlog::warn("the physics alone takes {:.0f} % of the period on this machine: realtime pacing cannot be "
                      "held here (use lockstep, a larger plant.step_s or a faster machine)", 100.0 * mean_s / period_s);
     }
     spdlog::info("stopped after {} SYNCs, t = {:.3f} s, removed {:.4g} m³", host.stats().syncs,
                  host.cell().time_s(), host.cell().removed_volume_m3());
+    if (truth) truth->close();  // throws if a row was lost: a run must not pass with a gap in its truth
   } catch (const std::exception& e) {
     std::fprintf(stderr, "plant: %s\n", e.what());
     return 1;

@@ -8,6 +8,8 @@ add_executable(plant_unit_tests
   cell_test.cpp
   plant_config_test.cpp
   plant_host_test.cpp
+  ground_truth_test.cpp
+  warm_up_test.cpp
 )
 target_link_libraries(plant_unit_tests PRIVATE hil::plant GTest::gtest_main)
 gtest_discover_tests(plant_unit_tests DISCOVERY_MODE PRE_TEST)
