@@ -14,6 +14,7 @@ add_library(hil_plant
   cell.cpp
   plant_host.cpp
   warm_up.cpp
+  plant_loop.cpp
 )
 target_include_directories(hil_plant PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_plant

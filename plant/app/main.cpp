@@ -24,6 +24,7 @@
 #include "plant/warm_up.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/plant_host.hpp"
+#include "plant/plant_loop.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -89,54 +90,20 @@ int main(int argc, char** argv) {
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    canopen::WallClock clock;
-    host.start(clock.now_us());
     spdlog::info("cell on {}: drives {} and {}, sensor base 0x{:02X}, zeta {} m, rigidity k = {:.3g} N/m, step {} s",
                  bus->name(), config.devices.drive_node_ids[0], config.devices.drive_node_ids[1],
                  config.devices.sensor_base, config.workpiece.zeta_m,
                  config.workpiece.workpiece_stiffness_n_per_m(), config.sim.step_s);
-    bool seen_operational = false;
-    // After SYNC k the TPDOs are out at once; the period is integrated when
-    // the polled sensor's READ_SG has been answered (or after
-    // plant.sensor_request_wait_s), so the controller computes while the
-    // physics runs instead of after it. The inputs were fixed at SYNC: the
-    // order changes the latency, never the result.
-    double integrate_total_s = 0.0, integrate_max_s = 0.0;  // wall time of the physics, for the log
-    double integrate_max_at_s = 0.0, integrate_first_s = 0.0;
-    std::uint64_t integrations = 0;
-    while (!g_stop) {
-      const auto t0 = std::chrono::steady_clock::now();
-      if (host.integrate_if_due(clock.now_us())) {
-        const double dt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        integrate_total_s += dt_s;
-        if (integrations == 0) integrate_first_s = dt_s;
-        if (dt_s > integrate_max_s) {
-          integrate_max_s = dt_s;
-          integrate_max_at_s = host.cell().time_s();  // the end of the slowest period
-        }
-        ++integrations;
-      }
-      const std::chrono::microseconds timeout(std::min<std::uint64_t>(1000, host.us_until_due(clock.now_us())));
-      can::BusErrorEvent error;
-      const auto rf = bus->receive_frame(timeout, &error);
-      if (rf) host.handle(rf->frame, clock.now_us());
-      if (!error.description.empty()) spdlog::warn("bus error: {}", error.description);
-      host.process(clock.now_us());
-      if (host.drive(0).nmt_state() == canopen::NmtState::kOperational) seen_operational = true;
-      if (exit_on_nmt_stop && seen_operational && host.drives_stopped()) {
-        spdlog::info("both drives NMT Stopped: ending");
-        break;
-      }
-    }
-    host.integrate_pending();  // the last SYNC's period, as if the loop had run on
+    const plant::PhysicsTiming timing =
+        plant::serve_bus(host, *bus, g_stop, plant::PlantLoopOptions{exit_on_nmt_stop});
     if (!profile_path.empty())
       host.cell().profile().write_csv(profile_path, config.process.target_height_m, config.workpiece.thickness_m);
-    if (integrations > 0) {
-      const double mean_s = integrate_total_s / static_cast<double>(integrations);
+    if (timing.periods > 0) {
+      const double mean_s = timing.mean_s();
       const double period_s = config.sim.period_s;
       spdlog::info("physics per period: mean {:.3f} ms, max {:.3f} ms (period ending t = {:.3f} s), first {:.3f} ms "
                    "wall for {:.1f} ms simulated ({:.1f}x real time)",
-                   mean_s * 1e3, integrate_max_s * 1e3, integrate_max_at_s, integrate_first_s * 1e3, period_s * 1e3,
+                   mean_s * 1e3, timing.max_s * 1e3, timing.max_at_s, timing.first_s * 1e3, period_s * 1e3,
                    period_s / mean_s);
       if (mean_s > 0.8 * period_s)
         spdlog::warn("the physics alone takes {:.0f} % of the period on this machine: realtime pacing cannot be "

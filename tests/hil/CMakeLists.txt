@@ -23,3 +23,10 @@ add_executable(bench_lockstep_run bench_lockstep_run.cpp)
 target_link_libraries(bench_lockstep_run PRIVATE hil_controller_lib hil::plant benchmark::benchmark Threads::Threads)
 target_compile_definitions(bench_lockstep_run PRIVATE HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                                                       HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The controller's cycle (ControlLoop) against the plant over the in-process
+# loopback bus: no kernel CAN.
+add_executable(control_loop_tests control_loop_test.cpp)
+target_link_libraries(control_loop_tests PRIVATE hil_controller_lib hil::plant GTest::gtest_main spdlog::spdlog)
+target_compile_definitions(control_loop_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(control_loop_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)

@@ -1,0 +1,50 @@
+#include "plant/plant_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include <spdlog/spdlog.h>
+
+#include "drivers/canopen/wall_clock.hpp"
+
+namespace hil::plant {
+
+PhysicsTiming serve_bus(PlantHost& host, can::CanBus& bus, const std::atomic<bool>& stop,
+                        const PlantLoopOptions& options) {
+  canopen::WallClock clock;
+  PhysicsTiming timing;
+  host.start(clock.now_us());
+  bool seen_operational = false;
+  while (!stop.load(std::memory_order_relaxed)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (host.integrate_if_due(clock.now_us())) {
+      const double dt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      timing.total_s += dt_s;
+      if (timing.periods == 0) timing.first_s = dt_s;
+      if (dt_s > timing.max_s) {
+        timing.max_s = dt_s;
+        timing.max_at_s = host.cell().time_s();
+      }
+      ++timing.periods;
+    }
+    const std::chrono::microseconds timeout(std::min<std::uint64_t>(1000, host.us_until_due(clock.now_us())));
+    can::BusErrorEvent error;
+    const auto rf = bus.receive_frame(timeout, &error);
+    if (rf) host.handle(rf->frame, clock.now_us());
+    if (!error.description.empty()) spdlog::warn("bus error: {}", error.description);
+    host.process(clock.now_us());
+    if (host.drive(0).nmt_state() == canopen::NmtState::kOperational) seen_operational = true;
+    if (options.exit_on_nmt_stop && seen_operational && host.drives_stopped()) {
+      spdlog::info("both drives NMT Stopped: ending");
+      break;
+    }
+  }
+  // What the master sent last (the disable, NMT stop) is applied, not lost,
+  // then the last SYNC's period is integrated, as if the loop had run on.
+  while (const auto rf = bus.receive_frame(std::chrono::microseconds(0))) host.handle(rf->frame, clock.now_us());
+  host.process(clock.now_us());
+  host.integrate_pending();
+  return timing;
+}
+
+}  // namespace hil::plant

@@ -1,0 +1,44 @@
+// serve_bus(): the plant's loop on a CAN bus, as one function used by
+// build/bin/plant, the in-process lockstep benchmark and the control-loop
+// tests (so there is one copy of it).
+//
+// After SYNC k the TPDOs are out at once (PlantHost::handle); the period is
+// integrated when the polled sensor's READ_SG has been answered (or after
+// plant.sensor_request_wait_s), so the controller computes while the
+// physics runs instead of after it. The inputs were fixed at SYNC: the
+// order changes the latency, never the result.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include "drivers/can/can_bus.hpp"
+#include "plant/plant_host.hpp"
+
+namespace hil::plant {
+
+/// Wall time the physics took per period (the plant owns no clock; this is
+/// only for the log and for telling whether realtime pacing can be held).
+struct PhysicsTiming {
+  std::uint64_t periods = 0;
+  double total_s = 0.0;
+  double max_s = 0.0;
+  double max_at_s = 0.0;  ///< simulated time at the end of the slowest period
+  double first_s = 0.0;
+  double mean_s() const noexcept { return periods ? total_s / static_cast<double>(periods) : 0.0; }
+};
+
+struct PlantLoopOptions {
+  /// Also end once both drives have been put in NMT Stopped (after having
+  /// been Operational); without it NMT stop only stops the PDOs (CiA 301).
+  bool exit_on_nmt_stop = false;
+};
+
+/// Starts `host` (boot-up messages) and serves `bus` until `stop` is set (or
+/// the NMT stop of options), then handles the frames already received and
+/// integrates the last SYNC's period. Bus error events are logged. Throws
+/// what the bus throws.
+PhysicsTiming serve_bus(PlantHost& host, can::CanBus& bus, const std::atomic<bool>& stop,
+                        const PlantLoopOptions& options = {});
+
+}  // namespace hil::plant
