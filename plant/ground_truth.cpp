@@ -1,8 +1,6 @@
 #include "plant/ground_truth.hpp"
 
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 
 #include "drivers/rt/csv_row.hpp"
 #include "plant/plant_error.hpp"
@@ -36,47 +34,25 @@ std::string TruthCsvWriter::format(const TruthSample& s) {
   return std::string(row.view());
 }
 
-TruthCsvWriter::TruthCsvWriter(const std::string& path, int decimation) : path_(path), decimation_(decimation) {
+TruthCsvWriter::TruthCsvWriter(const std::string& path, int decimation) : decimation_(decimation) {
   if (decimation < 1) throw PlantError("truth CSV decimation must be >= 1 (got " + std::to_string(decimation) + ")");
-  file_ = std::fopen(path.c_str(), "w");
-  if (!file_) throw PlantError("cannot write the ground-truth CSV " + path + ": " + std::strerror(errno));
-  std::setvbuf(file_, nullptr, _IOFBF, 1 << 16);
-  if (std::fprintf(file_, "%s\n", header()) < 0) write_error_ = true;
-  writer_ = std::make_unique<rt::BackgroundWriter<TruthSample>>(
-      kQueueRows,
-      [this](const TruthSample& s) {
-        if (std::fprintf(file_, "%s\n", format(s).c_str()) < 0) write_error_ = true;
-      },
-      [this] {
-        if (std::fflush(file_) != 0) write_error_ = true;
-      });
-}
-
-TruthCsvWriter::~TruthCsvWriter() {
   try {
-    close();
-  } catch (...) {
-    // close() is called explicitly where the error can be reported.
+    file_ = std::make_unique<rt::CsvFileWriter<TruthSample>>(path, header(), &TruthCsvWriter::format, kQueueRows);
+  } catch (const std::runtime_error& e) {
+    throw PlantError(std::string("ground-truth CSV: ") + e.what());
   }
 }
 
 void TruthCsvWriter::record(const TruthSample& s) noexcept {
-  if (!writer_ || n_++ % static_cast<std::uint64_t>(decimation_) != 0) return;
-  ++queued_;
-  writer_->push(s);
+  if (n_++ % static_cast<std::uint64_t>(decimation_) == 0) file_->write(s);
 }
 
 void TruthCsvWriter::close() {
-  if (!file_) return;
-  writer_->finish();
-  const std::uint64_t lost = writer_->dropped();
-  if (std::fclose(file_) != 0) write_error_ = true;
-  file_ = nullptr;
-  if (lost > 0)
-    throw PlantError("ground-truth CSV " + path_ + ": " + std::to_string(lost) + " of " + std::to_string(queued_) +
-                     " rows lost (the writer fell " + std::to_string(kQueueRows) +
-                     " rows behind: is it on slow or network storage?)");
-  if (write_error_) throw PlantError("ground-truth CSV " + path_ + ": write failed (" + std::strerror(errno) + ")");
+  try {
+    file_->close();
+  } catch (const std::runtime_error& e) {
+    throw PlantError(std::string("ground-truth CSV ") + e.what());
+  }
 }
 
 }  // namespace hil::plant

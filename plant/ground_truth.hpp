@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-#include "drivers/rt/background_writer.hpp"
+#include "drivers/rt/csv_file_writer.hpp"
 
 namespace hil::plant {
 
@@ -63,7 +63,7 @@ class TruthCsvWriter final : public TruthSink {
 
   /// Throws PlantError if the file cannot be opened or decimation < 1.
   TruthCsvWriter(const std::string& path, int decimation = 1);
-  ~TruthCsvWriter() override;
+  ~TruthCsvWriter() override = default;
   TruthCsvWriter(const TruthCsvWriter&) = delete;
   TruthCsvWriter& operator=(const TruthCsvWriter&) = delete;
   void record(const TruthSample& s) noexcept override;
@@ -75,13 +75,9 @@ class TruthCsvWriter final : public TruthSink {
   static std::string format(const TruthSample& s);
 
  private:
-  std::string path_;
-  std::FILE* file_ = nullptr;
   int decimation_;
-  std::uint64_t n_ = 0;       // rows offered (the physics' thread)
-  std::uint64_t queued_ = 0;  // rows after decimation
-  bool write_error_ = false;  // writer thread; read after finish()
-  std::unique_ptr<rt::BackgroundWriter<TruthSample>> writer_;
+  std::uint64_t n_ = 0;  // rows offered (the physics' thread)
+  std::unique_ptr<rt::CsvFileWriter<TruthSample>> file_;
 };
 
 }  // namespace hil::plant

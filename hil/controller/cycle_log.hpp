@@ -20,7 +20,7 @@
 #include <memory>
 #include <string>
 
-#include "drivers/rt/background_writer.hpp"
+#include "drivers/rt/csv_file_writer.hpp"
 
 namespace hil::controller {
 
@@ -58,16 +58,13 @@ class CycleLog {
   /// Idempotent.
   void close();
 
-  /// One CSV row (with its newline) for r, as written.
+  /// One CSV row (without its newline) for r, as written.
   static std::string format(const CycleRecord& r);
+  /// The column names (without a newline).
   static const char* header() noexcept;
 
  private:
-  std::string path_;
-  std::FILE* file_ = nullptr;
-  std::uint64_t rows_ = 0;    // rows queued or lost (the cycle's thread)
-  bool write_error_ = false;  // set on the writer thread, read after finish()
-  std::unique_ptr<rt::BackgroundWriter<CycleRecord>> writer_;
+  std::unique_ptr<rt::CsvFileWriter<CycleRecord>> file_;  // null: no log
 };
 
 }  // namespace hil::controller

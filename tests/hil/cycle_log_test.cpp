@@ -20,7 +20,7 @@ std::string slurp(const std::string& path) {
 
 TEST(CycleLog, WritesEveryQueuedRowInOrderBehindTheHeader) {
   const std::string path = "/tmp/cycle_log_test_" + std::to_string(::getpid()) + ".csv";
-  std::string expected = CycleLog::header();
+  std::string expected = std::string(CycleLog::header()) + "\n";
   {
     CycleLog log(path);
     for (long k = 0; k < 5000; ++k) {
@@ -32,7 +32,7 @@ TEST(CycleLog, WritesEveryQueuedRowInOrderBehindTheHeader) {
       r.f_n_n = 45.0 + 1e-3 * static_cast<double>(k);
       r.overrun = k % 7 == 0;
       log.write(r);
-      expected += CycleLog::format(r);
+      expected += CycleLog::format(r) + "\n";
     }
     log.close();
     log.close();  // idempotent
