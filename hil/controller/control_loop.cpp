@@ -57,6 +57,46 @@ LoopResult ControlLoop::run(const std::atomic<bool>& stop, CycleLog* log, const 
   const auto feedback_budget = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
       cfg_.pacing.realtime ? cfg_.pacing.deadline_fraction * T : cfg_.pacing.lockstep_timeout_s));
 
+  // ---- lockstep: the task starts at a fixed SYNC number -----------------
+  if (!cfg_.pacing.realtime) {
+    const auto first_task_sync = static_cast<std::uint64_t>(cfg_.pacing.lockstep_start_sync);
+    if (group_->cycle() + 1 > first_task_sync)
+      spdlog::warn("bring-up took {} SYNCs, more than pacing.lockstep_start_sync = {}: this run starts later "
+                   "than others of the scenario and is not reproducible; raise lockstep_start_sync",
+                   group_->cycle(), first_task_sync);
+    const std::array<cia402::DriveCommand, 2> zero{};
+    while (group_->cycle() + 1 < first_task_sync && !stop.load(std::memory_order_relaxed)) {
+      if (!group_->send_sync()) {
+        result.exit_code = 1;
+        result.fault = "cannot send SYNC on " + interface_;
+        break;
+      }
+      const auto st = group_->wait_for_cycle(Clock::now() + feedback_budget);
+      if (!st.complete || st.any_fault) {
+        result.exit_code = 1;
+        result.fault = st.any_fault ? "a drive reports a fault before the task started"
+                                    : "no TPDO from the drives within " +
+                                          std::to_string(cfg_.pacing.lockstep_timeout_s) +
+                                          " s of SYNC before the task started";
+        break;
+      }
+      group_->send_commands(zero);
+    }
+    if (!result.fault.empty()) {
+      group_->send_commands(zero);
+      group_->shutdown();
+      group_->stop_heartbeat();
+      if (log) {
+        try {
+          log->close();
+        } catch (const std::exception& e) {
+          spdlog::error("{}", e.what());
+        }
+      }
+      return result;
+    }
+  }
+
   // ---- cyclic operation (nothing below throws) --------------------------
   const int tare_cycles = cfg_.devices.tare_samples;
   if (tare_cycles > 0) sensor_.tare_average(tare_cycles);

@@ -114,6 +114,8 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
   cfg.pacing.max_late_cycles = static_cast<int>(pacing.integer("max_late_cycles", 2, 0, 100));
   cfg.pacing.drive_sync_timeout_periods =
       static_cast<int>(pacing.integer("drive_sync_timeout_periods", 0, 0, 255));
+  cfg.pacing.lockstep_start_sync =
+      static_cast<int>(pacing.integer("lockstep_start_sync", cfg.pacing.lockstep_start_sync, 1, 100000));
   pacing.finish();
 
   Section dev(root, "devices", path, false);

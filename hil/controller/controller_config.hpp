@@ -37,6 +37,12 @@ struct PacingConfig {
   /// Realtime: the drives' SYNC-loss supervision (0x2000) in periods; 0
   /// leaves the drive's own setting. Lockstep derives it from the timeout.
   int drive_sync_timeout_periods = 0;
+  /// Lockstep: the SYNC number (counted from the first of the bring-up) at
+  /// which the task's first cycle starts. The bring-up needs a varying
+  /// number of SYNCs (12-14 here); the controller pads with zero-torque
+  /// cycles up to this one, so the plant's clock, and the sensor noise drawn
+  /// on it, are the same at the start of every run of a scenario.
+  int lockstep_start_sync = 50;
 };
 
 struct DevicesConfig {

@@ -13,6 +13,8 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
+#include <cstdio>
 
 #include "drivers/can/loopback_bus.hpp"
 #include "plant/plant_config.hpp"
@@ -87,6 +89,38 @@ TEST(ControlLoop, RunsTheFollowingTaskAgainstThePlantAndLogsEveryCycle) {
   // The drives were disabled and put in NMT Stopped at the end.
   cell.stop_plant();
   EXPECT_TRUE(cell.host.drives_stopped());
+}
+
+// The columns of a cycle log row that are physics (not wall-clock timing).
+std::string physics_columns(const std::string& row) {
+  // compute_us, cycle_us, overrun and wall_s are the last four columns.
+  std::size_t cut = row.size();
+  for (int i = 0; i < 4; ++i) cut = row.rfind(',', cut - 1);
+  return row.substr(0, cut);
+}
+
+TEST(ControlLoop, LockstepRunsOfAScenarioAreIdenticalCycleForCycle) {
+  spdlog::set_level(spdlog::level::warn);
+  std::vector<std::string> runs[2];
+  for (auto& rows : runs) {
+    Cell cell;
+    const auto cfg = lockstep_config();
+    ControlLoop loop(*cell.ctl_bus, cfg, "loopback");
+    loop.bring_up();
+    const std::atomic<bool> stop{false};
+    const auto res = loop.run(stop, nullptr, [&](const CycleRecord& r, double) {
+      rows.push_back(physics_columns(CycleLog::format(r)));
+    });
+    ASSERT_EQ(res.exit_code, 0) << res.fault;
+    // The task's first cycle answers SYNC number lockstep_start_sync, however
+    // many SYNCs the bring-up took: t_s = (that number - 1) T.
+    ASSERT_FALSE(rows.empty());
+    const double t0_s = (cfg.pacing.lockstep_start_sync - 1) * cfg.pacing.period_s;
+    EXPECT_EQ(rows.front().substr(0, rows.front().find(',', 2)), "0," + std::string(
+        [&] { char b[32]; std::snprintf(b, sizeof b, "%.6f", t0_s); return std::string(b); }()));
+  }
+  ASSERT_EQ(runs[0].size(), runs[1].size());
+  for (std::size_t i = 0; i < runs[0].size(); ++i) ASSERT_EQ(runs[0][i], runs[1][i]) << "cycle " << i;
 }
 
 TEST(ControlLoop, APlantThatStopsAnsweringIsAFaultNamingTheDrives) {
