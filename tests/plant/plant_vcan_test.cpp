@@ -14,6 +14,10 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <sstream>
+#include <vector>
+
 #include "drivers/can/bus_factory.hpp"
 #include "scripted_master.hpp"
 
@@ -91,6 +95,19 @@ sensor_noise_n = 0.0
 sensor_noise_nm = 0.0
 )";
 
+// The frames of a ScriptedMaster log ("id#b0.b1.\n" lines), grouped by
+// COB-ID (hex text), each group in bus order.
+std::map<std::string, std::vector<std::string>> frames_by_id(const std::string& log) {
+  std::map<std::string, std::vector<std::string>> out;
+  std::istringstream in(log);
+  for (std::string line; std::getline(in, line);) {
+    const auto hash = line.find('#');
+    if (hash == std::string::npos) continue;
+    out[line.substr(0, hash)].push_back(line.substr(hash + 1));
+  }
+  return out;
+}
+
 std::string hold_elbow_torque(int cycles, MasterReading* first, MasterReading* last) {
   auto bus = can::open_bus(iface());
   PlantProcess plant(kQuiet, "hold");
@@ -118,7 +135,19 @@ TEST(PlantOverVcan, HeldTorqueMovesTheArmAndTwoRunsGiveTheSameFrames) {
   EXPECT_NEAR(counts_to_rad(r.position_counts[1] - r0.position_counts[1]), 0.5 * qdd2 * t * t,
               0.1 * 0.5 * qdd2 * t * t);
   const std::string b = hold_elbow_torque(25, &s0, &s);
-  EXPECT_EQ(a, b) << "frame logs (ids and payloads, no timestamps) differ";
+  // Each COB-ID's frames, in order, must be the same. The interleaving of
+  // different IDs is not compared: the statusword TPDO2 is event-driven with
+  // an inhibit time (wall clock), so it may go out before or after the other
+  // drive's TPDO1 of the same SYNC (seen in CI: 181 281 182 282 vs 181 182
+  // 281 282).
+  const auto a_by_id = frames_by_id(a), b_by_id = frames_by_id(b);
+  EXPECT_EQ(a_by_id.size(), b_by_id.size());
+  for (const auto& [id, frames] : a_by_id) {
+    const auto it = b_by_id.find(id);
+    ASSERT_NE(it, b_by_id.end()) << "COB-ID " << id << " only in the first run";
+    EXPECT_EQ(frames, it->second) << "COB-ID " << id << ": payloads (no timestamps) differ between the runs";
+  }
+  EXPECT_GE(a_by_id.count("181") + a_by_id.count("182") + a_by_id.count("10"), 3u) << a;
 }
 
 TEST(PlantOverVcan, PressingTorqueReadsBackAsTheContactForce) {
