@@ -75,9 +75,9 @@ LoopResult ControlLoop::run(const std::atomic<bool>& stop, CycleLog* log, const 
       if (!st.complete || st.any_fault) {
         result.exit_code = 1;
         result.fault = st.any_fault ? "a drive reports a fault before the task started"
-                                    : "no TPDO from the drives within " +
-                                          std::to_string(cfg_.pacing.lockstep_timeout_s) +
-                                          " s of SYNC before the task started";
+                                    : fmt::format("no TPDO from the drives within {:.3g} s of SYNC before "
+                                                  "the task started; is the plant (or the drive) running on {}?",
+                                                  cfg_.pacing.lockstep_timeout_s, interface_);
         break;
       }
       group_->send_commands(zero);
