@@ -83,16 +83,7 @@ LoopResult ControlLoop::run(const std::atomic<bool>& stop, CycleLog* log, const 
       group_->send_commands(zero);
     }
     if (!result.fault.empty()) {
-      group_->send_commands(zero);
-      group_->shutdown();
-      group_->stop_heartbeat();
-      if (log) {
-        try {
-          log->close();
-        } catch (const std::exception& e) {
-          spdlog::error("{}", e.what());
-        }
-      }
+      stop_drives_and_close(log, result);
       return result;
     }
   }
@@ -102,23 +93,18 @@ LoopResult ControlLoop::run(const std::atomic<bool>& stop, CycleLog* log, const 
   if (tare_cycles > 0) sensor_.tare_average(tare_cycles);
   const double task_s = law_->trajectory().total_duration_s() + cfg_.pacing.extra_time_s;
   const long task_cycles = static_cast<long>(std::ceil(task_s / T));
-  const long total_cycles = tare_cycles + task_cycles;
   const auto start = Clock::now();
   auto next_sync = start;
-  int exit_code = 0;
-  std::string fault;
-  long overruns = 0;
-  long late_cycles = 0;
+  result.total_cycles = tare_cycles + task_cycles;
   int consecutive_late = 0;
-  int longest_late_run = 0;  // most late cycles in a row (against pacing.max_late_cycles)
   std::array<hil::cia402::DriveCommand, 2> command{};
   hil::ati::FtSample last_sample;
   const Vector2 home = law_->trajectory().point_C();
 
-  for (long k = 0; k < total_cycles; ++k) {
+  for (long k = 0; k < result.total_cycles; ++k) {
     if (stop.load(std::memory_order_relaxed)) {
-      fault = "interrupted (SIGINT/SIGTERM)";
-      exit_code = 130;
+      result.fault = "interrupted (SIGINT/SIGTERM)";
+      result.exit_code = 130;
       break;
     }
     if (cfg_.pacing.realtime) {
@@ -127,13 +113,13 @@ LoopResult ControlLoop::run(const std::atomic<bool>& stop, CycleLog* log, const 
     const auto sync_time = Clock::now();
     const auto sync_number = group_->send_sync();  // 1 for the first SYNC ever (bring-up included)
     if (!sync_number) {
-      fault = "cannot send SYNC on " + interface_;
-      exit_code = 1;
+      result.fault = "cannot send SYNC on " + interface_;
+      result.exit_code = 1;
       break;
     }
     if (!sensor_.request()) {
-      fault = "cannot send the F/T sensor request";
-      exit_code = 1;
+      result.fault = "cannot send the F/T sensor request";
+      result.exit_code = 1;
       break;
     }
     std::optional<hil::ati::FtSample> sample;
@@ -170,15 +156,15 @@ LoopResult ControlLoop::run(const std::atomic<bool>& stop, CycleLog* log, const 
       // A late frame is tolerated for a few cycles in a row (the last
       // measurement is held, the cycle counts as an overrun); more is a fault.
       if (++consecutive_late > cfg_.pacing.max_late_cycles) {
-        fault = fmt::format("cycle {}: {} within {:.1f} ms of SYNC, {} cycles in a row; is the plant "
+        result.fault = fmt::format("cycle {}: {} within {:.1f} ms of SYNC, {} cycles in a row; is the plant "
                             "(or the drive) running on {}?",
                             k, what, budget_ms, consecutive_late, interface_);
-        exit_code = 1;
+        result.exit_code = 1;
         break;
       }
       late = true;
-      ++late_cycles;
-      longest_late_run = std::max(longest_late_run, consecutive_late);
+      ++result.late_cycles;
+      result.longest_late_run = std::max(result.longest_late_run, consecutive_late);
       if (!sample) {
         sample = last_sample;
         if (!sample->usable()) {  // late in the very first cycle: no force yet
@@ -193,16 +179,16 @@ LoopResult ControlLoop::run(const std::atomic<bool>& stop, CycleLog* log, const 
       for (std::size_t i = 0; i < 2; ++i) {
         const auto& s = group_->state(i);
         if (s.fault || s.heartbeat_lost)
-          fault = fmt::format("drive node {} reports {} (statusword 0x{:04X}, error code 0x{:04X})",
+          result.fault = fmt::format("drive node {} reports {} (statusword 0x{:04X}, error code 0x{:04X})",
                               cfg_.devices.drive_node_ids[i], s.heartbeat_lost ? "a lost heartbeat" : "a fault",
                               s.statusword, s.fault_code);
       }
-      exit_code = 1;
+      result.exit_code = 1;
       break;
     }
     if (!sample->usable()) {
-      fault = "F/T sensor: " + sample->describe();
-      exit_code = 1;
+      result.fault = "F/T sensor: " + sample->describe();
+      result.exit_code = 1;
       break;
     }
     last_sample = *sample;
@@ -219,10 +205,10 @@ LoopResult ControlLoop::run(const std::atomic<bool>& stop, CycleLog* log, const 
     if (k == 0) {
       const Vector2 x0 = law_->trajectory().kinematics().forward(m.q_rad);
       if ((x0 - home).norm() > 0.02) {
-        fault = fmt::format("the tool is at ({:.3f}, {:.3f}) m, {:.0f} mm from home C ({:.3f}, {:.3f}); "
+        result.fault = fmt::format("the tool is at ({:.3f}, {:.3f}) m, {:.0f} mm from home C ({:.3f}, {:.3f}); "
                             "move the arm to C or set trajectory.home_m", x0[0], x0[1],
                             1e3 * (x0 - home).norm(), home[0], home[1]);
-        exit_code = 1;
+        result.exit_code = 1;
         break;
       }
     }
@@ -237,11 +223,11 @@ LoopResult ControlLoop::run(const std::atomic<bool>& stop, CycleLog* log, const 
                    hil::control::to_string(out.event->to), out.event->cause());
 
     int overrun = late ? 1 : 0;
-    if (late) ++overruns;
+    if (late) ++result.overruns;
     if (cfg_.pacing.realtime) {
       next_sync += period;
       if (done > next_sync) {
-        if (!overrun) ++overruns;
+        if (!overrun) ++result.overruns;
         overrun = 1;
         // Do not try to catch up with a burst of SYNCs: skip to the next slot.
         while (next_sync < done) next_sync += period;
@@ -278,29 +264,28 @@ LoopResult ControlLoop::run(const std::atomic<bool>& stop, CycleLog* log, const 
     if (on_cycle) on_cycle(r, m.t_s);
     ++result.cycles;
   }
-  // ---- stop: zero torque, quick stop, disable, NMT stop ------------------
-  group_->send_commands(std::array<hil::cia402::DriveCommand, 2>{});
+  stop_drives_and_close(log, result);
+  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+void ControlLoop::stop_drives_and_close(CycleLog* log, LoopResult& result) {
+  // Zero torque, quick stop, disable, NMT stop.
+  group_->send_commands(std::array<cia402::DriveCommand, 2>{});
   group_->shutdown();
   group_->stop_heartbeat();
-  // The drives are safe; now the log's writer may take its time.
+  // The drives are safe; now the log's writer may take its time. A log that
+  // lost rows is the run's fault unless it already has one.
   try {
     if (log) log->close();
   } catch (const std::exception& e) {
-    if (fault.empty()) {
-      fault = e.what();
-      exit_code = 1;
+    if (result.fault.empty()) {
+      result.fault = e.what();
+      result.exit_code = 1;
     } else {
       spdlog::error("{}", e.what());
     }
   }
-  result.exit_code = exit_code;
-  result.fault = fault;
-  result.total_cycles = total_cycles;
-  result.overruns = overruns;
-  result.late_cycles = late_cycles;
-  result.longest_late_run = longest_late_run;
-  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-  return result;
 }
 
 }  // namespace hil::controller

@@ -64,6 +64,9 @@ class ControlLoop {
   const control::SurfaceFinishingController& law() const { return *law_; }
 
  private:
+  // The end of every run once the drives are enabled.
+  void stop_drives_and_close(CycleLog* log, LoopResult& result);
+
   can::CanBus& bus_;
   ControllerProgramConfig cfg_;
   std::string interface_;

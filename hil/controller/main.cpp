@@ -47,16 +47,18 @@ int run(const Options& opt) {
     spdlog::error("{}", e.what());
     return 2;
   }
-  std::unique_ptr<hil::control::SurfaceFinishingController> law;
+  // The law's own checks (gains, trajectory), before anything touches the
+  // bus; the loop below builds the law it runs from the same configuration.
+  double task_duration_s = 0.0;
   try {
-    law = std::make_unique<hil::control::SurfaceFinishingController>(cfg.control);
+    task_duration_s = hil::control::SurfaceFinishingController(cfg.control).trajectory().total_duration_s();
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", opt.config_path, e.what());
     return 2;
   }
   if (opt.check) {
     std::printf("controller: %s is valid (task %.2f s, period %.4f s, %s pacing)\n",
-                opt.config_path.c_str(), law->trajectory().total_duration_s(), cfg.pacing.period_s,
+                opt.config_path.c_str(), task_duration_s, cfg.pacing.period_s,
                 cfg.pacing.realtime ? "realtime" : "lockstep");
     return 0;
   }
@@ -92,7 +94,7 @@ int run(const Options& opt) {
                cfg.pacing.realtime ? "realtime" : "lockstep");
 
   // ---- cyclic operation ----------------------------------------------------
-  const double task_s = law->trajectory().total_duration_s() + cfg.pacing.extra_time_s;
+  const double task_s = loop.law().trajectory().total_duration_s() + cfg.pacing.extra_time_s;
   double next_progress_s = 0.0;
   hil::controller::ControlLoop::CycleObserver progress;
   if (opt.progress)
