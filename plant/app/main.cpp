@@ -7,7 +7,6 @@
 // Ends on SIGINT/SIGTERM (exit 0, after flushing the ground truth and the
 // finished profile) and, with --exit-on-nmt-stop, when both drives have been
 // put in NMT Stopped. --check validates the configuration and exits.
-#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -19,7 +18,6 @@
 #include <spdlog/spdlog.h>
 
 #include "drivers/can/bus_factory.hpp"
-#include "drivers/canopen/wall_clock.hpp"
 #include "plant/ground_truth.hpp"
 #include "plant/warm_up.hpp"
 #include "plant/plant_config.hpp"
