@@ -26,9 +26,11 @@ find_package(Threads REQUIRED)
 
 enable_testing()
 include(GoogleTest)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(HilLibraryIncludes)  # hil_library_includes(): each target sees only what it links
 
 add_subdirectory(control)   # pure math, links nothing of ours
-add_subdirectory(drivers)   # CAN bus, CANopen, CiA 402, ATI F/T protocol
+add_subdirectory(drivers)   # CAN bus, CANopen, CiA 402, ATI F/T protocol, config files
 add_subdirectory(plant)     # ODE cell behind emulated devices (-> drivers)
 add_subdirectory(hil)       # controller program, runner, metrics (-> all)
 add_subdirectory(tools)     # user programs (decoder, emulators)

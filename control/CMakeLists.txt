@@ -13,7 +13,7 @@ add_library(hil_control
   task_trajectory.cpp
   transition_law.cpp
 )
-target_include_directories(hil_control PUBLIC ${PROJECT_SOURCE_DIR})
+hil_library_includes(hil_control control)
 target_link_libraries(hil_control PUBLIC Eigen3::Eigen)
 target_compile_features(hil_control PUBLIC cxx_std_20)
 add_library(hil::control ALIAS hil_control)

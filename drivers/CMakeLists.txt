@@ -4,6 +4,7 @@ add_subdirectory(canopen)  # CiA 301 services: OD, NMT, SYNC, SDO, PDO, heartbea
 add_subdirectory(cia402)   # CiA 402 drive profile (CST), device and master side
 add_subdirectory(ati)      # ATI Net CAN OEM F/T sensor protocol, device and master side
 add_subdirectory(rt)       # hand-off from the cyclic loops to writer threads
+add_subdirectory(config)   # strict TOML scenario reading (hil::config; not part of hil::drivers)
 
 add_library(hil_drivers INTERFACE)
 foreach(module can canopen cia402 ati rt)

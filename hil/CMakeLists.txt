@@ -10,8 +10,8 @@ add_library(hil_runner
   runner/run_command.cpp
   runner/sweep_command.cpp
 )
-target_include_directories(hil_runner PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_runner PUBLIC hil::drivers spdlog::spdlog tomlplusplus::tomlplusplus)
+hil_library_includes(hil_runner hil/lib hil/runner)
+target_link_libraries(hil_runner PUBLIC hil::can tomlplusplus::tomlplusplus PRIVATE hil::config spdlog::spdlog)
 target_compile_definitions(hil_runner PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_library(hil::runner ALIAS hil_runner)
 

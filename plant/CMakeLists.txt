@@ -1,5 +1,6 @@
 # hil_plant: the ODE cell (arm, workpiece, process, device physics) behind
-# the emulated devices. Links the drivers (device side), never hil::control.
+# the emulated devices. Links the drivers (device side), never hil::control
+# (and cannot include it: hil_library_includes).
 add_library(hil_plant
   ode_runtime.cpp
   pagilla_arm.cpp
@@ -16,10 +17,10 @@ add_library(hil_plant
   warm_up.cpp
   plant_loop.cpp
 )
-target_include_directories(hil_plant PUBLIC ${PROJECT_SOURCE_DIR})
+hil_library_includes(hil_plant plant)
 target_link_libraries(hil_plant
-  PUBLIC hil::drivers Eigen3::Eigen PkgConfig::ODE
-  PRIVATE tomlplusplus::tomlplusplus spdlog::spdlog)
+  PUBLIC hil::ati hil::can hil::cia402 hil::rt Eigen3::Eigen PkgConfig::ODE
+  PRIVATE hil::canopen hil::config spdlog::spdlog)
 add_library(hil::plant ALIAS hil_plant)
 
 # build/bin/plant: the cell on a CAN interface.

@@ -9,13 +9,14 @@
 #include <toml++/toml.h>
 
 #include "plant/plant_error.hpp"
-#include "plant/toml_section.hpp"
+#include "drivers/config/toml_file.hpp"
+#include "drivers/config/toml_section.hpp"
 
 namespace hil::plant {
 namespace {
 
-using Section = TomlSection<PlantConfigError>;
-using toml_detail::fmt;
+using Section = hil::config::TomlSection<PlantConfigError>;
+using hil::config::toml_detail::fmt;
 
 }  // namespace
 
@@ -82,14 +83,7 @@ void PlantConfig::validate() const {
 }
 
 PlantConfig parse_plant_config(const std::string& text, const std::string& source) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream o;
-    o << source << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
-    throw PlantConfigError(o.str());
-  }
+  const toml::table root = hil::config::parse_toml<PlantConfigError>(text, source);
   PlantConfig c;
 
   {  // [robot] (shared with the controller: link lengths)

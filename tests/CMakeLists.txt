@@ -8,3 +8,4 @@ add_subdirectory(plant)
 add_subdirectory(hil)
 add_subdirectory(vm)
 add_subdirectory(tools)
+add_subdirectory(include_hygiene)  # each target sees only what it links

@@ -7,6 +7,6 @@ add_library(hil_ati
   ft_sensor_device.cpp
   ft_sensor_master.cpp
 )
-target_include_directories(hil_ati PUBLIC ${PROJECT_SOURCE_DIR})
+hil_library_includes(hil_ati drivers/ati)
 target_link_libraries(hil_ati PUBLIC hil::can Eigen3::Eigen PRIVATE spdlog::spdlog)
 add_library(hil::ati ALIAS hil_ati)

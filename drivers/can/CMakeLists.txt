@@ -6,6 +6,6 @@ add_library(hil_can
   loopback_bus.cpp
   socketcan_bus.cpp
 )
-target_include_directories(hil_can PUBLIC ${PROJECT_SOURCE_DIR})
+hil_library_includes(hil_can drivers/can)
 target_link_libraries(hil_can PUBLIC Threads::Threads)
 add_library(hil::can ALIAS hil_can)

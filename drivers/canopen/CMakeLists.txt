@@ -19,6 +19,6 @@ add_library(hil_canopen
   sdo_server.cpp
   sync.cpp
 )
-target_include_directories(hil_canopen PUBLIC ${PROJECT_SOURCE_DIR})
+hil_library_includes(hil_canopen drivers/canopen)
 target_link_libraries(hil_canopen PUBLIC hil::can)
 add_library(hil::canopen ALIAS hil_canopen)

@@ -9,6 +9,6 @@ add_library(hil_cia402
   power_state_machine.cpp
   scaling.cpp
 )
-target_include_directories(hil_cia402 PUBLIC ${PROJECT_SOURCE_DIR})
+hil_library_includes(hil_cia402 drivers/cia402)
 target_link_libraries(hil_cia402 PUBLIC hil::canopen hil::can)
 add_library(hil::cia402 ALIAS hil_cia402)

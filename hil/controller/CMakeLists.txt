@@ -1,6 +1,10 @@
 add_library(hil_controller_lib controller_config.cpp cycle_log.cpp bus_setup.cpp control_loop.cpp)
-target_include_directories(hil_controller_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_controller_lib PUBLIC hil::control hil::drivers tomlplusplus::tomlplusplus PRIVATE spdlog::spdlog)
+# The controller program: sees control/ and the drivers' master side, never
+# plant/ (hil_library_includes).
+hil_library_includes(hil_controller_lib hil/controller)
+target_link_libraries(hil_controller_lib
+  PUBLIC hil::control hil::ati hil::can hil::cia402 hil::rt
+  PRIVATE hil::config spdlog::spdlog)
 
 add_executable(controller main.cpp)
-target_link_libraries(controller PRIVATE hil_controller_lib hil::drivers CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(controller PRIVATE hil_controller_lib hil::control hil::can CLI11::CLI11 spdlog::spdlog)

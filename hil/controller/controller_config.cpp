@@ -5,27 +5,22 @@
 
 #include <toml++/toml.h>
 
-#include "plant/toml_section.hpp"
+#include "drivers/config/toml_file.hpp"
+#include "drivers/config/toml_section.hpp"
 
 namespace hil::controller {
 namespace {
 
-// Strict TOML sections (plant/toml_section.hpp): a key no one reads in a
+// Strict TOML sections (drivers/config/toml_section.hpp): a key no one reads in a
 // strict section is an error naming it, with the nearest known key.
-using Section = hil::plant::TomlSection<std::runtime_error>;
+using Section = hil::config::TomlSection<std::runtime_error>;
 
 hil::control::Matrix2 diag(const hil::control::Vector2& v) { return v.asDiagonal(); }
 
 }  // namespace
 
 ControllerProgramConfig load_controller_config(const std::string& path) {
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw std::runtime_error(path + ":" + std::to_string(e.source().begin.line) + ": " +
-                             std::string(e.description()));
-  }
+  const toml::table root = hil::config::load_toml<std::runtime_error>(path);
   ControllerProgramConfig cfg;
   auto& c = cfg.control;
   using hil::control::Vector2;

@@ -5,7 +5,8 @@
 #include <set>
 #include <sstream>
 
-#include "plant/toml_section.hpp"
+#include "drivers/config/toml_file.hpp"
+#include "drivers/config/toml_section.hpp"
 
 namespace hil::runner {
 namespace {
@@ -15,21 +16,14 @@ const std::set<std::string> kSections = {"scenario", "robot",      "tool",   "wo
                                          "devices",  "plant",      "measure"};
 
 // The strict section reader the plant and the controller use.
-using Section = hil::plant::TomlSection<ScenarioError>;
+using Section = hil::config::TomlSection<ScenarioError>;
 
 }  // namespace
 
 Scenario Scenario::load(const std::string& path) {
   Scenario s;
   s.path = path;
-  try {
-    s.table = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream o;
-    o << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
-      << e.description();
-    throw ScenarioError(o.str());
-  }
+  s.table = hil::config::load_toml<ScenarioError>(path);
   s.check_and_extract();
   return s;
 }

@@ -9,11 +9,13 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include <spdlog/spdlog.h>
 #include <toml++/toml.h>
 
+#include "drivers/config/toml_file.hpp"
 #include "hil/lib/child_process.hpp"
 #include "hil/runner/paper_tables.hpp"
 #include "hil/runner/run_command.hpp"
@@ -69,9 +71,9 @@ std::string json_field(const std::string& json, const std::string& key) {
 int run_sweep(const SweepOptions& opt) {
   toml::table t;
   try {
-    t = toml::parse_file(opt.sweep_path);
-  } catch (const toml::parse_error& e) {
-    spdlog::error("{}:{}: {}", opt.sweep_path, e.source().begin.line, e.description());
+    t = hil::config::load_toml<std::runtime_error>(opt.sweep_path);
+  } catch (const std::runtime_error& e) {
+    spdlog::error("{}", e.what());
     return 2;
   }
   const auto* sweep = t["sweep"].as_table();

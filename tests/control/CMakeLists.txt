@@ -1,5 +1,9 @@
 # Unit tests of hil::control against an in-test rigid model (rigid_arm_sim.hpp):
 # no CAN, no ODE.
+add_library(control_test_support INTERFACE)  # tests/control/rigid_arm_sim.hpp
+hil_library_includes(control_test_support tests/control)
+target_link_libraries(control_test_support INTERFACE hil::control Eigen3::Eigen)
+
 add_executable(control_unit_tests
   adaptive_free_motion_law_test.cpp
   arm2link_dynamics_test.cpp
@@ -11,7 +15,7 @@ add_executable(control_unit_tests
   task_trajectory_test.cpp
   transition_law_test.cpp
 )
-target_link_libraries(control_unit_tests PRIVATE hil::control GTest::gtest_main)
+target_link_libraries(control_unit_tests PRIVATE hil::control control_test_support GTest::gtest_main)
 gtest_discover_tests(control_unit_tests DISCOVERY_MODE PRE_TEST)
 
 # One control cycle (laws + supervisor): build/bin/bench_control_cycle.

@@ -1,6 +1,6 @@
 # ft-emu: one emulated ATI Net CAN OEM F/T board on a CAN bus.
 add_library(ft_emu_script STATIC wrench_script.cpp)
-target_include_directories(ft_emu_script PUBLIC ${PROJECT_SOURCE_DIR})
+hil_library_includes(ft_emu_script tools/ft-emu)
 target_link_libraries(ft_emu_script PUBLIC hil::ati)
 
 add_executable(ft-emu main.cpp)

@@ -11,10 +11,13 @@ gtest_discover_tests(can_unit_tests DISCOVERY_MODE PRE_TEST)
 
 # Integration tests over kernel SocketCAN and can-utils (label vcan; run in
 # tools/vcan-vm where the kernel has no CAN).
+add_library(can_test_support INTERFACE)  # tests/drivers/can/child_process.hpp
+hil_library_includes(can_test_support tests/drivers/can)
+
 add_executable(can_vcan_tests
   socketcan_vcan_test.cpp
 )
-target_link_libraries(can_vcan_tests PRIVATE hil::can GTest::gtest_main Threads::Threads)
+target_link_libraries(can_vcan_tests PRIVATE hil::can can_test_support GTest::gtest_main Threads::Threads)
 gtest_discover_tests(can_vcan_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS vcan)
 
 # Benchmarks (not tests): build/bin/bench_can_frame (text form speed) and

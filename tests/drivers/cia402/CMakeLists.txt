@@ -1,4 +1,8 @@
 # tests for drivers/cia402
+add_library(cia402_test_support INTERFACE)  # drive_bench.hpp, child_process.hpp
+hil_library_includes(cia402_test_support tests/drivers/cia402)
+target_link_libraries(cia402_test_support INTERFACE hil::cia402 hil::canopen hil::can)
+
 add_executable(cia402_unit_tests
   cia402_drive_test.cpp
   cia402_master_test.cpp
@@ -7,7 +11,7 @@ add_executable(cia402_unit_tests
   power_state_machine_test.cpp
   scaling_test.cpp
 )
-target_link_libraries(cia402_unit_tests PRIVATE hil::cia402 GTest::gtest_main)
+target_link_libraries(cia402_unit_tests PRIVATE hil::cia402 cia402_test_support drive_emu_load GTest::gtest_main)
 target_compile_definitions(cia402_unit_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(cia402_unit_tests DISCOVERY_MODE PRE_TEST)
 
@@ -18,7 +22,7 @@ target_link_libraries(cia402_test_master PRIVATE hil::cia402 hil::can CLI11::CLI
 # Integration over kernel SocketCAN with drive-emu processes and candump -l
 # (label vcan: tools/test runs it in tools/vcan-vm).
 add_executable(cia402_vcan_tests cia402_vcan_test.cpp)
-target_link_libraries(cia402_vcan_tests PRIVATE hil::can GTest::gtest_main Threads::Threads)
+target_link_libraries(cia402_vcan_tests PRIVATE hil::can cia402_test_support GTest::gtest_main Threads::Threads)
 target_compile_definitions(cia402_vcan_tests PRIVATE
   DRIVE_EMU_PATH="$<TARGET_FILE:drive-emu>"
   TEST_MASTER_PATH="$<TARGET_FILE:cia402_test_master>")

@@ -1,9 +1,11 @@
 // One [section] of a TOML scenario file, read strictly: every read is
 // type-checked, and a key nobody reads is an error naming the file, the
 // section and the key, with the nearest known key as a suggestion. Shared by
-// the plant (plant/plant_config.cpp) and the controller
-// (hil/controller/controller_config.cpp); `Error` is the exception type each
-// throws (constructible from std::string).
+// every program reading a scenario: the plant (plant/plant_config.cpp), the
+// controller (hil/controller/controller_config.cpp) and the runner
+// (hil/lib/scenario.cpp); `Error` is the exception type each throws
+// (constructible from std::string). Every message starts with
+// "<source>: <section>.<key>: ". Parse the file with toml_file.hpp.
 //
 // Two ways to declare the keys:
 //   TomlSection(root, "plant", file, {"step_s", ...})   known keys up front:
@@ -28,10 +30,11 @@
 #include <Eigen/Core>
 #include <toml++/toml.h>
 
-namespace hil::plant {
+namespace hil::config {
 
 namespace toml_detail {
 
+/// Levenshtein distance between two keys (for the did-you-mean suggestion).
 inline std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
@@ -44,6 +47,7 @@ inline std::size_t edit_distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+/// `v` with 10 significant digits, as the messages show numbers.
 inline std::string fmt(double v) {
   std::ostringstream o;
   o.precision(10);
@@ -51,6 +55,7 @@ inline std::string fmt(double v) {
   return o.str();
 }
 
+/// "a string", "an integer", ...: the TOML type of `n` for a message.
 inline std::string type_of(const toml::node& n) {
   switch (n.type()) {
     case toml::node_type::string: return "a string";
@@ -65,10 +70,14 @@ inline std::string type_of(const toml::node& n) {
 
 }  // namespace toml_detail
 
+/// A strict reader of one [section]; every read of an absent key returns
+/// the default it is given, so each default lives with its struct.
+/// Setup path only: reads allocate and throw Error; not cycle-safe.
 template <class Error>
 class TomlSection {
  public:
-  /// Known keys up front: throws Error for a key of the section not in `known`.
+  /// Known keys up front: throws Error for a key of the section not in `known`,
+  /// or if `name` exists in `root` but is not a table. `root` must outlive this.
   TomlSection(const toml::table& root, std::string name, std::string source, std::set<std::string> known)
       : name_(std::move(name)), source_(std::move(source)), known_(std::move(known)), declared_(true) {
     open(root);
@@ -77,7 +86,8 @@ class TomlSection {
       if (!known_.count(key)) unknown(key);
     }
   }
-  /// Keys learnt from the reads; finish() checks them if `strict`.
+  /// Keys learnt from the reads; finish() checks them if `strict`. Throws
+  /// Error if `name` exists in `root` but is not a table.
   TomlSection(const toml::table& root, std::string name, std::string source, bool strict)
       : name_(std::move(name)), source_(std::move(source)), strict_(strict) {
     open(root);
@@ -92,17 +102,23 @@ class TomlSection {
     }
   }
 
+  /// Throws Error("<source>: <section>.<key>: <why>").
   [[noreturn]] void fail(const std::string& key, const std::string& why) const {
     throw Error(source_ + ": " + name_ + "." + key + ": " + why);
   }
 
+  /// The node of `key`, or nullptr if absent; marks `key` as read. Throws
+  /// Error ("internal") for a key not declared to the first constructor.
   const toml::node* get(const std::string& key) const {
     if (declared_ && !known_.count(key)) throw Error("internal: " + name_ + "." + key + " not declared");
     if (!declared_) known_.insert(key);
     return table_ ? table_->get(key) : nullptr;
   }
+  /// Whether `key` is present (and marks it as read).
   bool has(const std::string& key) const { return get(key) != nullptr; }
 
+  /// A finite number (TOML integer or float; the unit is the key's), or `def`
+  /// if absent. Throws Error for another type or a non-finite value.
   double number(const std::string& key, double def) const {
     const toml::node* n = get(key);
     if (!n) return def;
@@ -111,16 +127,20 @@ class TomlSection {
     if (!std::isfinite(v)) fail(key, "must be finite (got " + toml_detail::fmt(v) + ")");
     return v;
   }
+  /// number(), and throws Error unless > 0.
   double positive(const std::string& key, double def) const {
     const double v = number(key, def);
     if (!(v > 0.0)) fail(key, "must be > 0 (got " + toml_detail::fmt(v) + ")");
     return v;
   }
+  /// number(), and throws Error unless >= 0.
   double non_negative(const std::string& key, double def) const {
     const double v = number(key, def);
     if (!(v >= 0.0)) fail(key, "must be >= 0 (got " + toml_detail::fmt(v) + ")");
     return v;
   }
+  /// A TOML integer in [lo, hi], or `def` if absent (not range-checked).
+  /// Throws Error for another type (a float too) or a value out of range.
   std::int64_t integer(const std::string& key, std::int64_t def, std::int64_t lo, std::int64_t hi) const {
     const toml::node* n = get(key);
     if (!n) return def;
@@ -130,12 +150,15 @@ class TomlSection {
       fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + std::to_string(v) + ")");
     return v;
   }
+  /// true/false, or `def` if absent. Throws Error for another type.
   bool boolean(const std::string& key, bool def) const {
     const toml::node* n = get(key);
     if (!n) return def;
     if (!n->is_boolean()) fail(key, "expected true or false, got " + toml_detail::type_of(*n));
     return n->value<bool>().value();
   }
+  /// A string, one of `allowed` unless that is empty, or `def` if absent.
+  /// Throws Error for another type or a value not allowed.
   std::string text(const std::string& key, const std::string& def, const std::vector<std::string>& allowed) const {
     const toml::node* n = get(key);
     if (!n) return def;
@@ -148,7 +171,9 @@ class TomlSection {
     }
     return v;
   }
-  /// An array of numbers (of `size` elements unless 0).
+  /// An array of finite numbers (of `size` elements unless 0), or `def` if
+  /// absent. Throws Error for another type, a non-number or non-finite
+  /// element, or a wrong length.
   std::vector<double> list(const std::string& key, const std::vector<double>& def, std::size_t size = 0) const {
     const toml::node* n = get(key);
     if (!n) return def;
@@ -167,6 +192,7 @@ class TomlSection {
       fail(key, "expected " + std::to_string(size) + " numbers, got " + std::to_string(out.size()));
     return out;
   }
+  /// list() of exactly N numbers as an array.
   template <std::size_t N>
   std::array<double, N> fixed(const std::string& key, const std::array<double, N>& def) const {
     const auto v = list(key, std::vector<double>(def.begin(), def.end()), N);
@@ -174,6 +200,7 @@ class TomlSection {
     std::copy(v.begin(), v.end(), out.begin());
     return out;
   }
+  /// list() of exactly N numbers as an Eigen vector.
   template <int N>
   Eigen::Matrix<double, N, 1> vector(const std::string& key, const Eigen::Matrix<double, N, 1>& def) const {
     const auto v = list(key, std::vector<double>(def.data(), def.data() + N), static_cast<std::size_t>(N));
@@ -219,4 +246,4 @@ class TomlSection {
   const toml::table* table_ = nullptr;
 };
 
-}  // namespace hil::plant
+}  // namespace hil::config
