@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -87,8 +88,12 @@ class TomlSection {
     }
   }
   /// Keys learnt from the reads; finish() checks them if `strict`. Throws
-  /// Error if `name` exists in `root` but is not a table.
-  TomlSection(const toml::table& root, std::string name, std::string source, bool strict)
+  /// Error if `name` exists in `root` but is not a table. Only a bool binds
+  /// here, so a one-key list `{"step_s"}` selects the constructor above
+  /// (a plain `bool` parameter would take the pointer).
+  template <class Bool>
+    requires std::same_as<Bool, bool>
+  TomlSection(const toml::table& root, std::string name, std::string source, Bool strict)
       : name_(std::move(name)), source_(std::move(source)), strict_(strict) {
     open(root);
   }
