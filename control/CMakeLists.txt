@@ -6,6 +6,7 @@ add_library(hil_control
   arm2link_dynamics.cpp
   arm2link_kinematics.cpp
   constrained_motion_law.cpp
+  pagilla_law.cpp
   gain_checks.cpp
   phase_supervisor.cpp
   straight_constraint.cpp

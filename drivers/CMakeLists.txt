@@ -5,6 +5,7 @@ add_subdirectory(cia402)   # CiA 402 drive profile (CST), device and master side
 add_subdirectory(ati)      # ATI Net CAN OEM F/T sensor protocol, device and master side
 add_subdirectory(rt)       # hand-off from the cyclic loops to writer threads
 add_subdirectory(config)   # strict TOML scenario reading (hil::config; not part of hil::drivers)
+add_subdirectory(cell)     # a cell's devices as data, shared by plant and controller (hil::cell)
 
 add_library(hil_drivers INTERFACE)
 foreach(module can canopen cia402 ati rt)

@@ -1,10 +1,18 @@
-add_library(hil_controller_lib controller_config.cpp cycle_log.cpp bus_setup.cpp control_loop.cpp)
+add_library(hil_controller_lib
+  ati_force_sensor_port.cpp
+  bus_setup.cpp
+  cell_hardware.cpp
+  control_loop.cpp
+  controller_config.cpp
+  cycle_log.cpp
+  pagilla_law_config.cpp
+)
 # The controller program: sees control/ and the drivers' master side, never
 # plant/ (hil_library_includes).
 hil_library_includes(hil_controller_lib hil/controller)
 target_link_libraries(hil_controller_lib
-  PUBLIC hil::control hil::ati hil::can hil::cia402 hil::rt
-  PRIVATE hil::config spdlog::spdlog)
+  PUBLIC hil::control hil::ati hil::can hil::cia402 hil::rt hil::cell hil::config
+  PRIVATE spdlog::spdlog)
 
 add_executable(controller main.cpp)
-target_link_libraries(controller PRIVATE hil_controller_lib hil::control hil::can CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(controller PRIVATE hil_controller_lib hil::control hil::can hil::cell CLI11::CLI11 spdlog::spdlog)

@@ -6,35 +6,34 @@
 
 namespace hil::controller {
 
-BusSetup bus_setup(const ControllerProgramConfig& cfg) {
-  BusSetup s;
+CellHardwareConfig hardware_config(const ControllerProgramConfig& cfg) {
+  CellHardwareConfig s;
+  s.devices = cfg.devices.list;
   const double T = cfg.pacing.period_s;
   const auto T_us = static_cast<std::uint32_t>(std::lround(T * 1e6));
   // In lockstep there is no fixed SYNC spacing: the SYNC-loss supervision
   // must outlast the lockstep deadline.
   const auto lockstep_factor = static_cast<std::uint8_t>(
       std::clamp<long>(std::lround(std::ceil(cfg.pacing.lockstep_timeout_s / T)) + 1, 3, 255));
-  for (auto node : cfg.devices.drive_node_ids) {
+  for (const auto& drive : cfg.devices.list.drives) {
     hil::cia402::DriveMasterConfig d;
-    d.node_id = node;
+    d.node_id = drive.node_id;
     d.cycle_period_us = T_us;
     if (!cfg.pacing.realtime) d.sync_timeout_factor = lockstep_factor;
     else if (cfg.pacing.drive_sync_timeout_periods > 0)
       d.sync_timeout_factor = static_cast<std::uint8_t>(cfg.pacing.drive_sync_timeout_periods);
     d.drive_heartbeat_ms = cfg.devices.drive_heartbeat_ms;
-    d.master_node_id = cfg.devices.master_node_id;
+    d.master_node_id = cfg.devices.list.master_node_id;
     d.master_heartbeat_timeout_ms = cfg.devices.heartbeat_consumer_ms;
     d.step_timeout = std::chrono::milliseconds(std::lround(cfg.pacing.enable_step_timeout_s * 1e3));
     s.drives.push_back(d);
   }
-  s.group.master_node_id = cfg.devices.master_node_id;
+  s.group.master_node_id = cfg.devices.list.master_node_id;
   s.group.master_heartbeat_ms = cfg.devices.master_heartbeat_ms;
   s.group.cycle_period_us = T_us;
   s.group.lockstep = !cfg.pacing.realtime;
   s.group.lockstep_timeout_us = static_cast<std::uint32_t>(cfg.pacing.lockstep_timeout_s * 1e6);
   s.group.drive_heartbeat_timeout_ms = cfg.devices.drive_heartbeat_timeout_ms;
-  s.sensor.base = cfg.devices.sensor_base;
-  s.sensor.streaming = cfg.devices.sensor_streaming;
   return s;
 }
 

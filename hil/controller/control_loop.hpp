@@ -1,78 +1,104 @@
-// ControlLoop: the controller's cyclic operation on a CAN bus, as one class
-// used by build/bin/controller and by the in-process lockstep benchmark.
+// ControlLoop: the controller's cyclic operation on a CAN bus, written once
+// for every cell: pacing + hardware read + law step + hardware write + log.
+// Used by build/bin/controller, the in-process runs and the benchmarks.
 //
-// One cycle follows ../shared/design/cycle.md: SYNC k -> READ_SG -> wait for
-// TPDO1 of both drives and the wrench of sample k -> the law
-// (SurfaceFinishingController) -> RPDO k, which the drives apply at SYNC k+1.
-// Pacing: realtime (SYNC on an absolute monotonic clock, overruns counted)
-// or lockstep (the next SYNC as soon as RPDO k is out). Feedback late for
-// more than pacing.max_late_cycles cycles in a row, a drive fault or a lost
-// heartbeat, a sensor error or `stop` ends the run: zero torque, quick stop,
-// disable, NMT stop.
+// One cycle follows docs/design/cycle.md: SYNC k -> the sensor's request ->
+// the drives' TPDOs and the sample of k (CellHardware::read) -> the law
+// (control::CellLaw::step) -> RPDO k (CellHardware::write), which the drives
+// apply at SYNC k+1. Pacing: realtime (SYNC on an absolute monotonic clock,
+// overruns counted) or lockstep (the next SYNC as soon as RPDO k is out).
+// Feedback late for more than pacing.max_late_cycles cycles in a row, a
+// device fault, or `stop` ends the run: zero torque, quick stop, disable,
+// NMT stop. Nothing in the cycle throws, allocates or logs; the run's
+// events and its fault come back in the LoopResult.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
-#include "control/surface_finishing_controller.hpp"
-#include "drivers/ati/ft_sensor_master.hpp"
+#include "control/cell_law.hpp"
 #include "drivers/can/can_bus.hpp"
-#include "drivers/cia402/cia402_group.hpp"
+#include "hil/controller/cell_hardware.hpp"
 #include "hil/controller/controller_config.hpp"
 #include "hil/controller/cycle_log.hpp"
 
 namespace hil::controller {
 
+enum class LoopOutcome : std::uint8_t {
+  kDone = 0,     ///< the task ran to its end
+  kFault,        ///< a device, the bus, the law or the log failed (see LoopResult::fault)
+  kInterrupted,  ///< `stop` was set (SIGINT/SIGTERM)
+};
+
 struct LoopResult {
-  int exit_code = 0;          ///< 0 task done, 1 fault, 130 interrupted by `stop`
-  std::string fault;          ///< what ended the run early; empty when done
+  LoopOutcome outcome = LoopOutcome::kDone;
+  std::string fault;          ///< what ended the run early, in words; empty when done
+  HardwareFault cause;        ///< the hardware's cause, when the hardware ended it
   long cycles = 0;            ///< cycles run (tare included)
   long total_cycles = 0;      ///< cycles the task needs (tare included)
   long overruns = 0;          ///< cycles that missed the realtime deadline or had late feedback
   long late_cycles = 0;       ///< cycles whose feedback came after its deadline
   int longest_late_run = 0;   ///< most late cycles in a row (against pacing.max_late_cycles)
   double wall_s = 0.0;        ///< first SYNC of the task to the drives disabled
+  std::vector<hil::control::LawEvent> events;  ///< what the law reported, in order (at most kMaxEvents)
+  static constexpr std::size_t kMaxEvents = 256;
 };
+
+/// The program's exit status for a run: 0 done, 1 fault, 130 interrupted.
+int exit_code(const LoopResult& result) noexcept;
 
 class ControlLoop {
  public:
   /// Called after each cycle with its log row and the task time [s] (0
-  /// during the tare); on the cycle's thread, so it must be quick.
+  /// during the tare); on the cycle's thread, so it must be quick and must
+  /// not block.
   using CycleObserver = std::function<void(const CycleRecord&, double task_t_s)>;
 
+  /// Builds the cell's law and hardware (configure; nothing is sent).
   /// `interface_name` only names the bus in messages. Throws what the law's
-  /// constructor throws on a bad configuration.
+  /// constructor or CellHardware's throws on a bad configuration.
   ControlLoop(can::CanBus& bus, const ControllerProgramConfig& cfg, std::string interface_name);
   ~ControlLoop();
   ControlLoop(const ControlLoop&) = delete;
   ControlLoop& operator=(const ControlLoop&) = delete;
 
-  /// Starts the heartbeat, reads the sensor's identity and brings both
-  /// drives to Operation enabled (CST). Throws std::exception naming what
-  /// failed, after disabling whatever was enabled.
+  /// CellHardware::activate(): heartbeat, sensor start-up, every drive to
+  /// Operation enabled (CST). Throws naming what failed, after disabling
+  /// whatever was enabled.
   void bring_up();
   /// The sensor's identity, after bring_up().
-  const ati::SensorInfo& sensor_info() const;
+  std::string sensor_identity() const { return hardware_->sensor_identity(); }
 
   /// Tares the sensor and runs the task to its end, a fault or `stop`.
   /// Never throws. Leaves the drives disabled and the log closed (a log that
   /// lost rows or could not be written is a fault).
   LoopResult run(const std::atomic<bool>& stop, CycleLog* log, const CycleObserver& on_cycle = {});
 
-  const control::SurfaceFinishingController& law() const { return *law_; }
+  const hil::control::CellLaw& law() const { return *law_; }
+  const CellHardware& hardware() const { return *hardware_; }
+  /// The columns of this cell's controller.csv (joints and the law's signals).
+  CycleLogLayout log_layout() const;
+  /// The task's length plus the pacing's extra time [s].
+  double run_duration_s() const { return law_->task_duration_s() + cfg_.pacing.extra_time_s; }
 
  private:
-  // The end of every run once the drives are enabled.
+  using Clock = std::chrono::steady_clock;
+  struct CycleState;
+
+  bool pad_to_task_start(const std::atomic<bool>& stop, LoopResult& result);
+  bool run_cycle(long k, CycleState& s, LoopResult& result, CycleLog* log, const CycleObserver& on_cycle);
+  bool accept_read(long k, const HardwareResult& read, CycleState& s, LoopResult& result);
+  void fail(LoopResult& result, const HardwareFault& cause, std::string what) const;
   void stop_drives_and_close(CycleLog* log, LoopResult& result);
 
-  can::CanBus& bus_;
   ControllerProgramConfig cfg_;
   std::string interface_;
-  std::unique_ptr<control::SurfaceFinishingController> law_;
-  ati::FtSensorMaster sensor_;
-  std::unique_ptr<cia402::Cia402Group> group_;
+  std::unique_ptr<hil::control::CellLaw> law_;
+  std::unique_ptr<CellHardware> hardware_;
 };
 
 }  // namespace hil::controller

@@ -1,23 +1,26 @@
 // The controller program's configuration, read from the scenario file.
 //
 // Sections the controller owns (every key checked; an unknown key is an
-// error naming it): [trajectory] [controller] [pacing]. From the sections it
-// shares with the plant it reads only what it needs, type-checked:
-// [robot] link1_length_m, link2_length_m; [workpiece] surface_y_m (the
-// *nominal* surface: the controller never sees the true one); [tool]
-// radius_m (the tool centre follows the surface offset by the radius);
-// [devices] drive_node_ids, master_node_id, sensor_base, sensor_streaming,
-// sensor_mount_angle_rad, master_heartbeat_ms, drive_heartbeat_ms,
-// heartbeat_consumer_ms, rated_torque_nm.
-// Defaults: the paper's gains and CELL.md's cell (docs/scenarios.md lists
-// every key with its unit).
+// error naming it): [trajectory] [controller] [pacing] [control_model].
+// [control_model] is the controller's own model of the cell (link lengths,
+// tool radius, sensor mount angle): it defaults to the nominal values and
+// never reads the plant's true parameters, so a scenario can give the
+// controller a calibration error. From the sections it shares with the
+// plant it reads: [robot] model (which cell: robot, devices, law);
+// [workpiece] surface_y_m (the *nominal* surface; the controller never sees
+// the true one); [devices] the device list (drivers/cell/device_list_reader.hpp)
+// and the heartbeat settings.
+// Every default is the member's initialiser below or in the law's config
+// struct (docs/scenarios.md lists every key with its unit).
 #pragma once
 
-#include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 
-#include "control/surface_finishing_controller.hpp"
+#include "control/cell_law.hpp"
+#include "control/pagilla_law.hpp"
+#include "drivers/cell/device_list.hpp"
 
 namespace hil::controller {
 
@@ -27,9 +30,11 @@ struct PacingConfig {
   double deadline_fraction = 0.8;    ///< realtime: feedback due within this fraction of T
   double lockstep_timeout_s = 0.5;   ///< lockstep: feedback due within this time [s]
   double extra_time_s = 0.0;         ///< run this long after the task ends [s]
-  /// Longest stay in one CiA 402 state while enabling [s] (standard masters
-  /// 0.4 s; lockstep runs on a slow machine get 2 s by default).
+  /// Longest stay in one CiA 402 state while enabling [s]: standard masters
+  /// give 0.4 s (realtime default); lockstep runs on a slow machine get
+  /// kLockstepEnableStepTimeout_s by default.
   double enable_step_timeout_s = 0.4;
+  static constexpr double kLockstepEnableStepTimeout_s = 2.0;
   /// Feedback (TPDOs, wrench) missing its deadline this many cycles in a
   /// row is tolerated (the last measurement is held; counted as overruns);
   /// one more is a fault.
@@ -46,22 +51,20 @@ struct PacingConfig {
 };
 
 struct DevicesConfig {
-  std::array<std::uint8_t, 2> drive_node_ids{1, 2};
-  std::uint8_t master_node_id = 0x7F;
-  std::uint8_t sensor_base = 0x01;
-  bool sensor_streaming = false;       ///< our SYNC-streaming extension of the ATI protocol
-  double sensor_mount_angle_rad = 0.0; ///< sensor x axis relative to link 2 (along the link)
+  hil::cell::DeviceList list;          ///< drives and force sensor (the robot's defaults unless set)
   std::uint16_t master_heartbeat_ms = 20;
   std::uint16_t drive_heartbeat_ms = 50;
   std::uint16_t heartbeat_consumer_ms = 500;  ///< drives fault if the master is silent this long
-  /// The master stops when a drive's heartbeat is silent this long (default
-  /// 150 ms realtime, 1000 ms lockstep).
+  /// The master stops when a drive's heartbeat is silent this long [ms]
+  /// (realtime default; lockstep: kLockstepDriveHeartbeatTimeout_ms).
   std::uint16_t drive_heartbeat_timeout_ms = 150;
-  int tare_samples = 25;              ///< sensor tare: mean of this many samples at start
+  static constexpr std::uint16_t kLockstepDriveHeartbeatTimeout_ms = 1000;
+  int tare_samples = 25;              ///< sensor tare: mean of this many samples at start ([controller] tare_samples)
 };
 
 struct ControllerProgramConfig {
-  hil::control::ControllerConfig control;
+  std::string robot_model = "pagilla";   ///< [robot] model: the cell
+  hil::control::PagillaLawConfig pagilla; ///< the law of robot.model = "pagilla"
   PacingConfig pacing;
   DevicesConfig devices;
 };
@@ -70,5 +73,11 @@ struct ControllerProgramConfig {
 /// std::runtime_error naming the file and `section.key` of the first
 /// problem (unknown key, wrong type, bad value).
 ControllerProgramConfig load_controller_config(const std::string& path);
+/// The same from TOML text (`source` names it in messages).
+ControllerProgramConfig parse_controller_config(const std::string& toml_text, const std::string& source = "<string>");
+
+/// The law of the configured cell, validated. Throws what the law's
+/// constructor throws (control::ConfigError) on a bad configuration.
+std::unique_ptr<hil::control::CellLaw> make_law(const ControllerProgramConfig& cfg);
 
 }  // namespace hil::controller

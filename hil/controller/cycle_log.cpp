@@ -6,29 +6,31 @@
 
 namespace hil::controller {
 
-const char* CycleLog::header() noexcept {
-  return "k,t_s,phase,segment,q1_rad,q2_rad,dq1_rad_s,dq2_rad_s,qd1_rad,qd2_rad,dqd1_rad_s,dqd2_rad_s,"
-         "x_m,y_m,xd_m,yd_m,e_t_m,e_n_m,f_n_n,f_t_n,fx_n,fy_n,p1_hat,p2_hat,p3_hat,xi_hat,tau1_nm,"
-         "tau2_nm,compute_us,cycle_us,overrun,wall_s";
+std::string CycleLogLayout::header() const {
+  std::string h = "k,t_s,phase,segment";
+  for (std::size_t j = 1; j <= joints; ++j) h += ",q" + std::to_string(j) + "_rad";
+  for (std::size_t j = 1; j <= joints; ++j) h += ",dq" + std::to_string(j) + "_rad_s";
+  for (const auto& s : signals) h += std::string(",") + s.name;
+  for (std::size_t j = 1; j <= joints; ++j) h += ",tau" + std::to_string(j) + "_nm";
+  return h + ",compute_us,cycle_us,overrun,wall_s";
 }
 
-std::string CycleLog::format(const CycleRecord& r) {
+std::string CycleLogLayout::format(const CycleRecord& r) const {
   rt::CsvRow row;
   row.i(r.k).f(r.t_s, 6).s(r.phase).s(r.segment);
-  for (const double v : {r.q[0], r.q[1], r.dq[0], r.dq[1], r.qd[0], r.qd[1], r.dqd[0], r.dqd[1], r.x[0], r.x[1],
-                         r.xd[0], r.xd[1], r.e_t_m, r.e_n_m})
-    row.g(v, 9);
-  for (const double v : {r.f_n_n, r.f_t_n, r.f_world_n[0], r.f_world_n[1], r.p_hat[0], r.p_hat[1], r.p_hat[2],
-                         r.xi_hat, r.tau_nm[0], r.tau_nm[1]})
-    row.g(v, 6);
+  for (std::size_t j = 0; j < joints; ++j) row.g(r.q_rad[j], 9);
+  for (std::size_t j = 0; j < joints; ++j) row.g(r.qdot_rad_s[j], 9);
+  for (std::size_t i = 0; i < signals.size(); ++i) row.g(r.signals[i], signals[i].digits);
+  for (std::size_t j = 0; j < joints; ++j) row.g(r.torque_nm[j], 6);
   row.f(r.compute_us, 3).f(r.cycle_us, 3).i(r.overrun).f(r.wall_s, 6);
   return std::string(row.view());
 }
 
-CycleLog::CycleLog(const std::string& path) {
+CycleLog::CycleLog(const std::string& path, CycleLogLayout layout) : layout_(std::move(layout)) {
   if (path.empty()) return;
   try {
-    file_ = std::make_unique<rt::CsvFileWriter<CycleRecord>>(path, header(), &CycleLog::format, kQueueRows);
+    file_ = std::make_unique<rt::CsvFileWriter<CycleRecord>>(
+        path, layout_.header(), [this](const CycleRecord& r) { return layout_.format(r); }, kQueueRows);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(std::string("cycle log: ") + e.what());
   }

@@ -15,7 +15,6 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "control/surface_finishing_controller.hpp"
 #include "drivers/can/bus_factory.hpp"
 #include "hil/controller/control_loop.hpp"
 #include "hil/controller/controller_config.hpp"
@@ -37,84 +36,90 @@ struct Options {
   std::string log_level = "info";
 };
 
+// The run's end in the log: the law's events, the fault or the figures.
+void report(const hil::controller::LoopResult& res, const hil::controller::ControllerProgramConfig& cfg) {
+  for (const auto& e : res.events) spdlog::info("t = {:.3f} s: {}", e.t_s, e.c_str());
+  if (!res.fault.empty()) {
+    spdlog::error("{}; torque set to zero, drives disabled", res.fault);
+    return;
+  }
+  const double T = cfg.pacing.period_s;
+  spdlog::info("task done: {} cycles in {:.2f} s wall ({:.1f}x real time), {} overruns ({} with late feedback, "
+               "at most {} in a row of the {} allowed)",
+               res.cycles, res.wall_s, static_cast<double>(res.cycles) * T / res.wall_s, res.overruns,
+               res.late_cycles, res.longest_late_run, cfg.pacing.max_late_cycles);
+  if (cfg.pacing.realtime) std::printf("overruns %ld of %ld cycles\n", res.overruns, res.cycles);
+}
+
+std::string drive_list(const hil::cell::DeviceList& devices) {
+  std::string s;
+  for (const auto& d : devices.drives) s += (s.empty() ? "" : ", ") + std::to_string(d.node_id) + " (" + d.name + ")";
+  return s;
+}
+
 int run(const Options& opt) {
   hil::controller::ControllerProgramConfig cfg;
   try {
-    cfg = hil::controller::load_controller_config(opt.config_path);
+    cfg = hil::controller::load_controller_config(opt.config_path);  // the law's own checks included
     if (!opt.pacing.empty()) cfg.pacing.realtime = opt.pacing == "realtime";
     if (opt.period_s > 0) cfg.pacing.period_s = opt.period_s;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
   }
-  // The law's own checks (gains, trajectory), before anything touches the
-  // bus; the loop below builds the law it runs from the same configuration.
-  double task_duration_s = 0.0;
-  try {
-    task_duration_s = hil::control::SurfaceFinishingController(cfg.control).trajectory().total_duration_s();
-  } catch (const std::exception& e) {
-    spdlog::error("{}: {}", opt.config_path, e.what());
-    return 2;
-  }
+  const double task_duration_s = hil::controller::make_law(cfg)->task_duration_s();
   if (opt.check) {
-    std::printf("controller: %s is valid (task %.2f s, period %.4f s, %s pacing)\n",
-                opt.config_path.c_str(), task_duration_s, cfg.pacing.period_s,
-                cfg.pacing.realtime ? "realtime" : "lockstep");
+    std::printf("controller: %s is valid (%s cell, %zu drives, task %.2f s, period %.4f s, %s pacing)\n",
+                opt.config_path.c_str(), cfg.robot_model.c_str(), cfg.devices.list.drives.size(), task_duration_s,
+                cfg.pacing.period_s, cfg.pacing.realtime ? "realtime" : "lockstep");
     return 0;
   }
   const double T = cfg.pacing.period_s;
   std::unique_ptr<hil::can::CanBus> bus;
-  try {
-    bus = hil::can::open_bus(opt.interface);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  }
+  std::unique_ptr<hil::controller::ControlLoop> loop;
   std::unique_ptr<hil::controller::CycleLog> log;
   try {
-    log = std::make_unique<hil::controller::CycleLog>(opt.log_path);
+    bus = hil::can::open_bus(opt.interface);
+    loop = std::make_unique<hil::controller::ControlLoop>(*bus, cfg, opt.interface);
+    log = std::make_unique<hil::controller::CycleLog>(opt.log_path, loop->log_layout());
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
   }
 
   // ---- bring-up (nothing is enabled before it succeeds) ------------------
-  hil::controller::ControlLoop loop(*bus, cfg, opt.interface);
   try {
-    loop.bring_up();
+    loop->bring_up();
   } catch (const std::exception& e) {
     spdlog::error("bring-up failed: {}", e.what());
     return 1;
   }
-  const auto& info = loop.sensor_info();
-  spdlog::info("F/T sensor base 0x{:02X}: serial '{}', firmware {}.{}.{}, calibration {}", cfg.devices.sensor_base,
-               info.serial, info.firmware.major, info.firmware.minor, info.firmware.build, info.calibration_index);
-  spdlog::info("drives {} and {} in Operation enabled (CST), SYNC period {:.1f} ms, {} pacing",
-               cfg.devices.drive_node_ids[0], cfg.devices.drive_node_ids[1], T * 1e3,
-               cfg.pacing.realtime ? "realtime" : "lockstep");
+  spdlog::info("{}", loop->sensor_identity());
+  spdlog::info("{} cell: drives {} in Operation enabled (CST), SYNC period {:.1f} ms, {} pacing", cfg.robot_model,
+               drive_list(cfg.devices.list), T * 1e3, cfg.pacing.realtime ? "realtime" : "lockstep");
 
   // ---- cyclic operation ----------------------------------------------------
-  const double task_s = loop.law().trajectory().total_duration_s() + cfg.pacing.extra_time_s;
+  const double task_s = loop->run_duration_s();
   double next_progress_s = 0.0;
+  // The progress line shows the normal force where the law logs one.
+  const auto layout = loop->log_layout();
+  std::size_t f_n_index = layout.signals.size();
+  for (std::size_t i = 0; i < layout.signals.size(); ++i)
+    if (std::strcmp(layout.signals[i].name, "f_n_n") == 0) f_n_index = i;
   hil::controller::ControlLoop::CycleObserver progress;
   if (opt.progress)
     progress = [&](const hil::controller::CycleRecord& r, double task_t_s) {
       if (task_t_s < next_progress_s) return;
-      std::printf("progress t=%.2f/%.2f s phase=%s f_n=%.1f N\n", task_t_s, task_s, r.phase, r.f_n_n);
+      if (f_n_index < r.signal_count)
+        std::printf("progress t=%.2f/%.2f s phase=%s f_n=%.1f N\n", task_t_s, task_s, r.phase, r.signals[f_n_index]);
+      else
+        std::printf("progress t=%.2f/%.2f s phase=%s\n", task_t_s, task_s, r.phase);
       std::fflush(stdout);
       next_progress_s += 0.25;
     };
-  const auto res = loop.run(g_stop, log.get(), progress);
-  if (!res.fault.empty()) {
-    spdlog::error("{}; torque set to zero, drives disabled", res.fault);
-    return res.exit_code;
-  }
-  spdlog::info("task done: {} cycles in {:.2f} s wall ({:.1f}x real time), {} overruns ({} with late feedback, "
-               "at most {} in a row of the {} allowed)",
-               res.cycles, res.wall_s, static_cast<double>(res.cycles) * T / res.wall_s, res.overruns,
-               res.late_cycles, res.longest_late_run, cfg.pacing.max_late_cycles);
-  if (cfg.pacing.realtime) std::printf("overruns %ld of %ld cycles\n", res.overruns, res.cycles);
-  return 0;
+  const auto res = loop->run(g_stop, log.get(), progress);
+  report(res, cfg);
+  return hil::controller::exit_code(res);
 }
 
 }  // namespace

@@ -1,0 +1,80 @@
+// The devices of a cell, as data: the CiA 402 drives (one per actuated
+// joint, in joint order) and the one force sensor, with the node IDs and
+// the values a master and an emulator both need. The plant serves what the
+// list says; the controller brings up what the list says. Each robot gives
+// its default list (robot_devices.cpp); a scenario may replace it with its
+// own [[devices.drive]] entries and [devices] keys (docs/architecture.md).
+//
+// Units: SI; node IDs and the sensor base are the wire's numbers.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hil::cell {
+
+/// A device list or one of its entries is inconsistent (the message names
+/// the key and the value). Setup path only.
+class DeviceListError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A position sensor a drive reports in its TPDOs.
+enum class Encoder : std::uint8_t {
+  kMotor,  ///< motor side: 0x6064 position actual value, 0x606C velocity
+};
+
+const char* to_string(Encoder e) noexcept;
+
+/// One CiA 402 drive in cyclic synchronous torque mode.
+struct DriveSpec {
+  std::uint8_t node_id = 1;                 ///< CANopen node ID (1..127)
+  std::string name = "drive";               ///< joint name, for messages and the EDS device name
+  double rated_torque_nm = 1.0;             ///< 0x6076 (1 ‰ of torque = rated / 1000)
+  double torque_limit_nm = 1.0;             ///< motor limit (0x6072 = limit / rated in ‰)
+  double counts_per_rev = 1.0;              ///< encoder increments per revolution (0x608F)
+  std::vector<Encoder> encoders{Encoder::kMotor};  ///< what the TPDOs report
+
+  /// Throws DeviceListError naming `what` (e.g. "devices.drive[1]") and the bad value.
+  void validate(const std::string& what) const;
+};
+
+/// The kinds of force sensor a cell can carry.
+enum class ForceSensorKind : std::uint8_t {
+  kAtiNetCanOem,  ///< ATI Net CAN OEM F/T board (docs/ati-protocol.md), 16 IDs from base << 4
+};
+
+/// "ati_netcanoem" for kAtiNetCanOem.
+const char* to_string(ForceSensorKind k) noexcept;
+/// Parses a kind's name; throws DeviceListError listing the known names.
+ForceSensorKind force_sensor_kind(std::string_view name);
+
+struct ForceSensorSpec {
+  ForceSensorKind kind = ForceSensorKind::kAtiNetCanOem;
+  std::uint8_t base = 0x01;   ///< ATI: IDs base<<4 .. base<<4 | 0xF (0x01: 0x010..0x01F)
+  bool streaming = false;     ///< ATI: our SYNC-streaming extension (docs/ati-protocol.md)
+};
+
+struct DeviceList {
+  std::vector<DriveSpec> drives;   ///< joint order: drives[j] actuates joint j
+  ForceSensorSpec sensor;
+  std::uint8_t master_node_id = 0x7F;  ///< the controller's node (heartbeat producer)
+
+  /// Node IDs unique, none equal to the master's, at least one drive, each
+  /// drive valid. Throws DeviceListError naming both users of a node ID.
+  void validate() const;
+  /// The drives' node IDs in joint order.
+  std::vector<std::uint8_t> drive_node_ids() const;
+};
+
+/// The default devices of a robot model ("pagilla", ...). Throws
+/// DeviceListError listing the known models.
+DeviceList robot_devices(std::string_view robot_model);
+/// The robot models the stack knows.
+std::vector<std::string> known_robot_models();
+
+}  // namespace hil::cell

@@ -1,0 +1,45 @@
+// Each robot's default devices: the one place that knows how many drives a
+// robot has and what they are. A new robot adds one function here.
+#include "drivers/cell/device_list.hpp"
+
+namespace hil::cell {
+namespace {
+
+// Pagilla & Yu (2001), Sec. 5: two NSK Megatorque direct drives, base
+// 245 N·m and elbow 40 N·m, 156 400 counts/rev (docs/cells/pagilla.md);
+// the ATI board at base 0x01 (IDs 0x010-0x01F, clear of every drive's
+// COB-IDs; the factory base 0x20 collides with RPDO1 of nodes 1-15).
+DeviceList pagilla_devices() {
+  DeviceList d;
+  d.drives = {DriveSpec{1, "base", 245.0, 245.0, 156400.0, {Encoder::kMotor}},
+              DriveSpec{2, "elbow", 40.0, 40.0, 156400.0, {Encoder::kMotor}}};
+  d.sensor = ForceSensorSpec{ForceSensorKind::kAtiNetCanOem, 0x01, false};
+  return d;
+}
+
+struct RobotEntry {
+  const char* model;
+  DeviceList (*devices)();
+};
+
+constexpr RobotEntry kRobots[] = {
+    {"pagilla", &pagilla_devices},
+};
+
+}  // namespace
+
+DeviceList robot_devices(std::string_view robot_model) {
+  for (const auto& r : kRobots)
+    if (robot_model == r.model) return r.devices();
+  std::string known;
+  for (const auto& m : known_robot_models()) known += (known.empty() ? "\"" : ", \"") + m + "\"";
+  throw DeviceListError("robot.model: \"" + std::string(robot_model) + "\" is not a known robot (known: " + known + ")");
+}
+
+std::vector<std::string> known_robot_models() {
+  std::vector<std::string> out;
+  for (const auto& r : kRobots) out.emplace_back(r.model);
+  return out;
+}
+
+}  // namespace hil::cell

@@ -1,0 +1,137 @@
+#include "hil/controller/cell_hardware.hpp"
+
+#include <spdlog/fmt/fmt.h>
+
+namespace hil::controller {
+
+using Kind = HardwareFault::Kind;
+
+CellHardware::CellHardware(can::CanBus& bus, CellHardwareConfig config)
+    : bus_(bus), config_(std::move(config)), commands_(config_.devices.drives.size()) {
+  config_.devices.validate();
+  if (config_.drives.size() != config_.devices.drives.size())
+    throw hil::cell::DeviceListError("internal: " + std::to_string(config_.drives.size()) + " drive master configurations for " +
+                                     std::to_string(config_.devices.drives.size()) + " drives");
+  if (config_.devices.drives.size() > hil::control::kMaxJoints)
+    throw hil::cell::DeviceListError("devices.drive: " + std::to_string(config_.devices.drives.size()) +
+                                     " drives, more than the " + std::to_string(hil::control::kMaxJoints) +
+                                     " joints a cell may have");
+  sensor_ = make_force_sensor_port(bus_, config_.devices.sensor);
+  group_ = std::make_unique<hil::cia402::Cia402Group>(bus_, config_.drives, config_.group);
+  group_->set_frame_sink([this](const can::ReceivedFrame& f) { sensor_->handle(f.frame); });
+}
+
+CellHardware::~CellHardware() {
+  if (group_) group_->stop_heartbeat();
+}
+
+void CellHardware::activate() {
+  try {
+    group_->start_heartbeat();
+    sensor_->start();
+    group_->bring_up();
+  } catch (...) {
+    group_->shutdown();
+    group_->stop_heartbeat();
+    throw;
+  }
+  active_ = true;
+}
+
+HardwareResult CellHardware::check_drives() const noexcept {
+  for (std::size_t j = 0; j < group_->size(); ++j) {
+    const auto& s = group_->state(j);
+    if (!s.fault && !s.heartbeat_lost) continue;
+    HardwareResult r{HardwareStatus::kError, {}};
+    r.fault.kind = s.heartbeat_lost ? Kind::kDriveHeartbeatLost : Kind::kDriveFault;
+    r.fault.node_id = config_.devices.drives[j].node_id;
+    r.fault.statusword = s.statusword;
+    r.fault.error_code = s.fault_code;
+    return r;
+  }
+  return {HardwareStatus::kError, {Kind::kDriveFault}};
+}
+
+HardwareResult CellHardware::read(std::chrono::steady_clock::time_point deadline, hil::control::CellMeasurement& m,
+                                  bool with_sensor) noexcept {
+  if (!active_) return {HardwareStatus::kError, {Kind::kNotActive}};
+  if (!group_->send_sync()) return {HardwareStatus::kError, {Kind::kSyncSendFailed}};
+  if (with_sensor && !sensor_->request()) return {HardwareStatus::kError, {Kind::kSensorSendFailed}};
+  std::optional<ForceSample> sample;
+  const auto st = with_sensor ? group_->wait_for_cycle(deadline, [&] {
+    if (!sample) sample = sensor_->poll();
+    return sample.has_value();
+  })
+                              : group_->wait_for_cycle(deadline);
+  if (with_sensor && !sample) sample = sensor_->poll();
+  m.joints = group_->size();
+  for (std::size_t j = 0; j < m.joints; ++j) {
+    m.q_rad[j] = group_->state(j).position_rad;
+    m.qdot_rad_s[j] = group_->state(j).velocity_rad_s;
+  }
+  HardwareResult r;
+  // st.complete also waits for the sensor: a cycle whose drives all
+  // answered is missing the sensor's reply.
+  if (!st.complete || (with_sensor && !sample)) {
+    r.status = HardwareStatus::kLate;
+    if (!st.complete && st.missing_mask != 0) {
+      r.fault.kind = Kind::kDriveFeedbackLate;
+      r.fault.missing_mask = st.missing_mask;
+    } else {
+      r.fault.kind = Kind::kSensorReplyLate;
+    }
+    if (with_sensor && !sample) sensor_->missing();
+  }
+  if (st.any_fault) return check_drives();
+  if (with_sensor && sample) {
+    if (!sample->usable) return {HardwareStatus::kError, {Kind::kSensorFault, 0, 0, sample->status_word, 0}};
+    last_sample_ = *sample;
+  }
+  m.force_S_n = last_sample_.force_S_n;  // held while the sensor is late (zero before its first sample)
+  m.torque_S_nm = last_sample_.torque_S_nm;
+  return r;
+}
+
+HardwareResult CellHardware::write(std::span<const double> torque_nm) noexcept {
+  if (!active_) return {HardwareStatus::kError, {Kind::kNotActive}};
+  for (std::size_t j = 0; j < commands_.size(); ++j) commands_[j].torque_nm = j < torque_nm.size() ? torque_nm[j] : 0.0;
+  // A lost RPDO leaves the drive on its previous torque for one period,
+  // like late feedback: the loop counts it against pacing.max_late_cycles.
+  if (!group_->send_commands(commands_)) return {HardwareStatus::kLate, {Kind::kCommandSendFailed}};
+  return {};
+}
+
+void CellHardware::deactivate() noexcept {
+  if (!group_) return;
+  for (auto& c : commands_) c.torque_nm = 0.0;
+  if (active_) group_->send_commands(commands_);
+  group_->shutdown();
+  group_->stop_heartbeat();
+  active_ = false;
+}
+
+std::string CellHardware::describe(const HardwareFault& f) const {
+  switch (f.kind) {
+    case Kind::kNone: return "no fault";
+    case Kind::kNotActive: return "the cell's hardware is not active (CellHardware::activate)";
+    case Kind::kSyncSendFailed: return "cannot send SYNC";
+    case Kind::kSensorSendFailed: return "cannot send the force sensor's request";
+    case Kind::kCommandSendFailed: return "cannot send the torque commands (RPDO)";
+    case Kind::kDriveFeedbackLate: {
+      std::string what = "no TPDO from drive(s)";
+      for (std::size_t j = 0; j < config_.devices.drives.size(); ++j)
+        if (f.missing_mask & (1u << j)) what += " " + std::to_string(config_.devices.drives[j].node_id);
+      return what;
+    }
+    case Kind::kSensorReplyLate: return "no " + sensor_->describe();
+    case Kind::kDriveFault:
+    case Kind::kDriveHeartbeatLost:
+      return fmt::format("drive node {} reports {} (statusword 0x{:04X}, error code 0x{:04X})", f.node_id,
+                         f.kind == Kind::kDriveHeartbeatLost ? "a lost heartbeat" : "a fault", f.statusword,
+                         f.error_code);
+    case Kind::kSensorFault: return "F/T sensor: " + sensor_->describe_last_sample();
+  }
+  return "unknown fault";
+}
+
+}  // namespace hil::controller

@@ -1,0 +1,56 @@
+// The controller's view of a cell's force sensor, whatever its kind: start
+// it (setup), then per cycle request the sample of SYNC k, feed it frames,
+// and take the sample when it is complete. AtiForceSensorPort is the ATI
+// Net CAN OEM board's (drivers/ati); make_force_sensor_port() picks the
+// implementation from the device list's sensor kind.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "control/types.hpp"
+#include "drivers/can/can_bus.hpp"
+#include "drivers/cell/device_list.hpp"
+
+namespace hil::controller {
+
+/// One sample of the sensor, in its own frame S, bias removed.
+struct ForceSample {
+  bool usable = false;                      ///< false: a sensor fault or saturated gauges
+  hil::control::Vector3 force_S_n = hil::control::Vector3::Zero();
+  hil::control::Vector3 torque_S_nm = hil::control::Vector3::Zero();
+  std::uint16_t status_word = 0;            ///< the device's own status (0 if none)
+  const char* status = "ok";                ///< static text naming the status
+};
+
+class ForceSensorPort {
+ public:
+  virtual ~ForceSensorPort() = default;
+  /// Setup: identifies and configures the sensor (blocking). Throws naming
+  /// what failed. Call before the cyclic exchange, with the bus to itself.
+  virtual void start() = 0;
+  /// After start(): what the sensor said it is (serial, firmware, ...).
+  virtual std::string identity() const = 0;
+  /// Begins the sample of this SYNC (a request frame, or arming a streamed
+  /// one). False if the send failed. Cycle-safe.
+  virtual bool request() noexcept = 0;
+  /// Offers a received frame; true if it was the sensor's. Cycle-safe.
+  virtual bool handle(const can::CanFrame& frame) noexcept = 0;
+  /// This cycle's sample once complete (skipping stale ones). Cycle-safe.
+  virtual std::optional<ForceSample> poll() noexcept = 0;
+  /// The cycle's deadline passed without the sample. Cycle-safe.
+  virtual void missing() noexcept = 0;
+  /// Tare over the next n usable samples (mean becomes the bias). Cycle-safe.
+  virtual void tare(int n_samples) noexcept = 0;
+  /// "F/T sensor reply (base 0x01)"-style name of what answers, for messages.
+  virtual std::string describe() const = 0;
+  /// The last polled sample's status in words (for a fault message).
+  virtual std::string describe_last_sample() const = 0;
+};
+
+/// The port for `spec`'s kind on `bus` (which must outlive it). Throws
+/// hil::cell::DeviceListError for a kind the controller cannot drive.
+std::unique_ptr<ForceSensorPort> make_force_sensor_port(can::CanBus& bus, const hil::cell::ForceSensorSpec& spec);
+
+}  // namespace hil::controller
