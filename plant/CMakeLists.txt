@@ -4,6 +4,8 @@
 add_library(hil_plant
   ode_runtime.cpp
   pagilla_arm.cpp
+  pagilla_robot_config.cpp
+  robot_catalog.cpp
   contact_law.cpp
   material_profile.cpp
   process_model.cpp
@@ -19,8 +21,8 @@ add_library(hil_plant
 )
 hil_library_includes(hil_plant plant)
 target_link_libraries(hil_plant
-  PUBLIC hil::ati hil::can hil::cia402 hil::rt Eigen3::Eigen PkgConfig::ODE
-  PRIVATE hil::canopen hil::config spdlog::spdlog)
+  PUBLIC hil::ati hil::can hil::cia402 hil::rt hil::cell hil::config Eigen3::Eigen PkgConfig::ODE
+  PRIVATE hil::canopen spdlog::spdlog)
 add_library(hil::plant ALIAS hil_plant)
 
 # build/bin/plant: the cell on a CAN interface.

@@ -5,7 +5,7 @@
 
 #include <Eigen/Geometry>
 
-#include "plant/pagilla_arm.hpp"
+#include "plant/robot_catalog.hpp"
 #include "plant/plant_error.hpp"
 
 namespace hil::plant {
@@ -25,22 +25,28 @@ MaterialProfile Cell::make_profile(const ProcessConfig& p) {
   return MaterialProfile(p.allowance_x_start_m, p.resolution_m, {});
 }
 
+std::vector<DrivePhysics> Cell::make_drives(const PlantConfig& c) {
+  std::vector<DrivePhysics> d;
+  for (std::size_t j = 0; j < c.devices.list.drives.size(); ++j) d.emplace_back(c.devices.drive_params(j));
+  return d;
+}
+
 Cell::Cell(const PlantConfig& config)
     : config_((config.validate(), config)),
       contact_(config.contact_law()),
       profile_(make_profile(config.process)),
-      drives_{DrivePhysics(config.devices.drives[0]), DrivePhysics(config.devices.drives[1])},
-      sensor_(config.devices.sensor) {
-  if (config_.robot_model != "pagilla")
-    throw PlantConfigError("robot.model: \"" + config_.robot_model + "\" is not implemented (known: \"pagilla\")");
-  robot_ = std::make_unique<PagillaArm>(ode_.world(), config_.arm);
-  robot_->set_joint_state(config_.q0_rad, config_.qd0_rad_s);
+      drives_(make_drives(config)),
+      sensor_(config.devices.sensor),
+      drive_samples_(drives_.size()),
+      tau_applied_(drives_.size(), 0.0) {
+  robot_ = make_robot(ode_.world(), config_.robot);
+  robot_->set_joint_state(config_.robot.q0_rad, config_.robot.qd0_rad_s);
   const double h = config_.sim.step_s;
   sensor_every_ = steps_in(config_.devices.sensor.sample_period_s, h);
   truth_every_ = steps_in(config_.sim.truth_period_s, h);
   kw_ = config_.workpiece.workpiece_stiffness_n_per_m();
   kt_ = config_.tool.stiffness_n_per_m;
-  for (std::size_t j = 0; j < 2; ++j) drives_[j].prime(robot_->joint_positions()[j]);
+  for (std::size_t j = 0; j < drives_.size(); ++j) drives_[j].prime(robot_->joint_positions()[j]);
   sample_drives(config_.sim.period_s);
   sensor_.take_sample();
 }
@@ -48,7 +54,7 @@ Cell::Cell(const PlantConfig& config)
 Cell::~Cell() = default;
 
 void Cell::set_torque_commands(std::span<const double> tau_nm) noexcept {
-  for (std::size_t j = 0; j < 2; ++j) drives_[j].command(j < tau_nm.size() ? tau_nm[j] : 0.0);
+  for (std::size_t j = 0; j < drives_.size(); ++j) drives_[j].command(j < tau_nm.size() ? tau_nm[j] : 0.0);
 }
 
 double Cell::penetration_m() const noexcept {
@@ -72,12 +78,12 @@ void Cell::advance_steps(std::uint64_t n) noexcept {
 
 void Cell::sample_drives(double period_s) noexcept {
   const auto q = robot_->joint_positions();
-  for (std::size_t j = 0; j < 2; ++j) drive_samples_[j] = drives_[j].sample(q[j], period_s);
+  for (std::size_t j = 0; j < drives_.size(); ++j) drive_samples_[j] = drives_[j].sample(q[j], period_s);
 }
 
 void Cell::base_step() noexcept {
   const double h = config_.sim.step_s;
-  for (std::size_t j = 0; j < 2; ++j) tau_applied_[j] = drives_[j].step(h);
+  for (std::size_t j = 0; j < drives_.size(); ++j) tau_applied_[j] = drives_[j].step(h);
   robot_->set_joint_torques(tau_applied_);
   const ToolState ts = robot_->tool_state();
   const double x = penetration_m();
@@ -162,7 +168,8 @@ TruthSample Cell::truth_now() const noexcept {
   s.t_s = time_s();
   const auto q = robot_->joint_positions();
   const auto qd = robot_->joint_velocities();
-  for (std::size_t j = 0; j < 2; ++j) {
+  s.joints = std::min(drives_.size(), s.q_rad.size());
+  for (std::size_t j = 0; j < s.joints; ++j) {
     s.q_rad[j] = q[j];
     s.qd_rad_s[j] = qd[j];
     s.tau_command_nm[j] = drives_[j].commanded_torque_nm();

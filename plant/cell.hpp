@@ -24,6 +24,7 @@
 #include <array>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -62,7 +63,9 @@ class Cell {
   /// Integrates n internal steps without sampling the drives (tests).
   void advance_steps(std::uint64_t n) noexcept;
 
-  /// Drive measurement of joint j (0, 1) at the current period boundary.
+  /// Actuated joints (= drives) of the cell's robot.
+  std::size_t joint_count() const noexcept { return drives_.size(); }
+  /// Drive measurement of joint j at the current period boundary.
   const DriveSample& drive_sample(std::size_t j) const noexcept { return drive_samples_[j]; }
   /// Latest F/T sensor output (taken at or before now).
   const FtSample& ft_sample() const noexcept { return sensor_.latest(); }
@@ -99,17 +102,18 @@ class Cell {
   void sample_drives(double period_s) noexcept;
   void emit_truth() noexcept;
   static MaterialProfile make_profile(const ProcessConfig& p);
+  static std::vector<DrivePhysics> make_drives(const PlantConfig& c);
 
   PlantConfig config_;
   OdeWorld ode_;                       // declared before the robot: destroyed after it
   std::unique_ptr<RobotModel> robot_;
   ContactLaw contact_;
   MaterialProfile profile_;
-  std::array<DrivePhysics, 2> drives_;
+  std::vector<DrivePhysics> drives_;        // one per joint (devices.list.drives), sized at construction
   FtSensorPhysics sensor_;
-  std::array<DriveSample, 2> drive_samples_{};
-  std::array<double, 2> tau_applied_{};
-  Eigen::Vector3d n_W_{0.0, -1.0, 0.0};  // outward normal of the workpiece (CELL.md)
+  std::vector<DriveSample> drive_samples_;
+  std::vector<double> tau_applied_;
+  Eigen::Vector3d n_W_{0.0, -1.0, 0.0};  // outward normal of the workpiece (docs/cells/pagilla.md)
   Eigen::Vector3d t_W_{1.0, 0.0, 0.0};   // feed direction
   Eigen::Vector3d f_contact_W_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d f_process_W_ = Eigen::Vector3d::Zero();

@@ -7,23 +7,32 @@
 
 namespace hil::plant {
 
-const char* TruthCsvWriter::header() noexcept {
-  return "t_s,q1_rad,q2_rad,qd1_rad_s,qd2_rad_s,tau1_command_nm,tau2_command_nm,tau1_nm,tau2_nm,"
-         "tool_x_m,tool_y_m,tool_vx_m_s,tool_vy_m_s,contact_normal_force_n,contact_normal_force_now_n,"
+std::string TruthCsvWriter::header(std::size_t joints) {
+  std::string h = "t_s";
+  auto per_joint = [&](const char* prefix, const char* suffix) {
+    for (std::size_t j = 1; j <= joints; ++j) h += std::string(",") + prefix + std::to_string(j) + suffix;
+  };
+  per_joint("q", "_rad");
+  per_joint("qd", "_rad_s");
+  per_joint("tau", "_command_nm");
+  per_joint("tau", "_nm");
+  return h +
+         ",tool_x_m,tool_y_m,tool_vx_m_s,tool_vy_m_s,contact_normal_force_n,contact_normal_force_now_n,"
          "contact_tangential_force_n,process_normal_force_n,process_tangential_force_n,penetration_m,"
          "max_penetration_m,surface_penetration_m,tool_deflection_m,in_contact,contact_phase,contact_episodes,"
          "impact_speed_m_s,depth_of_cut_m,removed_volume_m3,sensor_fx_n,sensor_fy_n,sensor_fz_n,sensor_tx_nm,"
          "sensor_ty_nm,sensor_tz_nm,sensor_overload";
 }
 
-std::string TruthCsvWriter::format(const TruthSample& s) {
+std::string TruthCsvWriter::format(const TruthSample& s, std::size_t joints) {
   rt::CsvRow row;
   row.f(s.t_s, 6);
-  for (const double v : {s.q_rad[0], s.q_rad[1], s.qd_rad_s[0], s.qd_rad_s[1], s.tau_command_nm[0],
-                         s.tau_command_nm[1], s.tau_applied_nm[0], s.tau_applied_nm[1], s.tool_x_m, s.tool_y_m,
-                         s.tool_vx_m_s, s.tool_vy_m_s, s.contact_normal_force_n, s.contact_normal_force_now_n,
-                         s.contact_tangential_force_n, s.process_normal_force_n, s.process_tangential_force_n,
-                         s.penetration_m, s.max_penetration_m, s.surface_penetration_m, s.tool_deflection_m})
+  for (const auto* a : {&s.q_rad, &s.qd_rad_s, &s.tau_command_nm, &s.tau_applied_nm})
+    for (std::size_t j = 0; j < joints; ++j) row.g((*a)[j], 9);
+  for (const double v : {s.tool_x_m, s.tool_y_m, s.tool_vx_m_s, s.tool_vy_m_s, s.contact_normal_force_n,
+                         s.contact_normal_force_now_n, s.contact_tangential_force_n, s.process_normal_force_n,
+                         s.process_tangential_force_n, s.penetration_m, s.max_penetration_m, s.surface_penetration_m,
+                         s.tool_deflection_m})
     row.g(v, 9);
   row.i(s.in_contact ? 1 : 0).i(s.contact_phase).i(static_cast<long long>(s.contact_episodes));
   for (const double v : {s.impact_speed_m_s, s.depth_of_cut_m, s.removed_volume_m3, s.sensor_wrench[0],
@@ -34,10 +43,12 @@ std::string TruthCsvWriter::format(const TruthSample& s) {
   return std::string(row.view());
 }
 
-TruthCsvWriter::TruthCsvWriter(const std::string& path, int decimation) : decimation_(decimation) {
+TruthCsvWriter::TruthCsvWriter(const std::string& path, std::size_t joints, int decimation) : decimation_(decimation) {
+  if (joints > kMaxTruthJoints)
+    throw PlantError("truth CSV: " + std::to_string(joints) + " joints, more than " + std::to_string(kMaxTruthJoints));
   if (decimation < 1) throw PlantError("truth CSV decimation must be >= 1 (got " + std::to_string(decimation) + ")");
   try {
-    file_ = std::make_unique<rt::CsvFileWriter<TruthSample>>(path, header(), &TruthCsvWriter::format, kQueueRows);
+    file_ = std::make_unique<rt::CsvFileWriter<TruthSample>>(path, header(joints), [joints](const TruthSample& s) { return format(s, joints); }, kQueueRows);
   } catch (const std::runtime_error& e) {
     throw PlantError(std::string("ground-truth CSV: ") + e.what());
   }

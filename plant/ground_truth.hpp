@@ -16,12 +16,16 @@
 
 namespace hil::plant {
 
+/// Most joints a truth row holds.
+inline constexpr std::size_t kMaxTruthJoints = 6;
+
 struct TruthSample {
   double t_s = 0.0;
-  std::array<double, 2> q_rad{};
-  std::array<double, 2> qd_rad_s{};
-  std::array<double, 2> tau_command_nm{};  ///< latched command (after saturation)
-  std::array<double, 2> tau_applied_nm{};  ///< after the drive's lag
+  std::size_t joints = 0;  ///< entries [0, joints) of the joint arrays are valid
+  std::array<double, kMaxTruthJoints> q_rad{};
+  std::array<double, kMaxTruthJoints> qd_rad_s{};
+  std::array<double, kMaxTruthJoints> tau_command_nm{};  ///< latched command (after saturation)
+  std::array<double, kMaxTruthJoints> tau_applied_nm{};  ///< after the drive's lag
   double tool_x_m = 0.0, tool_y_m = 0.0;
   double tool_vx_m_s = 0.0, tool_vy_m_s = 0.0;
   double contact_normal_force_n = 0.0;      ///< largest over the window
@@ -61,8 +65,9 @@ class TruthCsvWriter final : public TruthSink {
   /// Rows the queue holds while the writer is held up (at 1 ms rows, 32 s).
   static constexpr std::size_t kQueueRows = 1 << 15;
 
-  /// Throws PlantError if the file cannot be opened or decimation < 1.
-  TruthCsvWriter(const std::string& path, int decimation = 1);
+  /// Opens `path` for rows of a robot with `joints` joints. Throws
+  /// PlantError if the file cannot be opened or decimation < 1.
+  TruthCsvWriter(const std::string& path, std::size_t joints, int decimation = 1);
   ~TruthCsvWriter() override = default;
   TruthCsvWriter(const TruthCsvWriter&) = delete;
   TruthCsvWriter& operator=(const TruthCsvWriter&) = delete;
@@ -70,9 +75,10 @@ class TruthCsvWriter final : public TruthSink {
   /// Writes what is queued and closes the file; throws PlantError naming the
   /// path if a row was lost or a write failed. Idempotent.
   void close();
-  static const char* header() noexcept;
-  /// One CSV line (no newline) for s.
-  static std::string format(const TruthSample& s);
+  /// The column names for `joints` joints (no newline).
+  static std::string header(std::size_t joints);
+  /// One CSV line (no newline) for s (its first `joints` joints).
+  static std::string format(const TruthSample& s, std::size_t joints);
 
  private:
   int decimation_;

@@ -1,5 +1,7 @@
 #include "plant/pagilla_arm.hpp"
 
+#include "drivers/config/toml_section.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -204,6 +206,39 @@ double PagillaArm::tool_effective_mass_kg(const Eigen::Vector3d& n_W) const noex
   const Eigen::Matrix2d Minv = mass_matrix().inverse();
   const double inv = n.dot(J * Minv * J.transpose() * n);
   return inv > 1e-12 ? 1.0 / inv : 1e12;
+}
+
+std::array<double, 2> pagilla_inverse_kinematics(double x, double y, bool elbow_positive, const PagillaArmParams& arm) {
+  const double l1 = arm.l1_m, l2 = arm.l2_m;
+  const double c2 = (x * x + y * y - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+  if (!(c2 >= -1.0 && c2 <= 1.0)) {
+    using config::toml_detail::fmt;
+    throw PlantConfigError("robot.start_tool_m: (" + fmt(x) + ", " + fmt(y) + ") m is outside the reach " +
+                           fmt(std::abs(l1 - l2)) + ".." + fmt(l1 + l2) + " m");
+  }
+  const double q2 = (elbow_positive ? 1.0 : -1.0) * std::acos(c2);
+  const double q1 = std::atan2(y, x) - std::atan2(l2 * std::sin(q2), l1 + l2 * std::cos(q2));
+  return {q1, q2};
+}
+
+Eigen::Vector3d PagillaKinematics::tool_position_W(std::span<const double> q) const {
+  const double a = q[0], b = q[0] + q[1];
+  return {params_.l1_m * std::cos(a) + params_.l2_m * std::cos(b), params_.l1_m * std::sin(a) + params_.l2_m * std::sin(b),
+          0.0};
+}
+
+std::vector<double> PagillaKinematics::joints_for_tool(const Eigen::Vector3d& p_W, std::span<const double> near_q) const {
+  const auto q = pagilla_inverse_kinematics(p_W.x(), p_W.y(), near_q.size() < 2 || near_q[1] >= 0.0, params_);
+  return {q[0], q[1]};
+}
+
+Eigen::MatrixXd PagillaKinematics::tool_jacobian_W(std::span<const double> q) const {
+  const double a = q[0], b = q[0] + q[1];
+  const double l1 = params_.l1_m, l2 = params_.l2_m;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(3, 2);
+  J << -l1 * std::sin(a) - l2 * std::sin(b), -l2 * std::sin(b), l1 * std::cos(a) + l2 * std::cos(b), l2 * std::cos(b),
+      0.0, 0.0;
+  return J;
 }
 
 }  // namespace hil::plant

@@ -22,6 +22,7 @@
 
 #include <array>
 
+#include "plant/robot_kinematics.hpp"
 #include "plant/robot_model.hpp"
 
 namespace hil::plant {
@@ -43,6 +44,27 @@ struct PagillaArmParams {
   /// Throws PlantError naming the bad value (non-positive mass/length, CoM
   /// outside its link, negative friction).
   void validate() const;
+};
+
+/// Joint angles [rad] that put the tool centre of the arm at (x, y) [m]
+/// with q2 >= 0 (elbow_positive) or q2 <= 0. Throws PlantConfigError
+/// ("robot.start_tool_m: ... outside the reach ...") if unreachable.
+std::array<double, 2> pagilla_inverse_kinematics(double x_m, double y_m, bool elbow_positive,
+                                                 const PagillaArmParams& arm);
+
+/// The arm's kinematics (tool centre at the end of link 2, in the x–y plane):
+///   p = (l1 c1 + l2 c12, l1 s1 + l2 s12, 0)
+///   J = [[−l1 s1 − l2 s12, −l2 s12], [l1 c1 + l2 c12, l2 c12], [0, 0]]
+class PagillaKinematics final : public RobotKinematics {
+ public:
+  explicit PagillaKinematics(const PagillaArmParams& params) : params_(params) {}
+  std::size_t joint_count() const noexcept override { return 2; }
+  Eigen::Vector3d tool_position_W(std::span<const double> q_rad) const override;
+  std::vector<double> joints_for_tool(const Eigen::Vector3d& p_W, std::span<const double> near_q_rad) const override;
+  Eigen::MatrixXd tool_jacobian_W(std::span<const double> q_rad) const override;
+
+ private:
+  PagillaArmParams params_;
 };
 
 class PagillaArm final : public RobotModel {

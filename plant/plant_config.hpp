@@ -2,10 +2,12 @@
 //
 // Sections the plant owns, every key checked (unknown key or wrong type is
 // a PlantConfigError naming `section.key`, with a suggestion for a near
-// miss): [tool] [process] [plant]. Sections shared with the controller are
-// checked against the union of both programs' keys: [robot] [workpiece]
-// [devices]. From [pacing] it reads only period_s. docs/plant.md lists
-// every key with its unit and default.
+// miss): [robot] (robot.model and that robot's keys, plant/robot_catalog.hpp)
+// [tool] [process] [plant]. Sections shared with the controller are checked
+// against the union of both programs' keys: [workpiece] [devices] (the
+// device list is read by drivers/cell, the same reader as the controller's).
+// From [pacing] it reads only period_s. docs/plant.md lists every key with
+// its unit and default; each default is the member's initialiser.
 #pragma once
 
 #include <array>
@@ -16,8 +18,9 @@
 #include "plant/contact_law.hpp"
 #include "plant/drive_physics.hpp"
 #include "plant/ft_sensor_physics.hpp"
-#include "plant/pagilla_arm.hpp"
+#include "drivers/cell/device_list.hpp"
 #include "plant/process_model.hpp"
+#include "plant/robot_config.hpp"
 
 namespace hil::plant {
 
@@ -65,19 +68,16 @@ struct ProcessConfig {
 };
 
 struct DevicesConfig {
-  std::array<DriveParams, 2> drives{DriveParams{245.0, 0.001, 156400.0, 0.0},
-                                    DriveParams{40.0, 0.001, 156400.0, 0.0}};
+  /// The drives (joint order) and the force sensor on the bus: the robot's
+  /// defaults unless [[devices.drive]] / [devices] set them (drivers/cell).
+  hil::cell::DeviceList list = hil::cell::robot_devices("pagilla");
+  double torque_time_constant_s = 0.001;          ///< every drive's torque lag T_τ (0: none)
+  double velocity_filter_time_constant_s = 0.0;   ///< every drive's velocity filter T_v (0: raw difference)
   FtSensorParams sensor;
-  double sensor_mount_angle_rad = 0.0;  ///< sensor x axis relative to link 2
-  std::array<std::uint8_t, 2> drive_node_ids{1, 2};
-  std::uint8_t master_node_id = 0x7F;
-  std::uint8_t sensor_base = 0x01;
-  bool sensor_streaming = false;
-  std::uint16_t drive_heartbeat_ms = 50;
-  std::uint16_t heartbeat_consumer_ms = 500;
-  std::uint16_t master_heartbeat_ms = 20;
-  double rated_torque_nm_base = 245.0;  ///< 0x6076 of drive 1 (permille reference)
-  double rated_torque_nm_elbow = 40.0;
+  double sensor_mount_angle_rad = 0.0;  ///< true sensor x axis relative to the tool link
+
+  /// The physics of drive j (its limit and encoder from the list). Setup path.
+  DriveParams drive_params(std::size_t j) const;
 };
 
 struct SimConfig {
@@ -93,23 +93,21 @@ struct SimConfig {
 };
 
 struct PlantConfig {
-  std::string robot_model = "pagilla";
-  PagillaArmParams arm;
-  std::array<double, 2> q0_rad{0.0, 0.0};
-  std::array<double, 2> qd0_rad_s{0.0, 0.0};
+  RobotConfig robot;   ///< [robot]: the model, its true parameters, the start state
   ToolConfig tool;
   WorkpieceConfig workpiece;
   ProcessConfig process;
   DevicesConfig devices;
   SimConfig sim;
 
-  /// Default configuration: CELL.md's cell, the arm at rest with the tool at
-  /// the controller's home C = (0.20, 0.35) m, elbow q2 > 0.
+  /// Default configuration: the Pagilla cell (docs/cells/pagilla.md), the
+  /// arm at rest with the tool at the controller's home C = (0.20, 0.35) m.
   PlantConfig();
 
   /// Contact law parameters derived from tool + workpiece + sim.
   ContactLawParams contact_law() const;
-  /// Throws PlantConfigError naming the first inconsistent value.
+  /// Throws PlantConfigError naming the first inconsistent value (also a
+  /// device list whose drive count is not the robot's joint count).
   void validate() const;
 };
 
@@ -117,11 +115,5 @@ struct PlantConfig {
 PlantConfig parse_plant_config(const std::string& toml_text, const std::string& source = "<string>");
 /// Reads and parses a file. Throws PlantConfigError (also when unreadable).
 PlantConfig load_plant_config(const std::string& path);
-
-/// Joint angles [rad] that put the tool centre of the CELL.md arm at (x, y)
-/// with q2 >= 0 (elbow_positive) or q2 <= 0. Throws PlantConfigError if
-/// unreachable.
-std::array<double, 2> pagilla_inverse_kinematics(double x_m, double y_m, bool elbow_positive,
-                                                 const PagillaArmParams& arm);
 
 }  // namespace hil::plant

@@ -6,27 +6,29 @@
 #include <spdlog/spdlog.h>
 
 #include "drivers/canopen/communication_objects.hpp"
+#include "plant/plant_error.hpp"
 
 namespace hil::plant {
 
 cia402::DriveParameters drive_parameters(const PlantConfig& c, std::size_t j) {
+  const auto& spec = c.devices.list.drives.at(j);
   cia402::DriveParameters p;
-  p.node_id = c.devices.drive_node_ids[j];
-  p.device_name = j == 0 ? "hil NSK Megatorque base (emulated)" : "hil NSK Megatorque elbow (emulated)";
-  const double rated = j == 0 ? c.devices.rated_torque_nm_base : c.devices.rated_torque_nm_elbow;
-  p.rated_torque_mnm = static_cast<std::uint32_t>(std::lround(rated * 1000.0));
-  // 0x6072 = the Megatorque limit in per mille of the rated torque.
+  p.node_id = spec.node_id;
+  p.device_name = "hil " + spec.product + " " + spec.name + " (emulated)";
+  p.rated_torque_mnm = static_cast<std::uint32_t>(std::lround(spec.rated_torque_nm * 1000.0));
+  // 0x6072 = the motor's limit in per mille of the rated torque.
   p.max_torque_permille = static_cast<std::uint16_t>(
-      std::min(32767L, std::lround(1000.0 * c.devices.drives[j].torque_limit_nm / rated)));
-  p.encoder_increments = static_cast<std::uint32_t>(std::lround(c.devices.drives[j].counts_per_rev));
+      std::min(32767L, std::lround(1000.0 * spec.torque_limit_nm / spec.rated_torque_nm)));
+  p.encoder_increments = static_cast<std::uint32_t>(std::lround(spec.counts_per_rev));
   p.communication_cycle_period_us = static_cast<std::uint32_t>(std::lround(c.sim.period_s * 1e6));
   p.producer_heartbeat_ms = 0;  // the master sets 0x1017
   return p;
 }
 
-PlantHost::PlantHost(can::CanBus& bus, const PlantConfig& config) : bus_(bus), cell_(config) {
-  for (std::size_t j = 0; j < 2; ++j) {
-    drives_[j] = std::make_unique<cia402::Cia402Drive>(bus_, drive_parameters(config, j));
+PlantHost::PlantHost(can::CanBus& bus, const PlantConfig& config)
+    : bus_(bus), cell_(config), tau_nm_(cell_.joint_count(), 0.0) {
+  for (std::size_t j = 0; j < cell_.joint_count(); ++j) {
+    drives_.push_back(std::make_unique<cia402::Cia402Drive>(bus_, drive_parameters(config, j)));
     drives_[j]->set_cycle_callback([this, j](cia402::Cia402Drive& d, const canopen::SyncEvent&) {
       tau_nm_[j] = d.applied_torque_nm();
       const DriveSample& s = cell_.drive_sample(j);
@@ -36,9 +38,16 @@ PlantHost::PlantHost(can::CanBus& bus, const PlantConfig& config) : bus_(bus), c
       spdlog::warn("drive {}: fault 0x{:04X}, torque zero", j + 1, code);
     });
   }
+  start_sensor(config);
+}
+
+void PlantHost::start_sensor(const PlantConfig& config) {
+  const auto& spec = config.devices.list.sensor;
+  if (spec.kind != hil::cell::ForceSensorKind::kAtiNetCanOem)
+    throw PlantConfigError(std::string("devices.sensor_kind: the plant cannot emulate \"") + hil::cell::to_string(spec.kind) + "\"");
   ati::FtSensorDeviceConfig sc;
-  sc.base = config.devices.sensor_base;
-  sc.streaming = config.devices.sensor_streaming;
+  sc.base = spec.base;
+  sc.streaming = spec.streaming;
   sensor_streaming_ = sc.streaming;
   request_wait_us_ = static_cast<std::uint64_t>(std::llround(config.sim.sensor_request_wait_s * 1e6));
   sc.noise_counts = 0.0;  // the plant's sensor physics adds the noise (seeded)

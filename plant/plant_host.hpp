@@ -1,7 +1,7 @@
-// The emulated cell on the bus: the Cell's physics behind two CiA 402 drives
-// (nodes devices.drive1_node_id / drive2_node_id, default 1 and 2) and one
-// ATI Net CAN OEM F/T sensor (base devices.sensor_base, default 0x01), all on
-// one CanBus.
+// The emulated cell on the bus: the Cell's physics behind the devices of its
+// device list (drivers/cell): one CiA 402 drive per joint (the Pagilla cell:
+// nodes 1 and 2) and the force sensor of its kind (an ATI Net CAN OEM board
+// at devices.sensor_base, default 0x01), all on one CanBus.
 //
 // On each SYNC k (cycle.md), in this order:
 //   1. the sensor is given the wrench sampled at t_k (Cell::ft_sample);
@@ -20,6 +20,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "drivers/ati/ft_sensor_device.hpp"
 #include "drivers/can/can_bus.hpp"
@@ -78,6 +79,7 @@ class PlantHost {
 
  private:
   void on_sync();
+  void start_sensor(const PlantConfig& config);
   bool pending_ = false;
   bool sensor_streaming_ = false;
   std::uint64_t sync_us_ = 0;          // t_us of the pending SYNC
@@ -86,9 +88,9 @@ class PlantHost {
 
   can::CanBus& bus_;
   Cell cell_;
-  std::array<std::unique_ptr<cia402::Cia402Drive>, 2> drives_;
+  std::vector<std::unique_ptr<cia402::Cia402Drive>> drives_;  // one per joint, devices.list order
   std::unique_ptr<ati::FtSensorDevice> sensor_;
-  std::array<double, 2> tau_nm_{};
+  std::vector<double> tau_nm_;
   PlantHostStats stats_;
 };
 

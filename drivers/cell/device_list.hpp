@@ -34,6 +34,7 @@ const char* to_string(Encoder e) noexcept;
 struct DriveSpec {
   std::uint8_t node_id = 1;                 ///< CANopen node ID (1..127)
   std::string name = "drive";               ///< joint name, for messages and the EDS device name
+  std::string product = "CiA 402 drive";    ///< what the drive is (an emulator's device name, 0x1008)
   double rated_torque_nm = 1.0;             ///< 0x6076 (1 ‰ of torque = rated / 1000)
   double torque_limit_nm = 1.0;             ///< motor limit (0x6072 = limit / rated in ‰)
   double counts_per_rev = 1.0;              ///< encoder increments per revolution (0x608F)

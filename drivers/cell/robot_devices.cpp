@@ -11,8 +11,8 @@ namespace {
 // COB-IDs; the factory base 0x20 collides with RPDO1 of nodes 1-15).
 DeviceList pagilla_devices() {
   DeviceList d;
-  d.drives = {DriveSpec{1, "base", 245.0, 245.0, 156400.0, {Encoder::kMotor}},
-              DriveSpec{2, "elbow", 40.0, 40.0, 156400.0, {Encoder::kMotor}}};
+  d.drives = {DriveSpec{1, "base", "NSK Megatorque", 245.0, 245.0, 156400.0, {Encoder::kMotor}},
+              DriveSpec{2, "elbow", "NSK Megatorque", 40.0, 40.0, 156400.0, {Encoder::kMotor}}};
   d.sensor = ForceSensorSpec{ForceSensorKind::kAtiNetCanOem, 0x01, false};
   return d;
 }

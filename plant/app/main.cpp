@@ -83,14 +83,16 @@ int main(int argc, char** argv) {
     plant::PlantHost host(*bus, config);
     std::unique_ptr<plant::TruthCsvWriter> truth;
     if (!truth_path.empty()) {
-      truth = std::make_unique<plant::TruthCsvWriter>(truth_path, truth_decimation);
+      truth = std::make_unique<plant::TruthCsvWriter>(truth_path, host.cell().joint_count(), truth_decimation);
       host.cell().set_truth_sink(truth.get());
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    spdlog::info("cell on {}: drives {} and {}, sensor base 0x{:02X}, zeta {} m, rigidity k = {:.3g} N/m, step {} s",
-                 bus->name(), config.devices.drive_node_ids[0], config.devices.drive_node_ids[1],
-                 config.devices.sensor_base, config.workpiece.zeta_m,
+    std::string drives;
+    for (const auto& d : config.devices.list.drives) drives += (drives.empty() ? "" : ", ") + std::to_string(d.node_id);
+    spdlog::info("{} cell on {}: drives {}, sensor {} base 0x{:02X}, zeta {} m, rigidity k = {:.3g} N/m, step {} s",
+                 config.robot.model, bus->name(), drives, hil::cell::to_string(config.devices.list.sensor.kind),
+                 config.devices.list.sensor.base, config.workpiece.zeta_m,
                  config.workpiece.workpiece_stiffness_n_per_m(), config.sim.step_s);
     const plant::PhysicsTiming timing =
         plant::serve_bus(host, *bus, g_stop, plant::PlantLoopOptions{exit_on_nmt_stop});

@@ -1,0 +1,20 @@
+// The plant's [robot]: which robot (robot.model) with its true parameters,
+// and the start state. One parameter struct per robot model; the catalog
+// (robot_catalog.hpp) builds the model and its kinematics from it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "plant/pagilla_arm.hpp"
+
+namespace hil::plant {
+
+struct RobotConfig {
+  std::string model = "pagilla";    ///< robot.model: "pagilla"
+  PagillaArmParams pagilla;          ///< the true arm of robot.model = "pagilla"
+  std::vector<double> q0_rad;        ///< start joint positions (one per joint; set by the robot's reader)
+  std::vector<double> qd0_rad_s;     ///< start joint velocities (zeros by default)
+};
+
+}  // namespace hil::plant
