@@ -56,9 +56,11 @@ struct ControllerConfig {
   /// control [m/s] (0 = the paper's fixed reference). Capped at 5 mm depth.
   double transition_approach_speed_m_s = 0.0015;
   /// Sign s of the surface tangent t = s·(1, 0) along which f_t and the
-  /// grinding relation f_t = ξ f_n are taken (+1: CELL.md). See
-  /// docs/control.md §Grinding sign before changing it.
-  double tangent_sign = 1.0;
+  /// grinding relation f_t = ξ f_n are taken. Default −1: Pagilla & Yu's t_P
+  /// points against the feed (Sec. 5.2: with ξ = 1.5 the grinding force
+  /// opposes the motion), as the plant applies it (plant/process_model.hpp);
+  /// +1 is CELL.md's t = (1, 0). See docs/control.md §Grinding sign.
+  double tangent_sign = -1.0;
 
   /// Validates every member; throws ConfigError naming the first bad value.
   void validate() const;

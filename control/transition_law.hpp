@@ -17,15 +17,17 @@
 
 namespace hil::control {
 
-/// Gains of Eq. 25. Defaults: the paper's (Section 5.1).
+/// Gains of Eq. 25. Defaults: the paper's (Section 5.1), except the boundary
+/// layer ε (the paper's pure sgn is ε = 0).
 struct TransitionGains {
   Matrix2 F_v = Vector2(10.0, 10.0).asDiagonal();  ///< [N·m·s/rad]
   double lambda_in = 0.6;  ///< discontinuous gain λ_in [N·m]
   double lambda_p = 15.0;  ///< position gain λ_p [1/s]
   /// Boundary layer ε of the discontinuous term [rad/s]: sgn(e_vn) is
-  /// replaced by sat(e_vn/ε) (0 = the paper's pure sgn). On a sampled loop
-  /// with a bus delay the pure relay chatters (docs/control.md).
-  double sgn_boundary_rad_s = 0.0;
+  /// replaced by sat(e_vn/ε) (0 = the paper's pure sgn). Default 0.1: with
+  /// the 4 ms bus delay the pure relay of Eq. 25 chatters at ~25 Hz and makes
+  /// the tool bounce (docs/control.md).
+  double sgn_boundary_rad_s = 0.1;
   CoriolisForm coriolis = CoriolisForm::kPaperEq42;
 
   /// Throws ConfigError unless F_v is SPD, λ_in >= 0, λ_p > 0, finite.

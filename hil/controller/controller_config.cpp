@@ -67,9 +67,7 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
   c.free_motion.adapt = ctl.boolean("adapt_parameters", true);
   c.transition.lambda_in = ctl.number("lambda_in_nm", c.transition.lambda_in);
   c.transition.lambda_p = ctl.number("lambda_p_transition_per_s", c.transition.lambda_p);
-  // Default boundary layer 0.1 rad/s: with the 4 ms bus delay the pure relay
-  // of Eq. 25 chatters at ~25 Hz and makes the tool bounce (docs/control.md).
-  c.transition.sgn_boundary_rad_s = ctl.number("sgn_boundary_rad_s", 0.1);
+  c.transition.sgn_boundary_rad_s = ctl.number("sgn_boundary_rad_s", c.transition.sgn_boundary_rad_s);
   c.constrained.beta_f = ctl.number("beta_f", c.constrained.beta_f);
   c.constrained.f_nd_n = ctl.number("f_nd_n", c.constrained.f_nd_n);
   c.f_nd_ramp_s = ctl.number("f_nd_ramp_s", c.f_nd_ramp_s);
@@ -88,10 +86,7 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
       ctl.number("normal_velocity_filter_s", c.supervisor.normal_velocity_filter_s);
   c.supervisor.max_transition_s = ctl.number("max_transition_s", c.supervisor.max_transition_s);
   c.torque_limit_nm = ctl.vector<2>("torque_limit_nm", c.torque_limit_nm);
-  // Pagilla & Yu's tangent t_P points against the feed (Sec. 5.2: with
-  // ξ = 1.5 the grinding force opposes the motion); the plant applies
-  // F_tool = ξ f_n t_P (plant/process_model.hpp). -1 selects t_P = (-1, 0).
-  c.tangent_sign = ctl.number("tangent_sign", -1.0);
+  c.tangent_sign = ctl.number("tangent_sign", c.tangent_sign);
   if (c.tangent_sign != 1.0 && c.tangent_sign != -1.0) ctl.fail("tangent_sign", "must be 1 or -1");
   cfg.devices.tare_samples = static_cast<int>(ctl.integer("tare_samples", cfg.devices.tare_samples, 0, 10000));
   ctl.finish();

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "control/surface_finishing_controller.hpp"
+#include "tests/control/cell_md_config.hpp"
 #include "tests/control/rigid_arm_sim.hpp"
 
 namespace hil::control {
@@ -103,7 +104,7 @@ class ConstrainedClosedLoop : public ::testing::TestWithParam<FinishingCase> {};
 // as the paper's mode 2 (docs/control.md §Grinding sign).
 TEST_P(ConstrainedClosedLoop, RegulatesNormalForceAndLearnsGrindingCoefficient) {
   const FinishingCase fc = GetParam();
-  ControllerConfig cfg;
+  ControllerConfig cfg = testing::cell_md_config();  // ε = 0; the tangent is set below
   cfg.trajectory.t_AB_s = 8.0;
   cfg.trajectory.start_A_x_m = -0.50;  // same end point x_B = 0.06 m as the 4 s default feed
   cfg.constrained.f_nd_n = fc.f_nd_n;
@@ -148,7 +149,7 @@ INSTANTIATE_TEST_SUITE_P(PaperCases, ConstrainedClosedLoop,
 
 // Surface following (ξ = 0) with the CELL.md tangent, default 12 s task.
 TEST(ConstrainedClosedLoopCell, RegulatesFortyFiveNewtonsOnTheDefaultTask) {
-  SurfaceFinishingController ctl;
+  SurfaceFinishingController ctl(testing::cell_md_config());
   testing::ContactModel cm;
   cm.enabled = true;
   testing::RigidArmSim sim(kTrueBeta, {}, cm);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "control/control_error.hpp"
+#include "tests/control/cell_md_config.hpp"
 #include "tests/control/rigid_arm_sim.hpp"
 
 namespace hil::control {
@@ -66,10 +67,13 @@ TEST(SurfaceFinishingController, DefaultConfigIsTheDocumentedOne) {
   EXPECT_DOUBLE_EQ(cfg.constrained.f_nd_n, 45.0);
   EXPECT_DOUBLE_EQ(cfg.supervisor.impact_force_threshold_n, 5.0);
   EXPECT_EQ(cfg.torque_limit_nm, Vector2(245.0, 40.0));
+  // The controller program's values (docs/control.md, docs/scenarios.md).
+  EXPECT_DOUBLE_EQ(cfg.tangent_sign, -1.0);
+  EXPECT_DOUBLE_EQ(cfg.transition.sgn_boundary_rad_s, 0.1);
 }
 
 TEST(SurfaceFinishingController, FullTaskAtZetaZeroLandsAtRestRegulatesTheForceAndReturnsHome) {
-  const ControllerConfig cfg;
+  const ControllerConfig cfg = testing::cell_md_config();
   const TaskRun run = run_task(cfg, 0.0);
   // Lands at A at rest (ζ = 0: no impact), so force control starts at once.
   ASSERT_EQ(run.events.size(), 2u);
@@ -93,7 +97,7 @@ TEST(SurfaceFinishingController, FullTaskAtZetaZeroLandsAtRestRegulatesTheForceA
 }
 
 TEST(SurfaceFinishingController, FullTaskAlsoWorksAtOneMillisecondPeriod) {
-  const TaskRun run = run_task(ControllerConfig{}, 0.0, 13.0, 0.001);
+  const TaskRun run = run_task(testing::cell_md_config(), 0.0, 13.0, 0.001);
   ASSERT_EQ(run.events.size(), 2u);
   EXPECT_EQ(run.events[0].to, Phase::kConstrained);
   EXPECT_EQ(run.events[1].kind, SwitchCause::kReachedB);
@@ -107,7 +111,7 @@ TEST(SurfaceFinishingController, FullTaskAlsoWorksAtOneMillisecondPeriod) {
 TEST(SurfaceFinishingController, SurfaceCloserThanExpectedIsFoundAndFollowed) {
   for (const double zeta : {0.0025, 0.005}) {
     for (const auto strategy : {SwitchingStrategy::kTransitionControl, SwitchingStrategy::kDirectSwitch}) {
-      ControllerConfig cfg;
+      ControllerConfig cfg = testing::cell_md_config();
       cfg.supervisor.strategy = strategy;
       const TaskRun run = run_task(cfg, zeta);
       ASSERT_GE(run.events.size(), 2u);
@@ -131,7 +135,7 @@ TEST(SurfaceFinishingController, SurfaceCloserThanExpectedIsFoundAndFollowed) {
 // switch before A, the task is completed with both strategies.
 TEST(SurfaceFinishingController, FastApproachImpactIsDetectedBeforeA) {
   for (const auto strategy : {SwitchingStrategy::kTransitionControl, SwitchingStrategy::kDirectSwitch}) {
-    ControllerConfig cfg;
+    ControllerConfig cfg = testing::cell_md_config();
     cfg.trajectory.standoff_D_m = 0.10;
     cfg.trajectory.t_CD_s = 5.0;
     cfg.trajectory.t_DA_s = 1.0;
@@ -151,7 +155,7 @@ TEST(SurfaceFinishingController, FastApproachImpactIsDetectedBeforeA) {
 }
 
 TEST(SurfaceFinishingController, ConstraintIsRelocatedToTheFirstContact) {
-  ControllerConfig cfg;
+  ControllerConfig cfg = testing::cell_md_config();
   SurfaceFinishingController ctl(cfg);
   Measurement m;
   m.t_s = 5.0;
@@ -166,7 +170,7 @@ TEST(SurfaceFinishingController, ConstraintIsRelocatedToTheFirstContact) {
 }
 
 TEST(SurfaceFinishingController, AtRestOffThePartTheTransitionReferenceSeeksItAtTheApproachSpeed) {
-  ControllerConfig cfg;
+  ControllerConfig cfg = testing::cell_md_config();
   cfg.supervisor.normal_velocity_filter_s = 0.0;
   SurfaceFinishingController ctl(cfg);
   Measurement m;
@@ -197,7 +201,7 @@ TEST(SurfaceFinishingController, AtRestOffThePartTheTransitionReferenceSeeksItAt
 }
 
 TEST(SurfaceFinishingController, WithoutTheApproachSpeedTheTransitionReferenceIsThePapers) {
-  ControllerConfig cfg;
+  ControllerConfig cfg = testing::cell_md_config();
   cfg.supervisor.normal_velocity_filter_s = 0.0;
   cfg.transition_approach_speed_m_s = 0.0;
   SurfaceFinishingController ctl(cfg);
@@ -217,7 +221,7 @@ TEST(SurfaceFinishingController, WithoutTheApproachSpeedTheTransitionReferenceIs
 }
 
 TEST(SurfaceFinishingController, InvalidMeasurementGivesZeroTorqueAndAStatus) {
-  SurfaceFinishingController ctl;
+  SurfaceFinishingController ctl(testing::cell_md_config());
   Measurement m;
   m.q_rad = ctl.home_joint_position_rad();
   m.qdot_rad_s(1) = NAN;
@@ -230,7 +234,7 @@ TEST(SurfaceFinishingController, InvalidMeasurementGivesZeroTorqueAndAStatus) {
 }
 
 TEST(SurfaceFinishingController, TorqueIsClampedToTheDriveLimits) {
-  SurfaceFinishingController ctl;
+  SurfaceFinishingController ctl(testing::cell_md_config());
   Measurement m;
   m.q_rad = ctl.home_joint_position_rad() + Vector2(0.5, -0.8);  // far from q_d
   const Output o = ctl.step(m);
@@ -254,7 +258,7 @@ TEST(SurfaceFinishingController, BadConfigThrowsNamingTheValue) {
 }
 
 TEST(SurfaceFinishingController, ResetRestartsTheTask) {
-  ControllerConfig cfg;
+  ControllerConfig cfg = testing::cell_md_config();
   SurfaceFinishingController ctl(cfg);
   Measurement m;
   m.t_s = 5.0;

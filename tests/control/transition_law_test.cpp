@@ -17,10 +17,18 @@ const Vector3 kTrueBeta(3.25, 0.12, 0.20);
 
 double sgn(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
 
+// The paper's gains with its pure sgn (ε = 0; the default boundary layer is
+// the controller program's 0.1 rad/s).
+TransitionGains paper_gains() {
+  TransitionGains g;
+  g.sgn_boundary_rad_s = 0.0;
+  return g;
+}
+
 TEST(TransitionLaw, TorqueIsEq25) {
   const Arm2LinkKinematics kin;
   const StraightConstraint c(kin);
-  const TransitionLaw law;
+  const TransitionLaw law(paper_gains());
   Measurement m;
   ASSERT_TRUE(kin.inverse({-0.2, 0.549}, Elbow::kPositive, m.q_rad));
   m.qdot_rad_s = Vector2(0.2, -0.3);
@@ -49,7 +57,7 @@ std::vector<double> rebound_lyapunov(double period_s, bool delay, double duratio
   const Arm2LinkKinematics kin;
   StraightConstraint c(kin);
   c.set_surface_point({-0.2, 0.548});  // relocated by the first impact
-  const TransitionLaw law;
+  const TransitionLaw law(paper_gains());
   testing::RigidArmSim sim(kTrueBeta, {});  // no contact: between impacts
   // Rebound: 1 mm off the surface, leaving at 0.3 m/s while feeding at 0.07 m/s.
   EXPECT_TRUE(kin.inverse({-0.2, 0.547}, Elbow::kPositive, sim.q));
