@@ -1,4 +1,5 @@
 # hil::drivers is the union of the bus layer and the protocol stacks on it.
+add_subdirectory(error)    # hil::Error, the project's one exception root, and its categories
 add_subdirectory(can)      # CanBus, SocketCAN, loopback, candump text form
 add_subdirectory(canopen)  # CiA 301 services: OD, NMT, SYNC, SDO, PDO, heartbeat, EMCY
 add_subdirectory(cia402)   # CiA 402 drive profile (CST), device and master side
@@ -6,7 +7,7 @@ add_subdirectory(ati)      # ATI Net CAN OEM F/T sensor protocol, device and mas
 add_subdirectory(rt)       # hand-off from the cyclic loops to writer threads
 
 add_library(hil_drivers INTERFACE)
-foreach(module can canopen cia402 ati rt)
+foreach(module error can canopen cia402 ati rt)
   if(TARGET hil_${module})
     target_link_libraries(hil_drivers INTERFACE hil_${module})
   endif()

@@ -2,30 +2,37 @@
 // methods of FtSensorMaster/FtSensorDevice never throw).
 #pragma once
 
-#include <stdexcept>
 #include <string>
+
+#include "drivers/error/error.hpp"
 
 namespace hil::ati {
 
-/// Base of every exception thrown by hil::ati.
-class AtiError : public std::runtime_error {
+/// Base of every exception thrown by hil::ati. Code: Errc::kProtocol unless
+/// the thrower gives another.
+class AtiError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit AtiError(const std::string& what, std::error_code code = Errc::kProtocol)
+      : Error(code, what) {}
 };
 
 /// A configuration that cannot work: base identifier out of range, IDs that
 /// collide with CANopen COB-IDs, a serial number that is not 8 ASCII
 /// characters, a singular calibration matrix, a bad script file...
+/// Code: Errc::kConfig.
 class AtiConfigError : public AtiError {
  public:
-  using AtiError::AtiError;
+  explicit AtiConfigError(const std::string& what, std::error_code code = Errc::kConfig)
+      : AtiError(what, code) {}
 };
 
 /// Start-up with the board failed: no answer within the timeout, a wrong
 /// echo, a bad calibration slot, an unknown unit code.
+/// Code: Errc::kDevice (Errc::kTimeout when the board did not answer).
 class AtiStartupError : public AtiError {
  public:
-  using AtiError::AtiError;
+  explicit AtiStartupError(const std::string& what, std::error_code code = Errc::kDevice)
+      : AtiError(what, code) {}
 };
 
 }  // namespace hil::ati

@@ -7,5 +7,5 @@ add_library(hil_can
   socketcan_bus.cpp
 )
 target_include_directories(hil_can PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_can PUBLIC Threads::Threads)
+target_link_libraries(hil_can PUBLIC hil::error Threads::Threads)
 add_library(hil::can ALIAS hil_can)

@@ -21,9 +21,11 @@ namespace hil::can {
 
 /// Failures of the bus itself (interface missing, socket error, transmit
 /// queue stuck full). The message names the interface and how to fix it.
-class CanBusError : public std::runtime_error {
+/// Code: Errc::kBus, or the can::SendErrc a failed send() reported.
+class CanBusError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit CanBusError(const std::string& what, std::error_code code = Errc::kBus)
+      : Error(code, what) {}
 };
 
 /// Acceptance filter with CAN_RAW_FILTER semantics: a frame passes when

@@ -12,13 +12,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "drivers/error/error.hpp"
+
 namespace hil::can {
 
 /// Bad frame content (ID out of range, illegal length, ...). Thrown on
-/// construction paths, never by the cyclic receive path.
-class CanFrameError : public std::invalid_argument {
+/// construction paths, never by the cyclic receive path. Code: Errc::kInvalidFrame.
+class CanFrameError : public Error {
  public:
-  using std::invalid_argument::invalid_argument;
+  explicit CanFrameError(const std::string& what, std::error_code code = Errc::kInvalidFrame)
+      : Error(code, what) {}
 };
 
 inline constexpr std::uint32_t kMaxStandardId = 0x7FF;

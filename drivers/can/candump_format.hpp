@@ -25,9 +25,10 @@ namespace hil::can {
 
 /// A text line that is not a valid frame in the expected form. The message
 /// quotes the line and says what is wrong.
-class CandumpParseError : public std::invalid_argument {
+class CandumpParseError : public Error {
  public:
-  using std::invalid_argument::invalid_argument;
+  explicit CandumpParseError(const std::string& what, std::error_code code = Errc::kParse)
+      : Error(code, what) {}
 };
 
 /// `123#DEADBEEF`-style text of a frame (exactly what `candump -L` prints).

@@ -19,10 +19,12 @@
 namespace hil::canopen {
 
 /// Base of every exception thrown by hil::canopen (setup paths only; the
-/// cyclic paths return a status and never throw).
-class CanopenError : public std::runtime_error {
+/// cyclic paths return a status and never throw). Code: Errc::kConfig for
+/// a bad argument unless the thrower gives another (SdoAbort: its abort code).
+class CanopenError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit CanopenError(const std::string& what, std::error_code code = Errc::kConfig)
+      : Error(code, what) {}
 };
 
 /// A CANopen node ID, 1..127.

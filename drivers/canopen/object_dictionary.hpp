@@ -32,7 +32,8 @@ namespace hil::canopen {
 /// outside the limits). Setup-path error; the message names the object.
 class OdError : public CanopenError {
  public:
-  using CanopenError::CanopenError;
+  explicit OdError(const std::string& what, std::error_code code = Errc::kConfig)
+      : CanopenError(what, code) {}
 };
 
 /// CiA 301 basic data types with their DEFTYPE indices (EDS DataType).

@@ -42,6 +42,20 @@ const char* to_string(SdoAbortCode code) noexcept {
 }
 
 namespace {
+
+class SdoAbortCategory final : public std::error_category {
+ public:
+  const char* name() const noexcept override { return "canopen.sdo_abort"; }
+  std::string message(int value) const override {
+    return to_string(static_cast<SdoAbortCode>(static_cast<std::uint32_t>(value)));
+  }
+  std::error_condition default_error_condition(int value) const noexcept override {
+    if (static_cast<SdoAbortCode>(static_cast<std::uint32_t>(value)) == SdoAbortCode::kTimeout)
+      return make_error_code(Errc::kTimeout).default_error_condition();
+    return {value, *this};
+  }
+};
+
 std::string abort_message(NodeId node, std::uint16_t index, std::uint8_t subindex,
                           SdoAbortCode code, const std::string& context) {
   char num[16];
@@ -51,12 +65,27 @@ std::string abort_message(NodeId node, std::uint16_t index, std::uint8_t subinde
 }
 }  // namespace
 
+const std::error_category& sdo_abort_category() noexcept {
+  static const SdoAbortCategory category;
+  return category;
+}
+
+std::error_code make_error_code(SdoAbortCode code) noexcept {
+  return {static_cast<int>(static_cast<std::uint32_t>(code)), sdo_abort_category()};
+}
+
+SdoAbortCode to_sdo_abort_code(std::error_code ec) noexcept {
+  if (!ec) return SdoAbortCode::kOk;
+  if (ec.category() == sdo_abort_category())
+    return static_cast<SdoAbortCode>(static_cast<std::uint32_t>(ec.value()));
+  return SdoAbortCode::kGeneralError;
+}
+
 SdoAbort::SdoAbort(NodeId node, std::uint16_t index, std::uint8_t subindex, SdoAbortCode code,
                    const std::string& context)
-    : CanopenError(abort_message(node, index, subindex, code, context)),
+    : CanopenError(abort_message(node, index, subindex, code, context), make_error_code(code)),
       node_(node),
       index_(index),
-      subindex_(subindex),
-      code_(code) {}
+      subindex_(subindex) {}
 
 }  // namespace hil::canopen

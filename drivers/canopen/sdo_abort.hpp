@@ -1,10 +1,14 @@
-// SDO abort codes (CiA 301, Table 22) and the exception a master-side SDO
-// transfer throws when the server aborts, the reply is malformed, or no reply
-// arrives in time.
+// SDO abort codes (CiA 301, Table 22) as an std::error_code category (as
+// lely-core does), and the exception a master-side SDO transfer throws when
+// the server aborts, the reply is malformed, or no reply arrives in time.
+//
+//   std::error_code ec = SdoAbortCode::kReadOnly;   // category "canopen.sdo_abort"
+//   ec.value() == 0x06010002; ec.message() == "attempt to write a read only object"
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <system_error>
 
 #include "drivers/canopen/common.hpp"
 
@@ -46,13 +50,39 @@ enum class SdoAbortCode : std::uint32_t {
   kNoData = 0x08000024,
 };
 
+}  // namespace hil::canopen
+
+template <>
+struct std::is_error_code_enum<hil::canopen::SdoAbortCode> : std::true_type {};
+
+namespace hil::canopen {
+
 /// Spec wording of a code ("sub-index does not exist"); "unknown abort code"
 /// for numbers not in the enum. Never throws.
 const char* to_string(SdoAbortCode code) noexcept;
 
+/// The "canopen.sdo_abort" category: values are the CiA 301 abort code
+/// numbers (all below 2^31, so they fit an int), message() the spec's text
+/// (to_string). Value 0 (kOk) is "no error", as for every category. Its
+/// default_error_condition() maps kTimeout to Errc::kTimeout, so
+/// `ec == std::error_condition(Errc::kTimeout)` holds for an SDO timeout.
+/// Never throws.
+const std::error_category& sdo_abort_category() noexcept;
+
+/// std::error_code{code, sdo_abort_category()}; found by ADL, so
+/// `std::error_code ec = SdoAbortCode::kX;` works. Never throws.
+std::error_code make_error_code(SdoAbortCode code) noexcept;
+
+/// The abort code carried by `ec` if it is in sdo_abort_category(), else
+/// kGeneralError (the code a server sends for a failure it cannot name);
+/// kOk for a zero `ec`. Never throws; may run in the cycle.
+SdoAbortCode to_sdo_abort_code(std::error_code ec) noexcept;
+
 /// An SDO transfer failed. Thrown by SdoClient (setup path). The message
 /// reads e.g. "SDO download to node 1 at 0x6071:00 aborted: 0x06090030
-/// (value range of parameter exceeded)".
+/// (value range of parameter exceeded)". code() is the abort code in
+/// sdo_abort_category() (compare with `e.code() == SdoAbortCode::kX`);
+/// abort_code() gives the enum.
 class SdoAbort : public CanopenError {
  public:
   SdoAbort(NodeId node, std::uint16_t index, std::uint8_t subindex, SdoAbortCode code,
@@ -61,13 +91,14 @@ class SdoAbort : public CanopenError {
   NodeId node() const { return node_; }
   std::uint16_t index() const { return index_; }
   std::uint8_t subindex() const { return subindex_; }
-  SdoAbortCode code() const { return code_; }
+  /// The abort code as the enum (code() holds the same as an std::error_code).
+  SdoAbortCode abort_code() const noexcept { return static_cast<SdoAbortCode>(code().value()); }
 
  private:
   NodeId node_;
   std::uint16_t index_;
   std::uint8_t subindex_;
-  SdoAbortCode code_;
 };
 
 }  // namespace hil::canopen
+

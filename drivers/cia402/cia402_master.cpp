@@ -35,7 +35,7 @@ canopen::PdoMapping or_default(const canopen::PdoMapping& m, canopen::PdoMapping
 
 DriveError::DriveError(canopen::NodeId node, std::optional<PowerState> state,
                        const std::string& what)
-    : canopen::CanopenError(describe(node, state, what)), node_(node), state_(state) {}
+    : canopen::CanopenError(describe(node, state, what), Errc::kDevice), node_(node), state_(state) {}
 
 void DriveMasterConfig::validate() const {
   if (node_id < canopen::kMinNodeId || node_id > canopen::kMaxNodeId) {

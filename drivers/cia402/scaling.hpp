@@ -15,13 +15,18 @@
 
 #include <cstdint>
 #include <stdexcept>
+#include <string>
+
+#include "drivers/error/error.hpp"
 
 namespace hil::cia402 {
 
 /// A scaling parameter is invalid (zero rated torque or encoder resolution).
-class ScalingError : public std::invalid_argument {
+/// Code: Errc::kConfig.
+class ScalingError : public Error {
  public:
-  using std::invalid_argument::invalid_argument;
+  explicit ScalingError(const std::string& what, std::error_code code = Errc::kConfig)
+      : Error(code, what) {}
 };
 
 struct DriveScaling {

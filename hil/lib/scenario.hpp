@@ -12,13 +12,16 @@
 
 #include <toml++/toml.h>
 
+#include "drivers/error/error.hpp"
 #include "hil/lib/metrics.hpp"
 
 namespace hil::runner {
 
-class ScenarioError : public std::runtime_error {
+/// A scenario file or override that cannot be used. Code: Errc::kConfig.
+class ScenarioError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ScenarioError(const std::string& what, std::error_code code = Errc::kConfig)
+      : Error(code, what) {}
 };
 
 struct Scenario {

@@ -13,14 +13,16 @@
 #include <vector>
 
 #include "drivers/cia402/scaling.hpp"
+#include "drivers/error/error.hpp"
 
 namespace hil::tools {
 
 /// A bad decoder/DBC setting (node list, rated torque, base). The message
 /// names the setting and the offending value. Setup-path error.
-class DecodeConfigError : public std::invalid_argument {
+class DecodeConfigError : public Error {
  public:
-  using std::invalid_argument::invalid_argument;
+  explicit DecodeConfigError(const std::string& what, std::error_code code = Errc::kConfig)
+      : Error(code, what) {}
 };
 
 /// One CiA 402 drive on the bus.

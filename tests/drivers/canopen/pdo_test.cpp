@@ -266,7 +266,7 @@ struct PdoRemapTest : ::testing::Test {
     try {
       fn();
     } catch (const SdoAbort& e) {
-      return e.code();
+      return e.abort_code();
     }
     return SdoAbortCode::kOk;
   }
