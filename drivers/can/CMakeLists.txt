@@ -4,6 +4,7 @@ add_library(hil_can
   can_frame.cpp
   candump_format.cpp
   loopback_bus.cpp
+  send_status.cpp
   socketcan_bus.cpp
 )
 target_include_directories(hil_can PUBLIC ${PROJECT_SOURCE_DIR})

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "drivers/can/candump_format.hpp"
+
 namespace hil::can {
 
 bool CanFilter::matches(const CanFrame& f) const {
@@ -25,6 +27,15 @@ const char* to_string(BusErrorKind kind) {
     case BusErrorKind::kTxTimeout: return "TX timeout";
   }
   return "unknown";
+}
+
+void CanBus::send(const CanFrame& frame) {
+  frame.validate();  // the detailed CanFrameError for a broken rule
+  const std::error_code ec = try_send(frame);
+  if (!ec) return;
+  const std::string text = "cannot send " + to_compact(frame) + " on " + name() + ": " + ec.message();
+  if (ec == SendErrc::kInvalidFrame) throw CanFrameError(text);
+  throw CanBusError(text, ec);
 }
 
 std::optional<ReceivedFrame> CanBus::receive_frame(std::chrono::microseconds timeout,

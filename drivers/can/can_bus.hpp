@@ -16,6 +16,7 @@
 #include <variant>
 
 #include "drivers/can/can_frame.hpp"
+#include "drivers/can/send_status.hpp"
 
 namespace hil::can {
 
@@ -84,11 +85,19 @@ class CanBus {
  public:
   virtual ~CanBus() = default;
 
-  /// Queue one frame for transmission. Throws CanFrameError for an invalid
-  /// frame (or an FD frame on a bus without FD enabled) and CanBusError when
-  /// the interface fails or the transmit queue stays full past the bounded
-  /// wait. Safe to call from the cycle; it never blocks longer than that wait.
-  virtual void send(const CanFrame& frame) = 0;
+  /// Queue one frame for transmission; the form for the cycle. Returns {}
+  /// when the frame was queued, else why not: SendErrc::kInvalidFrame (an
+  /// invalid frame, or FD on a bus without FD), kQueueFull (the transmit
+  /// queue stayed full past the bus's bounded wait), kInterfaceDown,
+  /// kInterfaceGone, kClosed, or another errno in std::system_category().
+  /// Never throws, never allocates; blocks at most the bounded wait.
+  virtual std::error_code try_send(const CanFrame& frame) noexcept = 0;
+
+  /// The throwing form, for setup paths: try_send(), then CanFrameError for
+  /// an invalid frame and CanBusError (code() = the send status) for the
+  /// rest, the message naming the interface and the frame. Implementations
+  /// may override it with more specific messages.
+  virtual void send(const CanFrame& frame);
 
   /// Wait up to `timeout` for the next frame or error event. Returns
   /// std::nullopt on timeout. A zero timeout polls. Throws CanBusError when

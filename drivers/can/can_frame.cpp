@@ -9,7 +9,7 @@ constexpr std::array<std::uint8_t, 16> kFdDlcToLength = {0, 1, 2, 3, 4, 5, 6, 7,
                                                           8, 12, 16, 20, 24, 32, 48, 64};
 }
 
-bool is_valid_fd_length(std::size_t length) {
+bool is_valid_fd_length(std::size_t length) noexcept {
   return std::find(kFdDlcToLength.begin(), kFdDlcToLength.end(), length) != kFdDlcToLength.end();
 }
 
@@ -32,7 +32,14 @@ std::size_t dlc_to_length(std::uint8_t dlc, bool fd) {
   return std::min<std::size_t>(dlc, 8);
 }
 
+bool CanFrame::is_valid() const noexcept {
+  if (id > (extended ? kMaxExtendedId : kMaxStandardId)) return false;
+  if (fd) return !rtr && is_valid_fd_length(length);
+  return length <= kMaxClassicLength && !bitrate_switch && !error_state_indicator;
+}
+
 void CanFrame::validate() const {
+  if (is_valid()) return;
   const std::uint32_t max_id = extended ? kMaxExtendedId : kMaxStandardId;
   if (id > max_id)
     throw CanFrameError("CAN ID 0x" + [&] {

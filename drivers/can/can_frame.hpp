@@ -30,7 +30,7 @@ inline constexpr std::size_t kMaxClassicLength = 8;
 inline constexpr std::size_t kMaxFdLength = 64;
 
 /// True if `length` bytes is a legal CAN FD payload length.
-bool is_valid_fd_length(std::size_t length);
+bool is_valid_fd_length(std::size_t length) noexcept;
 /// Smallest legal CAN FD payload length >= `length` (throws above 64).
 std::size_t round_up_fd_length(std::size_t length);
 /// CAN FD DLC code (0..15) for a legal FD length; throws otherwise.
@@ -62,6 +62,9 @@ struct CanFrame {
 
   /// Throws CanFrameError when the frame breaks an ID or length rule.
   void validate() const;
+  /// The rules of validate() without the message: true if the frame is
+  /// legal. Never throws; cycle-safe (CanBus::try_send uses it).
+  bool is_valid() const noexcept;
 
   friend bool operator==(const CanFrame& a, const CanFrame& b);
 };

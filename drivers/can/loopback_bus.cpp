@@ -57,9 +57,22 @@ LoopbackBus::LoopbackBus(std::shared_ptr<LoopbackNetwork> network, bool receive_
 
 LoopbackBus::~LoopbackBus() { network_->detach(this); }
 
-void LoopbackBus::send(const CanFrame& frame) {
-  frame.validate();
+std::error_code LoopbackBus::try_send(const CanFrame& frame) noexcept {
+  if (!frame.is_valid()) return SendErrc::kInvalidFrame;
+  {
+    std::lock_guard lock(mutex_);
+    if (send_failure_) return send_failure_;
+  }
+  // broadcast() allocates only when an endpoint's queue or the history
+  // grows; std::bad_alloc there ends the process (noexcept), as it would
+  // anywhere else in the cycle.
   network_->broadcast(this, frame);
+  return {};
+}
+
+void LoopbackBus::fail_sends(std::error_code status) noexcept {
+  std::lock_guard lock(mutex_);
+  send_failure_ = status;
 }
 
 void LoopbackBus::deliver(const BusEvent& event) {

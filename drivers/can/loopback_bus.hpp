@@ -52,7 +52,10 @@ class LoopbackNetwork : public std::enable_shared_from_this<LoopbackNetwork> {
 class LoopbackBus final : public CanBus {
  public:
   ~LoopbackBus() override;
-  void send(const CanFrame& frame) override;
+  /// Delivers the frame to every other endpoint (and to this one with
+  /// receive_own). Returns SendErrc::kInvalidFrame for an invalid frame, or
+  /// the failure set with fail_sends(); {} otherwise. Never throws.
+  std::error_code try_send(const CanFrame& frame) noexcept override;
   std::optional<BusEvent> receive(std::chrono::microseconds timeout) override;
   void set_filters(std::span<const CanFilter> filters) override;
   void accept_all() override;
@@ -60,6 +63,11 @@ class LoopbackBus final : public CanBus {
 
   /// Frames waiting to be received (tests).
   std::size_t pending() const;
+
+  /// Test double of a failing transmitter: while `status` is non-zero
+  /// (e.g. SendErrc::kQueueFull, kInterfaceDown) every try_send of this
+  /// endpoint returns it and sends nothing; {} restores normal sending.
+  void fail_sends(std::error_code status) noexcept;
 
  private:
   friend class LoopbackNetwork;
@@ -73,6 +81,7 @@ class LoopbackBus final : public CanBus {
   std::deque<BusEvent> queue_;
   std::vector<CanFilter> filters_;
   bool accept_all_ = true;
+  std::error_code send_failure_;  // guarded by mutex_
 };
 
 }  // namespace hil::can

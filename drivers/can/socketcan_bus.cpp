@@ -233,30 +233,17 @@ void validate_interface_name(const std::string& interface) {
 int send_with_bounded_wait(const std::function<int()>& try_write,
                            const std::function<void(microseconds)>& wait_writable,
                            milliseconds bound, const std::string& interface) {
-  constexpr microseconds kFirstBackoff{100};
-  constexpr microseconds kMaxBackoff{2000};
-  const auto deadline = steady_clock::now() + bound;
-  microseconds backoff = kFirstBackoff;
-  bool retried = false;
-  for (;;) {
-    const int err = try_write();
-    if (err == 0) return 0;
-    if (err == EINTR) continue;
-    if (err != ENOBUFS && err != EAGAIN) return err;
-    auto now = steady_clock::now();
-    if (now >= deadline) throw CanBusError(socketcan_messages::transmit_queue_full(interface, bound));
-    // Room in the socket buffer (EAGAIN) is signalled by POLLOUT. A full
-    // device queue (ENOBUFS) is not: the socket stays writable, so from the
-    // second retry on also sleep, doubling up to 2 ms, to never spin.
-    wait_writable(duration_cast<microseconds>(deadline - now));
-    if (retried) {
-      now = steady_clock::now();
-      if (now >= deadline) continue;  // one last attempt, then the throw above
-      std::this_thread::sleep_for(std::min(backoff, duration_cast<microseconds>(deadline - now)));
-      backoff = std::min(backoff * 2, kMaxBackoff);
-    }
-    retried = true;
-  }
+  int full = 0;  // the last queue-full errno, to tell a timeout from ENOBUFS given back
+  const int err = write_with_bounded_wait(
+      [&] {
+        const int e = try_write();
+        full = (e == ENOBUFS || e == EAGAIN) ? e : 0;
+        return e;
+      },
+      wait_writable, bound);
+  if (err != 0 && full != 0) throw CanBusError(socketcan_messages::transmit_queue_full(interface, bound),
+                                               SendErrc::kQueueFull);
+  return err;
 }
 
 // ---------------------------------------------------------------------------
@@ -360,10 +347,9 @@ void SocketCanBus::require_open() const {
   if (fd_ < 0) throw CanBusError("SocketCanBus used after it was moved from");
 }
 
-void SocketCanBus::send(const CanFrame& frame) {
-  frame.validate();
-  if (frame.fd && !options_.fd) throw CanFrameError(socketcan_messages::fd_not_enabled(interface_, frame));
-  require_open();
+std::error_code SocketCanBus::try_send(const CanFrame& frame) noexcept {
+  if (!frame.is_valid() || (frame.fd && !options_.fd)) return SendErrc::kInvalidFrame;
+  if (fd_ < 0) return SendErrc::kClosed;
 
   canfd_frame buf{};
   buf.can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0u);
@@ -380,26 +366,48 @@ void SocketCanBus::send(const CanFrame& frame) {
   if (!frame.rtr) std::memcpy(buf.data, frame.data.data(), frame.length);
 
   const int fd = fd_;
-  auto try_write = [&]() -> int {
+  auto try_write = [&]() noexcept -> int {
     const ssize_t n = ::write(fd, &buf, size);
     if (n == static_cast<ssize_t>(size)) return 0;
     if (n < 0) return errno;
     return EIO;  // a CAN socket never writes part of a frame
   };
-  auto wait_writable = [&](microseconds timeout) {
+  auto wait_writable = [&](microseconds timeout) noexcept {
     pollfd p{fd, POLLOUT, 0};
     const timespec ts = to_timespec(timeout);
     (void)::ppoll(&p, 1, &ts, nullptr);
   };
-  const int err = send_with_bounded_wait(try_write, wait_writable, options_.transmit_wait, interface_);
-  if (err == 0) return;
-  if (err == ENETDOWN) throw CanBusError(socketcan_messages::interface_down(interface_));
-  if (err == ENODEV || err == ENXIO)
-    throw CanBusError("CAN interface " + interface_ + " disappeared while sending " + to_compact(frame));
-  if (err == EINVAL && frame.fd)
+  const int err = write_with_bounded_wait(try_write, wait_writable, options_.transmit_wait);
+  switch (err) {
+    case 0: return {};
+    case ENOBUFS:
+    case EAGAIN: return SendErrc::kQueueFull;
+    case ENETDOWN: return SendErrc::kInterfaceDown;
+    case ENODEV:
+    case ENXIO: return SendErrc::kInterfaceGone;
+    case EINVAL:
+      if (frame.fd) return SendErrc::kInvalidFrame;  // the interface's MTU changed under us
+      [[fallthrough]];
+    default: return {err, std::system_category()};
+  }
+}
+
+void SocketCanBus::send(const CanFrame& frame) {
+  frame.validate();
+  if (frame.fd && !options_.fd) throw CanFrameError(socketcan_messages::fd_not_enabled(interface_, frame));
+  require_open();
+  const std::error_code ec = try_send(frame);
+  if (!ec) return;
+  if (ec == SendErrc::kQueueFull)
+    throw CanBusError(socketcan_messages::transmit_queue_full(interface_, options_.transmit_wait), ec);
+  if (ec == SendErrc::kInterfaceDown) throw CanBusError(socketcan_messages::interface_down(interface_), ec);
+  if (ec == SendErrc::kInterfaceGone)
+    throw CanBusError("CAN interface " + interface_ + " disappeared while sending " + to_compact(frame), ec);
+  if (ec == SendErrc::kInvalidFrame)
     throw CanBusError("CAN interface " + interface_ + " rejected FD frame " + to_compact(frame) +
-                      " (is its MTU still 72? `ip link show " + interface_ + "`)");
-  throw CanBusError("cannot send " + to_compact(frame) + " on " + interface_ + ": " + errno_text(err));
+                      " (is its MTU still 72? `ip link show " + interface_ + "`)", ec);
+  throw CanBusError("cannot send " + to_compact(frame) + " on " + interface_ + ": " +
+                    errno_text(ec.value()), ec);
 }
 
 std::optional<BusEvent> SocketCanBus::receive(microseconds timeout) {

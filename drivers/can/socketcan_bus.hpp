@@ -10,17 +10,20 @@
 // the kernel's receive timestamp (SO_TIMESTAMPNS, else SO_TIMESTAMP).
 // Error frames (CAN_ERR_FLAG) come back as typed BusErrorEvents. A full
 // transmit queue (ENOBUFS/EAGAIN) is waited out for a bounded time, then
-// reported as CanBusError. Setup failures (no SocketCAN in the kernel,
+// reported: try_send() returns SendErrc::kQueueFull, send() throws CanBusError. Setup failures (no SocketCAN in the kernel,
 // missing or down interface, no FD support) throw CanBusError naming the
 // interface and the command that fixes it.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "drivers/can/can_bus.hpp"
@@ -109,6 +112,13 @@ int send_with_bounded_wait(const std::function<int()>& try_write,
                            const std::function<void(std::chrono::microseconds)>& wait_writable,
                            std::chrono::milliseconds bound, const std::string& interface);
 
+/// The same wait without the throw: returns 0, the errno of a failed write,
+/// or ENOBUFS when the queue stayed full for `bound`. Never throws if the
+/// two callables do not; never allocates (used by SocketCanBus::try_send).
+template <class TryWrite, class WaitWritable>
+int write_with_bounded_wait(TryWrite&& try_write, WaitWritable&& wait_writable,
+                            std::chrono::milliseconds bound) noexcept;
+
 /// Threads: one thread may send() while another receive()s (each is one
 /// syscall on the socket); set_filters/accept_all and moves must not race
 /// with either.
@@ -126,10 +136,18 @@ class SocketCanBus final : public CanBus {
   SocketCanBus(SocketCanBus&& other) noexcept;
   SocketCanBus& operator=(SocketCanBus&& other) noexcept;
 
-  /// write() one frame (CAN_MTU or CANFD_MTU). Throws CanFrameError for an
-  /// invalid frame or an FD frame without options.fd; CanBusError when the
-  /// interface is down/gone or the transmit queue stays full for
-  /// options.transmit_wait. Cycle-safe: blocks at most transmit_wait.
+  /// write() one frame (CAN_MTU or CANFD_MTU). Returns {} when queued;
+  /// SendErrc::kInvalidFrame for an invalid frame or an FD frame without
+  /// options.fd; kQueueFull when the transmit queue stays full for
+  /// options.transmit_wait; kInterfaceDown (ENETDOWN), kInterfaceGone
+  /// (ENODEV/ENXIO), kClosed after a move; any other errno in
+  /// std::system_category(). Never throws, never allocates. Cycle-safe:
+  /// blocks at most transmit_wait.
+  std::error_code try_send(const CanFrame& frame) noexcept override;
+
+  /// try_send() for setup paths: throws CanFrameError for an invalid frame
+  /// or an FD frame without options.fd, CanBusError (code() = the status,
+  /// message naming the interface and the fix) for the rest. Not for the cycle.
   void send(const CanFrame& frame) override;
 
   /// Wait up to `timeout` (ppoll, microsecond resolution; 0 = poll) for one
@@ -164,5 +182,37 @@ class SocketCanBus final : public CanBus {
   int fd_ = -1;
   std::uint32_t dropped_frames_ = 0;
 };
+
+template <class TryWrite, class WaitWritable>
+int write_with_bounded_wait(TryWrite&& try_write, WaitWritable&& wait_writable,
+                            std::chrono::milliseconds bound) noexcept {
+  using std::chrono::duration_cast;
+  using std::chrono::microseconds;
+  using std::chrono::steady_clock;
+  constexpr microseconds kFirstBackoff{100};
+  constexpr microseconds kMaxBackoff{2000};
+  const auto deadline = steady_clock::now() + bound;
+  microseconds backoff = kFirstBackoff;
+  bool retried = false;
+  for (;;) {
+    const int err = try_write();
+    if (err == 0) return 0;
+    if (err == EINTR) continue;
+    if (err != ENOBUFS && err != EAGAIN) return err;
+    auto now = steady_clock::now();
+    if (now >= deadline) return ENOBUFS;
+    // Room in the socket buffer (EAGAIN) is signalled by POLLOUT. A full
+    // device queue (ENOBUFS) is not: the socket stays writable, so from the
+    // second retry on also sleep, doubling up to 2 ms, to never spin.
+    wait_writable(duration_cast<microseconds>(deadline - now));
+    if (retried) {
+      now = steady_clock::now();
+      if (now >= deadline) continue;  // one last attempt, then ENOBUFS above
+      std::this_thread::sleep_for(std::min(backoff, duration_cast<microseconds>(deadline - now)));
+      backoff = std::min(backoff * 2, kMaxBackoff);
+    }
+    retried = true;
+  }
+}
 
 }  // namespace hil::can

@@ -11,23 +11,6 @@ void validate_node_id(unsigned id, const char* what) {
   }
 }
 
-bool try_send(can::CanBus& bus, const can::CanFrame& frame, std::string* error) noexcept {
-  try {
-    bus.send(frame);
-    return true;
-  } catch (const std::exception& e) {
-    if (error) {
-      try {
-        *error = e.what();
-      } catch (...) {
-      }
-    }
-    return false;
-  } catch (...) {
-    return false;
-  }
-}
-
 std::string format_address(std::uint16_t index, std::uint8_t subindex) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "0x%04X:%02X", unsigned{index}, unsigned{subindex});

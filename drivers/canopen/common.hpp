@@ -1,6 +1,7 @@
 // Shared CANopen (CiA 301) basics: node IDs, the predefined connection set
-// (COB-IDs), the project exception family, little-endian byte helpers and a
-// non-throwing send used by every service in its cyclic path.
+// (COB-IDs), the project exception family and little-endian byte helpers.
+// The services send with the bus's noexcept CanBus::try_send on their
+// cyclic paths and count the result in a can::SendCounters.
 //
 // All multi-byte CANopen data are little-endian (CiA 301, 7.1.3).
 #pragma once
@@ -90,11 +91,6 @@ T get_le(const std::uint8_t* in) {
   std::memcpy(&value, raw, sizeof(T));
   return value;
 }
-
-/// Sends `frame` on `bus`, catching CanBusError/CanFrameError. Returns false
-/// (and writes the reason into `*error` if given) instead of throwing.
-/// May run in the cycle.
-bool try_send(can::CanBus& bus, const can::CanFrame& frame, std::string* error = nullptr) noexcept;
 
 /// "0x6071:00" style text for an object address.
 std::string format_address(std::uint16_t index, std::uint8_t subindex);

@@ -84,18 +84,20 @@ void EmcyProducer::push_history(std::uint32_t value) noexcept {
 
 bool EmcyProducer::send(std::uint16_t code, std::array<std::uint8_t, 5> manufacturer) noexcept {
   if (!enabled_) return false;
-  bool ok = false;
-  try {
-    ok = try_send(bus_, make_emcy_frame({node_id_, code, error_register(), manufacturer}));
-  } catch (...) {
-  }
-  if (!ok) ++send_errors_;
-  return ok;
+  can::CanFrame frame;  // node ID checked (1..127) in the constructor
+  frame.id = cob::emcy(node_id_);
+  frame.length = 8;
+  put_le<std::uint16_t>(frame.data.data(), code);
+  frame.data[2] = error_register();
+  std::copy(manufacturer.begin(), manufacturer.end(), frame.data.begin() + 3);
+  return !send_counters_.record(bus_.try_send(frame));
 }
 
 bool EmcyProducer::report(std::uint16_t error_code, std::uint8_t register_bits,
                           std::array<std::uint8_t, 5> manufacturer) {
   if (error_code == emcy_code::kErrorReset || active(error_code)) return false;
+  // Kept: the only allocation of the cycle path (a new active error); out of
+  // memory drops the report instead of ending the process. No send here.
   try {
     active_codes_.push_back(error_code);
     active_bits_.push_back(register_bits);
@@ -139,7 +141,7 @@ void EmcyProducer::reset() noexcept {
   update_register();
 }
 
-bool EmcyConsumer::handle(const can::CanFrame& frame, std::uint64_t now_us) {
+bool EmcyConsumer::handle(const can::CanFrame& frame, std::uint64_t now_us) noexcept {
   if (frame.extended || frame.rtr || frame.id <= cob::kEmcyBase ||
       frame.id > cob::kEmcyBase + kMaxNodeId) {
     return false;
@@ -151,6 +153,7 @@ bool EmcyConsumer::handle(const can::CanFrame& frame, std::uint64_t now_us) {
   }
   last_[m->node] = *m;
   if (on_emcy_) {
+    // Kept: the application's callback must not stop the receive loop.
     try {
       on_emcy_(*m, now_us);
     } catch (...) {

@@ -101,7 +101,8 @@ class EmcyProducer {
   bool active(std::uint16_t error_code) const noexcept;
   const std::vector<std::uint16_t>& active_errors() const { return active_codes_; }
   std::uint8_t error_register() const noexcept;
-  std::uint32_t send_errors() const { return send_errors_; }
+  /// EMCY frames sent and failed, with the last failure's status.
+  const can::SendCounters& send_counters() const noexcept { return send_counters_; }
 
   /// Forget active errors without sending (NMT reset). Never throws.
   void reset() noexcept;
@@ -117,7 +118,7 @@ class EmcyProducer {
   bool enabled_ = true;
   std::vector<std::uint16_t> active_codes_;
   std::vector<std::uint8_t> active_bits_;
-  std::uint32_t send_errors_ = 0;
+  can::SendCounters send_counters_;
 };
 
 /// Master side: decodes EMCY frames of any node and hands them on.
@@ -127,7 +128,7 @@ class EmcyConsumer {
   void set_callback(Callback cb) { on_emcy_ = std::move(cb); }
   /// True for an EMCY frame (0x081..0x0FF). Malformed ones (DLC != 8) are
   /// consumed and counted in bad_frames(). Never throws.
-  bool handle(const can::CanFrame& frame, std::uint64_t now_us = 0);
+  bool handle(const can::CanFrame& frame, std::uint64_t now_us = 0) noexcept;
   /// Last message per node (nullopt if none). Reset messages included.
   std::optional<EmcyMessage> last(NodeId node) const noexcept;
   std::uint32_t bad_frames() const { return bad_frames_; }

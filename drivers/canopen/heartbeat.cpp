@@ -12,23 +12,20 @@ void HeartbeatProducer::set_period_ms(std::uint16_t period_ms) {
   period_ms_ = period_ms;
 }
 
-void HeartbeatProducer::start(std::uint64_t now_us) {
+void HeartbeatProducer::start(std::uint64_t now_us) noexcept {
   next_due_us_ = now_us + std::uint64_t{period_ms_} * 1000;
 }
 
-bool HeartbeatProducer::send_now(std::uint64_t now_us, NmtState state) {
+bool HeartbeatProducer::send_now(std::uint64_t now_us, NmtState state) noexcept {
   next_due_us_ = now_us + std::uint64_t{period_ms_} * 1000;
-  const std::uint8_t s = static_cast<std::uint8_t>(state);
-  bool ok = false;
-  try {
-    ok = try_send(bus_, can::CanFrame::classic(cob::heartbeat(node_id_), {&s, 1}));
-  } catch (...) {
-  }
-  if (!ok) ++send_errors_;
-  return ok;
+  can::CanFrame frame;  // node ID checked (1..127) in the constructor
+  frame.id = cob::heartbeat(node_id_);
+  frame.length = 1;
+  frame.data[0] = static_cast<std::uint8_t>(state);
+  return !send_counters_.record(bus_.try_send(frame));
 }
 
-bool HeartbeatProducer::process(std::uint64_t now_us, NmtState state) {
+bool HeartbeatProducer::process(std::uint64_t now_us, NmtState state) noexcept {
   if (period_ms_ == 0) {
     next_due_us_.reset();
     return false;
@@ -90,7 +87,7 @@ std::vector<HeartbeatEvent> HeartbeatConsumer::take_events() {
   return out;
 }
 
-bool HeartbeatConsumer::handle(const can::CanFrame& frame, std::uint64_t now_us) {
+bool HeartbeatConsumer::handle(const can::CanFrame& frame, std::uint64_t now_us) noexcept {
   if (frame.extended || frame.rtr || frame.id <= cob::kHeartbeatBase ||
       frame.id > cob::kHeartbeatBase + kMaxNodeId) {
     return false;
@@ -108,6 +105,8 @@ bool HeartbeatConsumer::handle(const can::CanFrame& frame, std::uint64_t now_us)
   Node& n = nodes_[node];
   const std::optional<NmtState> previous = n.state;
   n.state = *state;
+  // Kept: emit() runs the application's callback or grows the bounded event
+  // list; neither may stop the receive loop (no send is wrapped here).
   try {
     if (*state == NmtState::kInitialising) {
       emit({HeartbeatEvent::Kind::kBootUp, node, *state, now_us});
@@ -129,13 +128,13 @@ bool HeartbeatConsumer::handle(const can::CanFrame& frame, std::uint64_t now_us)
   return true;
 }
 
-void HeartbeatConsumer::process(std::uint64_t now_us) {
+void HeartbeatConsumer::process(std::uint64_t now_us) noexcept {
   for (unsigned id = kMinNodeId; id <= kMaxNodeId; ++id) {
     Node& n = nodes_[id];
     if (n.timeout_ms == 0 || !n.active || n.timed_out) continue;
     if (now_us > n.last_us + std::uint64_t{n.timeout_ms} * 1000) {
       n.timed_out = true;
-      try {
+      try {  // kept, as in handle(): emit() is the application's callback
         emit({HeartbeatEvent::Kind::kTimeout, static_cast<NodeId>(id),
               n.state.value_or(NmtState::kInitialising), now_us});
       } catch (...) {

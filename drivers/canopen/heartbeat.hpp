@@ -32,22 +32,24 @@ class HeartbeatProducer {
 
   /// Sends a heartbeat with `state` when one is due at `now_us`. Returns
   /// true if one was sent. Never throws (a failed send counts in
-  /// send_errors()); may run in the cycle.
-  bool process(std::uint64_t now_us, NmtState state);
+  /// send_counters()); may run in the cycle.
+  bool process(std::uint64_t now_us, NmtState state) noexcept;
   /// Arms the producer: the first heartbeat goes out one period after
   /// `now_us` (used after the boot-up message). Never throws.
-  void start(std::uint64_t now_us);
-  /// Sends one heartbeat now and restarts the period. Never throws.
-  bool send_now(std::uint64_t now_us, NmtState state);
+  void start(std::uint64_t now_us) noexcept;
+  /// Sends one heartbeat now and restarts the period. Returns false if the
+  /// send failed (counted in send_counters()). Never throws.
+  bool send_now(std::uint64_t now_us, NmtState state) noexcept;
 
-  std::uint32_t send_errors() const { return send_errors_; }
+  /// Heartbeats sent and failed, with the last failure's status.
+  const can::SendCounters& send_counters() const noexcept { return send_counters_; }
 
  private:
   can::CanBus& bus_;
   NodeId node_id_;
   std::uint16_t period_ms_;
   std::optional<std::uint64_t> next_due_us_;
-  std::uint32_t send_errors_ = 0;
+  can::SendCounters send_counters_;
 };
 
 /// What the consumer reports.
@@ -87,9 +89,9 @@ class HeartbeatConsumer {
   /// Processes a frame; returns true for a heartbeat/boot-up frame
   /// (0x701..0x77F). A heartbeat with DLC != 1 or an unknown state byte is
   /// consumed but ignored (counted in bad_frames()). Never throws.
-  bool handle(const can::CanFrame& frame, std::uint64_t now_us);
+  bool handle(const can::CanFrame& frame, std::uint64_t now_us) noexcept;
   /// Checks timeouts at `now_us`. Never throws; may run in the cycle.
-  void process(std::uint64_t now_us);
+  void process(std::uint64_t now_us) noexcept;
 
   void set_event_callback(EventCallback cb) { on_event_ = std::move(cb); }
   /// Events since the last call, oldest first. Events are queued only while

@@ -195,6 +195,9 @@ bool LocalNode::handle(const can::CanFrame& frame, std::uint64_t t_us) {
       }
     }
   } catch (...) {
+    // Kept: an NMT command runs the owner's state/reset callbacks (reset
+    // node restores OD defaults, which allocates); whatever they throw must
+    // not end the receive loop. Every send below is noexcept.
     consumed = true;
   }
   if (consumed) {
@@ -205,19 +208,16 @@ bool LocalNode::handle(const can::CanFrame& frame, std::uint64_t t_us) {
   return consumed;
 }
 
-void LocalNode::process(std::uint64_t t_us) {
+void LocalNode::process(std::uint64_t t_us) noexcept {
   last_t_us_ = t_us;
-  try {
-    const NmtState s = nmt_.state();
-    if (s == NmtState::kInitialising) return;
-    hb_producer_.process(t_us, s);
-    hb_consumer_.process(t_us);
-    if (s == NmtState::kPreOperational || s == NmtState::kOperational) {
-      sync_.process(t_us);
-      sdo_.process(t_us);
-      pdo_.process(t_us);
-    }
-  } catch (...) {
+  const NmtState s = nmt_.state();
+  if (s == NmtState::kInitialising) return;
+  hb_producer_.process(t_us, s);
+  hb_consumer_.process(t_us);
+  if (s == NmtState::kPreOperational || s == NmtState::kOperational) {
+    sync_.process(t_us);
+    sdo_.process(t_us);
+    pdo_.process(t_us);
   }
 }
 

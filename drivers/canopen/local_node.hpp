@@ -98,7 +98,7 @@ class LocalNode {
   /// SDO segment timeout, event-driven TPDOs (inhibit time, event timer).
   /// Call after the application updated OD values and periodically.
   /// Never throws.
-  void process(std::uint64_t t_us);
+  void process(std::uint64_t t_us) noexcept;
 
   /// Sends the synchronous TPDOs due now (only needed with
   /// auto_send_sync_tpdos = false; call it from the SYNC callback after

@@ -45,12 +45,10 @@ void NmtSlave::enter(NmtState s) {
 
 bool NmtSlave::boot() {
   if (state_ != NmtState::kInitialising) enter(NmtState::kInitialising);
-  const std::uint8_t bootup = 0x00;
-  bool ok = false;
-  try {
-    ok = try_send(bus_, can::CanFrame::classic(cob::heartbeat(node_id_), {&bootup, 1}));
-  } catch (...) {
-  }
+  can::CanFrame bootup;  // [0x00] on 0x700 + node ID (checked in the constructor)
+  bootup.id = cob::heartbeat(node_id_);
+  bootup.length = 1;
+  const bool ok = !send_counters_.record(bus_.try_send(bootup));
   enter(NmtState::kPreOperational);
   return ok;
 }
@@ -99,6 +97,25 @@ can::CanFrame make_nmt_frame(NmtCommand command, std::uint8_t node) {
   return can::CanFrame::classic(cob::kNmt, {static_cast<std::uint8_t>(command), node});
 }
 
-void NmtMaster::send(NmtCommand command, std::uint8_t node) { bus_.send(make_nmt_frame(command, node)); }
+void NmtMaster::send(NmtCommand command, std::uint8_t node) {
+  const can::CanFrame frame = make_nmt_frame(command, node);
+  try {
+    bus_.send(frame);
+  } catch (const can::CanBusError& e) {
+    send_counters_.record(e.code());
+    throw;
+  }
+  send_counters_.record({});
+}
+
+std::error_code NmtMaster::try_send(NmtCommand command, std::uint8_t node) noexcept {
+  if (node > kMaxNodeId) return send_counters_.record(can::SendErrc::kInvalidFrame);
+  can::CanFrame frame;
+  frame.id = cob::kNmt;
+  frame.length = 2;
+  frame.data[0] = static_cast<std::uint8_t>(command);
+  frame.data[1] = node;
+  return send_counters_.record(bus_.try_send(frame));
+}
 
 }  // namespace hil::canopen

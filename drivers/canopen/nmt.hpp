@@ -55,7 +55,8 @@ class NmtSlave {
   NmtSlave(can::CanBus& bus, NodeId node_id);
 
   /// Sends the boot-up message and enters Pre-operational. Returns false if
-  /// the send failed (the state still changes). Never throws.
+  /// the send failed (the state still changes; counted in send_counters()).
+  /// Throws only what the state callback throws.
   bool boot();
 
   /// Processes an NMT command frame (ID 0x000). Returns true if it was an
@@ -71,6 +72,8 @@ class NmtSlave {
   NmtState state() const { return state_; }
   NodeId node_id() const { return node_id_; }
   std::uint32_t bad_frames() const { return bad_frames_; }
+  /// Boot-up messages sent and failed, with the last failure's status.
+  const can::SendCounters& send_counters() const noexcept { return send_counters_; }
 
   /// Called on every state change (also Initialising -> Pre-operational).
   void set_state_callback(StateCallback cb) { on_state_ = std::move(cb); }
@@ -84,6 +87,7 @@ class NmtSlave {
   NodeId node_id_;
   NmtState state_ = NmtState::kInitialising;
   std::uint32_t bad_frames_ = 0;
+  can::SendCounters send_counters_;
   StateCallback on_state_;
   ResetCallback on_reset_;
 };
@@ -94,11 +98,20 @@ class NmtMaster {
   explicit NmtMaster(can::CanBus& bus) : bus_(bus) {}
   /// Sends [command, node] on 0x000; node 0 addresses all nodes. Throws
   /// CanopenError for node > 127 and CanBusError if the bus fails (setup
-  /// path; use try_send-style code in a cycle).
+  /// path; counted in send_counters() too). In a cycle use try_send().
   void send(NmtCommand command, std::uint8_t node);
+
+  /// The same without throwing: {} when sent, SendErrc::kInvalidFrame for
+  /// node > 127, else the bus's send status. Counted in send_counters().
+  /// Never throws; may run in the cycle (e.g. stopping the drives on a fault).
+  std::error_code try_send(NmtCommand command, std::uint8_t node) noexcept;
+
+  /// NMT commands sent and failed, with the last failure's status.
+  const can::SendCounters& send_counters() const noexcept { return send_counters_; }
 
  private:
   can::CanBus& bus_;
+  can::SendCounters send_counters_;
 };
 
 /// The NMT command frame [cs, node].

@@ -316,7 +316,11 @@ SdoAbortCode ObjectDictionary::write(std::uint16_t index, std::uint8_t subindex,
     if (c != written_.end()) {
       for (const WrittenCallback& cb : c->second) cb(index, subindex, origin);
     }
+  } catch (const Error& e) {
+    return to_sdo_abort_code(e.code());  // a hook may throw SdoAbort or another hil::Error
   } catch (...) {
+    // Kept: hooks and callbacks are the application's; out of memory or any
+    // other failure answers "general error" (no send wrapped).
     return SdoAbortCode::kGeneralError;
   }
   return SdoAbortCode::kOk;
@@ -330,7 +334,7 @@ bool ObjectDictionary::store(std::uint16_t index, std::uint8_t subindex,
   if (s.def->type != DataType::kVisibleString && data.size() != size_bytes(s.def->type)) return false;
   try {
     s.value.assign(data.begin(), data.end());
-  } catch (...) {
+  } catch (...) {  // kept: out of memory refuses the store (no send wrapped)
     return false;
   }
   return true;

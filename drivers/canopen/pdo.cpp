@@ -171,6 +171,8 @@ bool PdoEngine::load(bool tpdo, unsigned k, std::string* error) noexcept {
   const std::uint8_t n = od_u8(od_, map, 0);
   std::size_t bits = 0;
   bool ok = n <= od::kMaxMappedObjects;
+  // Kept: building the error text and the mapping allocates (setup or an SDO
+  // remap, not the cycle); out of memory marks the PDO invalid. No send here.
   try {
     for (std::uint8_t s = 1; ok && s <= n; ++s) {
       const std::uint32_t raw = od_u32(od_, map, s);
@@ -212,7 +214,7 @@ void PdoEngine::reload() noexcept {
     for (unsigned k = 1; k <= od::kPdoCount; ++k) {
       std::string error;
       if (!load(tpdo, k, &error)) {
-        try {
+        try {  // kept: out of memory loses the diagnostic text only (no send)
           config_errors_.push_back(error);
         } catch (...) {
         }
@@ -304,21 +306,16 @@ unsigned PdoEngine::apply_sync_rpdos(std::uint64_t now_us) noexcept {
 }
 
 bool PdoEngine::transmit(Pdo& p, const std::array<std::uint8_t, 8>& data, std::uint64_t now_us) noexcept {
-  bool ok = false;
-  try {
-    ok = try_send(bus_, can::CanFrame::classic(p.cob_id, {data.data(), p.bytes}));
-  } catch (...) {
-  }
-  if (!ok) {
-    ++stats_.send_errors;
-    return false;
-  }
+  can::CanFrame frame;  // COB-ID checked (11 bit) and p.bytes <= 8 in load()
+  frame.id = p.cob_id;
+  frame.length = static_cast<std::uint8_t>(p.bytes);
+  std::copy(data.begin(), data.begin() + p.bytes, frame.data.begin());
+  if (stats_.tpdo_sends.record(bus_.try_send(frame))) return false;
   p.last_data = data;
   p.have_sent = true;
   p.last_sent_us = now_us;
   p.event_timer_start_us = now_us;
   p.requested = false;
-  ++stats_.tpdos_sent;
   return true;
 }
 

@@ -48,8 +48,7 @@ struct PdoStatistics {
   std::uint32_t rpdos_short = 0;       ///< shorter than mapping: ignored, EMCY 0x8210
   std::uint32_t rpdos_long = 0;        ///< longer than mapping: processed, EMCY 0x8220
   std::uint32_t rpdo_write_refused = 0;  ///< an OD write hook refused an RPDO value
-  std::uint32_t tpdos_sent = 0;
-  std::uint32_t send_errors = 0;
+  can::SendCounters tpdo_sends;        ///< TPDOs sent / failed, last failure's status
 };
 
 class PdoEngine {

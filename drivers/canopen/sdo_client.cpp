@@ -27,13 +27,17 @@ void SdoClient::throw_length(std::uint16_t index, std::uint8_t sub, std::size_t 
 }
 
 void SdoClient::send_abort(std::uint16_t index, std::uint8_t sub, SdoAbortCode code) noexcept {
-  std::uint8_t d[8] = {0x80, static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8),
-                       sub, 0, 0, 0, 0};
-  put_le<std::uint32_t>(d + 4, static_cast<std::uint32_t>(code));
-  try {
-    try_send(bus_, can::CanFrame::classic(cob::sdo_rx(node_), {d, 8}));
-  } catch (...) {
-  }
+  can::CanFrame frame;  // node ID checked (1..127) in the constructor
+  frame.id = cob::sdo_rx(node_);
+  frame.length = 8;
+  frame.data[0] = 0x80;
+  frame.data[1] = static_cast<std::uint8_t>(index);
+  frame.data[2] = static_cast<std::uint8_t>(index >> 8);
+  frame.data[3] = sub;
+  put_le<std::uint32_t>(frame.data.data() + 4, static_cast<std::uint32_t>(code));
+  // Best effort: the transfer has already failed and throws SdoAbort next; a
+  // lost abort only means the server times the transfer out itself.
+  (void)bus_.try_send(frame);
 }
 
 can::CanFrame SdoClient::transact(const std::uint8_t (&request)[8], std::uint16_t index,

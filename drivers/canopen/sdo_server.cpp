@@ -27,10 +27,11 @@ void SdoServer::reset() noexcept {
 }
 
 void SdoServer::respond(const std::uint8_t (&data)[8]) noexcept {
-  try {
-    try_send(bus_, can::CanFrame::classic(cob::sdo_tx(node_id_), {data, 8}));
-  } catch (...) {
-  }
+  can::CanFrame frame;  // node ID checked (1..127) in the constructor
+  frame.id = cob::sdo_tx(node_id_);
+  frame.length = 8;
+  std::copy(std::begin(data), std::end(data), frame.data.begin());
+  send_counters_.record(bus_.try_send(frame));
 }
 
 void SdoServer::abort(std::uint16_t index, std::uint8_t sub, SdoAbortCode code) noexcept {
@@ -43,7 +44,7 @@ void SdoServer::abort(std::uint16_t index, std::uint8_t sub, SdoAbortCode code) 
   reset();
 }
 
-bool SdoServer::handle(const can::CanFrame& f, std::uint64_t now_us) {
+bool SdoServer::handle(const can::CanFrame& f, std::uint64_t now_us) noexcept {
   if (f.id != cob::sdo_rx(node_id_) || f.extended || f.rtr) return false;
   if (f.length != 8) {
     ++bad_frames_;
@@ -129,7 +130,7 @@ void SdoServer::download_segment(const can::CanFrame& f, std::uint64_t now_us) n
     abort(index_, subindex_, SdoAbortCode::kToggleBit);
     return;
   }
-  try {
+  try {  // kept: out of memory answers with abort 0x05040005 (no send wrapped)
     buffer_.insert(buffer_.end(), f.data.begin() + 1, f.data.begin() + 1 + len);
   } catch (...) {
     abort(index_, subindex_, SdoAbortCode::kOutOfMemory);
@@ -176,7 +177,7 @@ void SdoServer::initiate_upload(const can::CanFrame& f, std::uint64_t now_us) no
     respond(d);
     return;
   }
-  try {
+  try {  // kept: out of memory answers with abort 0x05040005 (no send wrapped)
     buffer_.assign(value.begin(), value.end());
   } catch (...) {
     abort(index, sub, SdoAbortCode::kOutOfMemory);
@@ -219,7 +220,7 @@ void SdoServer::upload_segment(const can::CanFrame& f, std::uint64_t now_us) noe
   }
 }
 
-void SdoServer::process(std::uint64_t now_us) {
+void SdoServer::process(std::uint64_t now_us) noexcept {
   if (mode_ == Mode::kIdle || segment_timeout_ms_ == 0) return;
   if (now_us > last_activity_us_ + std::uint64_t{segment_timeout_ms_} * 1000) {
     abort(index_, subindex_, SdoAbortCode::kTimeout);

@@ -25,11 +25,11 @@ class SdoServer {
   /// Processes a frame; returns true if it is addressed to this server
   /// (ID 0x600+id). A request with DLC != 8 is ignored (no response;
   /// counted in bad_frames()). Never throws; may run in the cycle.
-  bool handle(const can::CanFrame& frame, std::uint64_t now_us = 0);
+  bool handle(const can::CanFrame& frame, std::uint64_t now_us = 0) noexcept;
 
   /// Aborts a segmented transfer that saw no request for
   /// `segment_timeout_ms` (abort 0x05040000). Never throws.
-  void process(std::uint64_t now_us);
+  void process(std::uint64_t now_us) noexcept;
 
   void set_segment_timeout_ms(std::uint32_t ms) { segment_timeout_ms_ = ms; }
   /// Drops any transfer in progress (NMT reset). Never throws.
@@ -40,6 +40,9 @@ class SdoServer {
   std::uint32_t aborts_sent() const { return aborts_sent_; }
   /// The last abort code this server sent (kOk if none yet).
   SdoAbortCode last_abort() const { return last_abort_; }
+  /// Responses (and aborts) sent and failed, with the last failure's status:
+  /// a failed response is lost, the client then times out.
+  const can::SendCounters& send_counters() const noexcept { return send_counters_; }
 
  private:
   enum class Mode { kIdle, kUpload, kDownload };
@@ -65,6 +68,7 @@ class SdoServer {
   std::uint32_t bad_frames_ = 0;
   std::uint32_t aborts_sent_ = 0;
   SdoAbortCode last_abort_ = SdoAbortCode::kOk;
+  can::SendCounters send_counters_;
 };
 
 }  // namespace hil::canopen

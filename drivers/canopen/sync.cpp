@@ -13,22 +13,16 @@ SyncProducer::SyncProducer(can::CanBus& bus, std::uint8_t counter_overflow, std:
   }
 }
 
-std::optional<SyncEvent> SyncProducer::send(std::uint64_t now_us) {
+std::optional<SyncEvent> SyncProducer::send(std::uint64_t now_us) noexcept {
   SyncEvent e{0, now_us};
-  bool ok = false;
-  try {
-    if (overflow_ > 1) {
-      e.counter = counter_;
-      ok = try_send(bus_, can::CanFrame::classic(cob_id_, {&counter_, 1}));
-    } else {
-      ok = try_send(bus_, can::CanFrame::classic(cob_id_, std::span<const std::uint8_t>{}));
-    }
-  } catch (...) {
+  can::CanFrame frame;  // COB-ID checked (11 bit) in the constructor
+  frame.id = cob_id_;
+  if (overflow_ > 1) {
+    e.counter = counter_;
+    frame.length = 1;
+    frame.data[0] = counter_;
   }
-  if (!ok) {
-    ++send_errors_;
-    return std::nullopt;
-  }
+  if (send_counters_.record(bus_.try_send(frame))) return std::nullopt;
   if (overflow_ > 1) counter_ = counter_ >= overflow_ ? 1 : static_cast<std::uint8_t>(counter_ + 1);
   return e;
 }
@@ -38,7 +32,7 @@ void SyncProducer::set_period_us(std::uint64_t period_us) {
   next_due_us_.reset();
 }
 
-std::optional<SyncEvent> SyncProducer::process(std::uint64_t now_us) {
+std::optional<SyncEvent> SyncProducer::process(std::uint64_t now_us) noexcept {
   if (period_us_ == 0) return std::nullopt;
   if (next_due_us_ && now_us < *next_due_us_) return std::nullopt;
   // Absolute schedule: the next SYNC is one period after the due time, not
@@ -48,7 +42,7 @@ std::optional<SyncEvent> SyncProducer::process(std::uint64_t now_us) {
   return send(now_us);
 }
 
-bool SyncConsumer::handle(const can::CanFrame& frame, std::uint64_t now_us) {
+bool SyncConsumer::handle(const can::CanFrame& frame, std::uint64_t now_us) noexcept {
   if (frame.id != cob_id_ || frame.extended || frame.rtr || frame.fd) return false;
   if (frame.length > 1) {
     ++bad_frames_;
@@ -59,6 +53,8 @@ bool SyncConsumer::handle(const can::CanFrame& frame, std::uint64_t now_us) {
   lost_ = false;
   ++count_;
   if (on_sync_) {
+    // Kept: the callback is the application's; one that throws must not
+    // stop the receive loop (no send is wrapped here).
     try {
       on_sync_(e);
     } catch (...) {
@@ -67,11 +63,12 @@ bool SyncConsumer::handle(const can::CanFrame& frame, std::uint64_t now_us) {
   return true;
 }
 
-void SyncConsumer::process(std::uint64_t now_us) {
+void SyncConsumer::process(std::uint64_t now_us) noexcept {
   if (loss_timeout_us_ == 0 || !last_ || lost_) return;
   if (now_us > last_->time_us + loss_timeout_us_) {
     lost_ = true;
     if (on_loss_) {
+      // Kept: as for the SYNC callback, the application's code is isolated.
       try {
         on_loss_(now_us, last_->time_us);
       } catch (...) {

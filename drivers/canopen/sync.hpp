@@ -29,16 +29,18 @@ class SyncProducer {
                         std::uint32_t cob_id = cob::kSync);
 
   /// Sends one SYNC now. Returns the event (counter) it sent, or nullopt if
-  /// the send failed (counted in send_errors()). Never throws; may run in the cycle.
-  std::optional<SyncEvent> send(std::uint64_t now_us = 0);
+  /// the send failed (counted in send_counters(); the counter does not
+  /// advance). Never throws; may run in the cycle.
+  std::optional<SyncEvent> send(std::uint64_t now_us = 0) noexcept;
 
   /// Optional own pacing: with a period set (us, 0 = off), process() sends
   /// when due. Never throws.
   void set_period_us(std::uint64_t period_us);
-  std::optional<SyncEvent> process(std::uint64_t now_us);
+  std::optional<SyncEvent> process(std::uint64_t now_us) noexcept;
 
   std::uint8_t next_counter() const { return counter_; }
-  std::uint32_t send_errors() const { return send_errors_; }
+  /// SYNCs sent and failed, with the last failure's status.
+  const can::SendCounters& send_counters() const noexcept { return send_counters_; }
 
  private:
   can::CanBus& bus_;
@@ -47,7 +49,7 @@ class SyncProducer {
   std::uint8_t counter_ = 1;
   std::uint64_t period_us_ = 0;
   std::optional<std::uint64_t> next_due_us_;
-  std::uint32_t send_errors_ = 0;
+  can::SendCounters send_counters_;
 };
 
 /// Device side (or a master that watches the SYNC).
@@ -70,9 +72,9 @@ class SyncConsumer {
   /// Processes a frame; true if it is a SYNC (ID = COB-ID, not RTR). DLC 0
   /// or 1 is a SYNC (the callback runs); any other DLC is consumed but not
   /// acted on (counted in bad_frames()). Never throws; may run in the cycle.
-  bool handle(const can::CanFrame& frame, std::uint64_t now_us);
+  bool handle(const can::CanFrame& frame, std::uint64_t now_us) noexcept;
   /// Checks for loss at `now_us`. Never throws.
-  void process(std::uint64_t now_us);
+  void process(std::uint64_t now_us) noexcept;
 
   void set_sync_callback(SyncCallback cb) { on_sync_ = std::move(cb); }
   void set_loss_callback(LossCallback cb) { on_loss_ = std::move(cb); }

@@ -11,7 +11,10 @@ namespace {
 
 class CountingBus final : public can::CanBus {
  public:
-  void send(const can::CanFrame&) override { ++sent; }
+  std::error_code try_send(const can::CanFrame&) noexcept override {
+    ++sent;
+    return {};
+  }
   std::optional<can::BusEvent> receive(std::chrono::microseconds) override { return std::nullopt; }
   void set_filters(std::span<const can::CanFilter>) override {}
   void accept_all() override {}
