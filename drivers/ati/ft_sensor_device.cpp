@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include <spdlog/spdlog.h>
-
 #include "drivers/ati/ati_error.hpp"
 #include "drivers/ati/status_word.hpp"
 
@@ -65,25 +63,18 @@ std::uint16_t FtSensorDevice::sampled_status() const {
   return status;
 }
 
-void FtSensorDevice::send(const can::CanFrame& frame) {
-  try {
-    bus_.send(frame);
-  } catch (const std::exception& e) {
-    if (counters_.send_failures++ == 0)
-      spdlog::warn("ft-sensor device {}: send failed: {}", hex(config_.base), e.what());
-  }
+void FtSensorDevice::send(const can::CanFrame& frame) noexcept {
+  counters_.sends.record(bus_.try_send(frame));
 }
 
 void FtSensorDevice::send_sample() {
   for (const auto& f : encode_sg_reply(config_.base, sampled_status(), sample_gauges_)) send(f);
 }
 
-void FtSensorDevice::reject(const can::CanFrame& frame, const char* why, bool unknown) {
+void FtSensorDevice::reject(const can::CanFrame& frame, const char* why, bool unknown) noexcept {
   ++(unknown ? counters_.unknown_opcode : counters_.malformed);
-  const auto level = counters_.unknown_opcode + counters_.malformed == 1 ? spdlog::level::warn
-                                                                         : spdlog::level::debug;
-  spdlog::log(level, "ft-sensor device {}: ignored frame {} length {}: {}", hex(config_.base),
-              hex(frame.id, 3), frame.length, why);
+  counters_.last_rejected_id = frame.id;
+  counters_.last_reject_reason = why;
 }
 
 void FtSensorDevice::handle(const can::CanFrame& frame) {

@@ -54,7 +54,9 @@ struct FtSensorDeviceCounters {
   std::uint64_t requests = 0;            ///< well-formed requests handled
   std::uint64_t malformed = 0;           ///< wrong length or argument out of range
   std::uint64_t unknown_opcode = 0;      ///< opcode 0x1, 0x3, 0x4, 0xA, 0xB as a request
-  std::uint64_t send_failures = 0;       ///< CanBus::send threw
+  can::SendCounters sends;               ///< replies sent / failed, last failure's status
+  std::uint32_t last_rejected_id = 0;    ///< CAN ID of the last malformed/unknown request
+  const char* last_reject_reason = "";   ///< why it was ignored (static text)
   std::uint64_t saturated_samples = 0;   ///< samples with a railed gauge
 };
 
@@ -75,7 +77,8 @@ class FtSensorDevice {
   void inject_status(std::uint16_t bits) { injected_status_ = bits; }
 
   /// Handle one received frame (answers requests, samples on SYNC). Cyclic,
-  /// never throws (send failures are counted).
+  /// never throws, never logs (send failures and ignored frames are counted
+  /// in counters()).
   void handle(const can::CanFrame& frame);
 
   /// Receive one event within `timeout` and handle it; false on timeout.
@@ -101,9 +104,9 @@ class FtSensorDevice {
  private:
   void take_sample();
   void answer(std::uint8_t opcode, const can::CanFrame& request);
-  void send(const can::CanFrame& frame);
+  void send(const can::CanFrame& frame) noexcept;
   void send_sample();
-  void reject(const can::CanFrame& frame, const char* why, bool unknown_opcode);
+  void reject(const can::CanFrame& frame, const char* why, bool unknown_opcode) noexcept;
   double gaussian();
 
   can::CanBus& bus_;

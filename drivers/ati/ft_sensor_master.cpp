@@ -222,11 +222,8 @@ bool FtSensorMaster::request() {
     return true;
   }
   state_ = State::kWaitFirst;
-  try {
-    bus_.send(encode_request(config_.base, Opcode::kReadSg));
-  } catch (const std::exception& e) {
-    if (counters_.send_failures++ == 0)
-      spdlog::warn("ft-sensor master {}: READ_SG send failed: {}", hex(config_.base), e.what());
+  // The request frame is built from the base checked in the constructor.
+  if (counters_.request_sends.record(bus_.try_send(encode_request(config_.base, Opcode::kReadSg)))) {
     state_ = State::kIdle;
     return false;
   }

@@ -89,7 +89,7 @@ struct FtSensorMasterCounters {
   std::uint64_t out_of_order = 0;    ///< 0x1 while waiting for 0x0 (stale, dropped) or 0x0 while waiting for 0x1 (superseded)
   std::uint64_t malformed = 0;       ///< sensor-ID frames with a wrong length
   std::uint64_t unexpected = 0;      ///< well-formed replies nobody waited for (late, duplicate, other opcodes)
-  std::uint64_t send_failures = 0;
+  can::SendCounters request_sends;   ///< READ_SG requests sent / failed, last failure's status
   std::uint64_t dropped_results = 0; ///< results overwritten because poll_result() was not called
 };
 

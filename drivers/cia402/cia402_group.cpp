@@ -173,30 +173,30 @@ CycleStatus Cia402Group::wait_for_cycle(clock_type::time_point deadline,
   return st;
 }
 
-bool Cia402Group::send_commands(std::span<const DriveCommand> commands) {
+bool Cia402Group::send_commands(std::span<const DriveCommand> commands) noexcept {
   bool ok = true;
   for (std::size_t i = 0; i < drives_.size(); ++i) {
     const DriveCommand c = i < commands.size() ? commands[i] : DriveCommand{};
-    ok = drives_[i]->send_command(c) && ok;
+    ok = !drives_[i]->send_command(c) && ok;
   }
   return ok;
 }
 
 void Cia402Group::shutdown() noexcept {
-  try {
-    std::vector<DriveCommand> zero(drives_.size());
-    const auto period = std::chrono::microseconds(config_.lockstep ? config_.lockstep_timeout_us
-                                                                   : config_.cycle_period_us);
-    for (std::uint16_t cw : {kCmdQuickStop, kCmdDisableVoltage}) {
-      for (auto& d : drives_) d->set_controlword(cw);
-      send_commands(zero);
-      send_sync();
-      wait_for_cycle(clock_type::now() + period);
-    }
-    canopen::NmtMaster nmt(bus_);
-    for (auto& d : drives_) nmt.send(canopen::NmtCommand::kStop, d->node_id());
-  } catch (...) {
-    // best effort
+  const auto period = std::chrono::microseconds(config_.lockstep ? config_.lockstep_timeout_us
+                                                                 : config_.cycle_period_us);
+  for (std::uint16_t cw : {kCmdQuickStop, kCmdDisableVoltage}) {
+    for (auto& d : drives_) d->set_controlword(cw);
+    send_commands({});  // no entries: zero torque for every drive
+    send_sync();        // receive failures are caught there, sends counted
+    wait_for_cycle(clock_type::now() + period);
+  }
+  for (auto& d : drives_) {
+    can::CanFrame stop;  // NMT stop [0x02, node] on 0x000; node IDs checked at setup
+    stop.length = 2;
+    stop.data[0] = static_cast<std::uint8_t>(canopen::NmtCommand::kStop);
+    stop.data[1] = d->node_id();
+    nmt_sends_.record(bus_.try_send(stop));
   }
 }
 

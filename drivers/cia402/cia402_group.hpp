@@ -115,12 +115,19 @@ class Cia402Group {
   /// running their own receive loop. True if a drive consumed it.
   bool handle(const can::ReceivedFrame& frame);
   /// Sends each drive's RPDO (commands.size() must equal size(); missing
-  /// entries mean zero torque). Returns false if a send failed.
-  bool send_commands(std::span<const DriveCommand> commands);
+  /// entries mean zero torque). Returns false if a send failed (each
+  /// drive's Cia402Master::command_sends() says which and why). Never throws.
+  bool send_commands(std::span<const DriveCommand> commands) noexcept;
 
   /// Clean shutdown: quick stop, disable voltage (one SYNC cycle each), NMT
-  /// stop every drive. Never throws (bus errors are swallowed: best effort).
+  /// stop every drive. Never throws; best effort: failed sends are counted
+  /// (sync_sends(), the drives' command_sends(), nmt_sends()), not raised.
   void shutdown() noexcept;
+
+  /// SYNCs sent and failed by this group, with the last failure's status.
+  const can::SendCounters& sync_sends() const noexcept { return sync_.send_counters(); }
+  /// NMT stop commands of shutdown() sent and failed.
+  const can::SendCounters& nmt_sends() const noexcept { return nmt_sends_; }
 
   std::size_t size() const { return drives_.size(); }
   Cia402Master& drive(std::size_t i) { return *drives_.at(i); }
@@ -139,6 +146,7 @@ class Cia402Group {
   std::vector<std::unique_ptr<Cia402Master>> drives_;
   canopen::WallClock clock_;
   canopen::SyncProducer sync_;
+  can::SendCounters nmt_sends_;
   canopen::HeartbeatConsumer hb_consumer_;
   FrameSink sink_;
   std::uint64_t cycle_ = 0;

@@ -281,8 +281,8 @@ can::CanFrame Cia402Master::rpdo_frame(const DriveCommand& command) const {
   return rpdo1_.frame(canopen::cob::rpdo(1, config_.node_id));
 }
 
-bool Cia402Master::send_command(const DriveCommand& command) {
-  return canopen::try_send(bus_, rpdo_frame(command));
+std::error_code Cia402Master::send_command(const DriveCommand& command) noexcept {
+  return command_sends_.record(bus_.try_send(rpdo_frame(command)));
 }
 
 EnableStatus Cia402Master::enable_step(std::uint64_t now_us) {

@@ -155,8 +155,12 @@ class Cia402Master {
   /// The RPDO1 frame with the current controlword and `command` (torque
   /// converted to per mille, saturated). Cycle-safe.
   can::CanFrame rpdo_frame(const DriveCommand& command) const;
-  /// Sends rpdo_frame(command). Returns false if the send failed.
-  bool send_command(const DriveCommand& command);
+  /// Sends rpdo_frame(command). Returns {} when sent, else the bus's send
+  /// status (also counted in command_sends()). Never throws (the mapping
+  /// was fixed by configure()); cycle-safe.
+  std::error_code send_command(const DriveCommand& command) noexcept;
+  /// RPDO1 commands sent and failed, with the last failure's status.
+  const can::SendCounters& command_sends() const noexcept { return command_sends_; }
 
   /// One step of the enable walk (call once per cycle after the TPDOs):
   /// sets the controlword toward Operation enabled from the last statusword
@@ -199,6 +203,7 @@ class Cia402Master {
   bool tpdo1_owed_ = false;    // the previous cycle's TPDO1 is still on its way
   bool tpdo1_held_ = false;    // this cycle's first TPDO1 was taken as that late one
   std::uint64_t late_tpdos_ = 0;
+  can::SendCounters command_sends_;
   bool emcy_active_ = false;
   // enable walk
   std::optional<PowerState> step_state_;

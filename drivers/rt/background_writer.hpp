@@ -26,6 +26,8 @@
 #include <utility>
 #include <vector>
 
+#include "drivers/error/error.hpp"
+
 namespace hil::rt {
 
 template <typename Record>
@@ -40,8 +42,8 @@ class BackgroundWriter {
   BackgroundWriter(std::size_t capacity, Sink sink, BatchEnd batch_end = {},
                    std::chrono::milliseconds poll_period = std::chrono::milliseconds(10))
       : slots_(capacity), sink_(std::move(sink)), batch_end_(std::move(batch_end)), poll_period_(poll_period) {
-    if (capacity < 2) throw std::invalid_argument("BackgroundWriter: capacity must be >= 2");
-    if (!sink_) throw std::invalid_argument("BackgroundWriter: no sink");
+    if (capacity < 2) throw Error(Errc::kConfig, "BackgroundWriter: capacity must be >= 2");
+    if (!sink_) throw Error(Errc::kConfig, "BackgroundWriter: no sink");
     thread_ = std::thread([this] { run(); });
   }
   ~BackgroundWriter() { finish(); }
@@ -91,7 +93,7 @@ class BackgroundWriter {
       if (!failed_.load(std::memory_order_relaxed)) {
         try {
           sink_(slots_[tail % slots_.size()]);
-        } catch (...) {
+        } catch (...) {  // kept: the writer thread's sink (file I/O), not a send; it stops writing
           failed_.store(true, std::memory_order_relaxed);
         }
       }
@@ -101,7 +103,7 @@ class BackgroundWriter {
     if (batch_end_ && !failed_.load(std::memory_order_relaxed)) {
       try {
         batch_end_();
-      } catch (...) {
+      } catch (...) {  // kept: as for the sink above
         failed_.store(true, std::memory_order_relaxed);
       }
     }

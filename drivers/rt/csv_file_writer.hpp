@@ -24,11 +24,11 @@ class CsvFileWriter {
   using Format = std::function<std::string(const Record&)>;
 
   /// Creates `path` and writes `header` (without its newline). Throws
-  /// std::runtime_error naming the path if it cannot be created.
+  /// hil::Error (Errc::kIo) naming the path if it cannot be created.
   CsvFileWriter(const std::string& path, const std::string& header, Format format, std::size_t queue_rows)
       : path_(path), format_(std::move(format)) {
     file_ = std::fopen(path.c_str(), "w");
-    if (!file_) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    if (!file_) throw Error(Errc::kIo, "cannot write " + path + ": " + std::strerror(errno));
     std::setvbuf(file_, nullptr, _IOFBF, 1 << 16);
     put(header);
     writer_ = std::make_unique<BackgroundWriter<Record>>(
@@ -40,7 +40,7 @@ class CsvFileWriter {
   ~CsvFileWriter() {
     try {
       close();
-    } catch (...) {
+    } catch (...) {  // kept: a destructor must not throw (no send here)
       // close() is called explicitly where the error can be reported.
     }
   }
@@ -53,7 +53,7 @@ class CsvFileWriter {
     writer_->push(r);
   }
 
-  /// Writes what is queued and closes the file. Throws std::runtime_error
+  /// Writes what is queued and closes the file. Throws hil::Error (Errc::kIo)
   /// naming the path if a row was lost or a write failed. Idempotent.
   void close() {
     if (!file_) return;
@@ -62,10 +62,10 @@ class CsvFileWriter {
     if (std::fclose(file_) != 0) fail(errno);
     file_ = nullptr;
     if (lost > 0)
-      throw std::runtime_error(path_ + ": " + std::to_string(lost) + " of " + std::to_string(rows_) +
+      throw Error(Errc::kIo, path_ + ": " + std::to_string(lost) + " of " + std::to_string(rows_) +
                                " rows lost (the writer fell " + std::to_string(writer_->capacity()) +
                                " rows behind: is the file on slow or network storage?)");
-    if (write_errno_ != 0) throw std::runtime_error(path_ + ": write failed (" + std::strerror(write_errno_) + ")");
+    if (write_errno_ != 0) throw Error(Errc::kIo, path_ + ": write failed (" + std::strerror(write_errno_) + ")");
   }
 
   const std::string& path() const noexcept { return path_; }

@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
     const auto& c = device.counters();
     spdlog::info("ft-emu: stopped after {} SYNCs, {} requests, {} malformed, {} unknown opcode, "
                  "{} saturated samples, {} send failures",
-                 c.syncs, c.requests, c.malformed, c.unknown_opcode, c.saturated_samples, c.send_failures);
+                 c.syncs, c.requests, c.malformed, c.unknown_opcode, c.saturated_samples, c.sends.failed);
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("ft-emu: {}", e.what());

@@ -87,8 +87,8 @@ TEST(BackgroundWriter, PushAfterFinishIsDroppedAndFinishIsIdempotent) {
 }
 
 TEST(BackgroundWriter, RejectsAUselessConfiguration) {
-  EXPECT_THROW(BackgroundWriter<Row>(1, [](const Row&) {}), std::invalid_argument);
-  EXPECT_THROW(BackgroundWriter<Row>(8, BackgroundWriter<Row>::Sink{}), std::invalid_argument);
+  EXPECT_THROW(BackgroundWriter<Row>(1, [](const Row&) {}), hil::Error);
+  EXPECT_THROW(BackgroundWriter<Row>(8, BackgroundWriter<Row>::Sink{}), hil::Error);
 }
 
 }  // namespace
