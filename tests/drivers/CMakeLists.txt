@@ -1,3 +1,4 @@
+add_subdirectory(error)
 add_subdirectory(can)
 add_subdirectory(canopen)
 add_subdirectory(cia402)

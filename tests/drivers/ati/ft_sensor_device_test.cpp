@@ -228,3 +228,25 @@ TEST(AtiFtSensorDevice, BadConfigIsRefused) {
   cfg.noise_counts = -1;
   EXPECT_THROW(FtSensorDevice(*bus, GaugeModel::mini45_like(), cfg), AtiConfigError);
 }
+
+TEST(AtiFtSensorDevice, FailedRepliesAreCountedWithTheBusStatusNotThrown) {
+  Board b;
+  b.sync();
+  b.dev_bus->fail_sends(hil::can::SendErrc::kQueueFull);
+  EXPECT_TRUE(b.ask(encode_request(0x01, Opcode::kReadSg)).empty());
+  EXPECT_EQ(b.device.counters().sends.failed, 2u);  // both READ_SG reply frames lost
+  EXPECT_EQ(b.device.counters().sends.last_error, hil::can::SendErrc::kQueueFull);
+  b.dev_bus->fail_sends({});
+  EXPECT_EQ(b.ask(encode_request(0x01, Opcode::kReadSg)).size(), 2u);
+  EXPECT_EQ(b.device.counters().sends.sent, 2u);
+}
+
+TEST(AtiFtSensorDevice, IgnoredRequestsAreCountedWithTheirReason) {
+  Board b;
+  CanFrame bad = encode_request(0x01, Opcode::kReadSg);
+  bad.length = 3;  // READ_SG is a 1-byte request
+  EXPECT_TRUE(b.ask(bad).empty());
+  EXPECT_EQ(b.device.counters().malformed, 1u);
+  EXPECT_EQ(b.device.counters().last_rejected_id, bad.id);
+  EXPECT_STRNE(b.device.counters().last_reject_reason, "");
+}

@@ -99,3 +99,47 @@ TEST(LoopbackBus, BlockingReceiveWakesOnSendFromAnotherThread) {
   ASSERT_TRUE(f.has_value());
   EXPECT_EQ(f->frame.id, 0x42u);
 }
+
+TEST(LoopbackBus, TrySendReturnsNoErrorAndDelivers) {
+  auto net = LoopbackNetwork::create();
+  auto a = net->endpoint(), b = net->endpoint();
+  const std::error_code ec = a->try_send(CanFrame::classic(0x123, {7}));
+  EXPECT_FALSE(ec) << ec.message();
+  const auto rf = b->receive_frame(10ms);
+  ASSERT_TRUE(rf);
+  EXPECT_EQ(rf->frame.id, 0x123u);
+}
+
+TEST(LoopbackBus, TrySendOfAnInvalidFrameIsRefusedWithoutThrowing) {
+  auto net = LoopbackNetwork::create();
+  auto a = net->endpoint(), b = net->endpoint();
+  CanFrame bad;
+  bad.id = 0x800;  // 12 bits on a standard frame
+  EXPECT_EQ(a->try_send(bad), SendErrc::kInvalidFrame);
+  bad.id = 0x100;
+  bad.length = 9;  // classic frames carry at most 8 bytes
+  EXPECT_EQ(a->try_send(bad), SendErrc::kInvalidFrame);
+  EXPECT_EQ(b->pending(), 0u);
+  EXPECT_TRUE(net->history().empty());
+  EXPECT_THROW(a->send(bad), CanFrameError);  // the setup form still throws
+}
+
+TEST(LoopbackBus, FailedSendsReturnTheInjectedStatusUntilCleared) {
+  auto net = LoopbackNetwork::create();
+  auto a = net->endpoint(), b = net->endpoint();
+  a->fail_sends(SendErrc::kQueueFull);
+  EXPECT_EQ(a->try_send(CanFrame::classic(0x1, {1})), SendErrc::kQueueFull);
+  EXPECT_EQ(b->pending(), 0u);
+  EXPECT_FALSE(b->try_send(CanFrame::classic(0x2, {2})));  // only endpoint a fails
+  a->fail_sends(SendErrc::kInterfaceDown);
+  try {
+    a->send(CanFrame::classic(0x3, {3}));
+    FAIL() << "send() on a failing endpoint returned";
+  } catch (const CanBusError& e) {
+    EXPECT_EQ(e.code(), SendErrc::kInterfaceDown);
+    EXPECT_NE(std::string(e.what()).find("loopback"), std::string::npos) << e.what();
+  }
+  a->fail_sends({});
+  EXPECT_FALSE(a->try_send(CanFrame::classic(0x4, {4})));
+  EXPECT_EQ(net->history().size(), 2u);  // 0x2 and 0x4
+}

@@ -280,3 +280,19 @@ TEST(BoundedTransmitWait, InterruptedWriteIsRetried) {
             0);
   EXPECT_EQ(writes, 2u);
 }
+
+TEST(WriteWithBoundedWait, ReportsAStuckQueueAsEnobufsWithoutThrowing) {
+  int writes = 0;
+  const int err = write_with_bounded_wait([&]() noexcept { ++writes; return EAGAIN; },
+                                          [](std::chrono::microseconds) noexcept {}, 5ms);
+  EXPECT_EQ(err, ENOBUFS);
+  EXPECT_GE(writes, 2);  // retried until the bound
+}
+
+TEST(WriteWithBoundedWait, ReturnsOtherErrnosAtOnce) {
+  int writes = 0;
+  EXPECT_EQ(write_with_bounded_wait([&]() noexcept { ++writes; return ENETDOWN; },
+                                    [](std::chrono::microseconds) noexcept {}, 50ms),
+            ENETDOWN);
+  EXPECT_EQ(writes, 1);
+}

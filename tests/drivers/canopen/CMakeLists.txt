@@ -6,6 +6,7 @@ add_executable(canopen_unit_tests
   pdo_mapping_test.cpp
   pdo_test.cpp
   sdo_test.cpp
+  send_counters_test.cpp
   sync_emcy_test.cpp
 )
 target_link_libraries(canopen_unit_tests PRIVATE hil::canopen GTest::gtest_main Threads::Threads)
