@@ -149,7 +149,7 @@ TEST(Error, EveryExceptionOfTheProjectIsCaughtAsHilError) {
       {"CanBusError", [] { throw can::CanBusError("vcan9 missing"); }, Errc::kBus},
       {"CanBusError(send)", [] { throw can::CanBusError("down", can::SendErrc::kInterfaceDown); },
        can::SendErrc::kInterfaceDown},
-      {"CanFrameError", [] { can::CanFrame::classic(0x800, {1}, false); }, Errc::kInvalidFrame},
+      {"CanFrameError", [] { can::CanFrame::classic(0x100, {1, 2, 3, 4, 5, 6, 7, 8, 9}); }, Errc::kInvalidFrame},
       {"CandumpParseError", [] { can::parse_compact("not a frame"); }, Errc::kParse},
       {"CanopenError", [] { canopen::validate_node_id(0); }, Errc::kConfig},
       {"OdError", [] { throw canopen::OdError("duplicate 0x1000"); }, Errc::kConfig},
