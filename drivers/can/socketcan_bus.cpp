@@ -313,7 +313,7 @@ SocketCanBus::SocketCanBus(std::string interface, SocketCanOptions options)
       if (err == ENODEV) throw CanBusError(socketcan_messages::missing_interface(interface_));
       throw CanBusError("cannot bind a CAN_RAW socket to " + interface_ + ": " + errno_text(err));
     }
-  } catch (...) {
+  } catch (...) {  // kept: closes the socket and rethrows (setup path, no send)
     close_socket();
     throw;
   }

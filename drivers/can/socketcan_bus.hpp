@@ -46,11 +46,11 @@ struct SocketCanOptions {
   bool fd = false;
   /// CAN_RAW_ERR_FILTER: error classes delivered as BusErrorEvent (0: none).
   std::uint32_t error_mask = kAllErrorClasses;
-  /// Longest time send() waits for room in a full transmit queue before it
-  /// throws CanBusError.
+  /// Longest time try_send()/send() wait for room in a full transmit queue
+  /// before reporting SendErrc::kQueueFull (send(): CanBusError).
   std::chrono::milliseconds transmit_wait{50};
   /// SO_RCVBUF / SO_SNDBUF in bytes; 0 keeps the kernel default. A small
-  /// send buffer makes a stuck bus block send() (then throw) sooner.
+  /// send buffer makes a stuck bus report kQueueFull sooner.
   int receive_buffer_bytes = 0;
   int send_buffer_bytes = 0;
 };
