@@ -4,8 +4,9 @@ add_library(hil_can
   can_frame.cpp
   candump_format.cpp
   loopback_bus.cpp
+  send_status.cpp
   socketcan_bus.cpp
 )
 hil_library_includes(hil_can drivers/can)
-target_link_libraries(hil_can PUBLIC Threads::Threads)
+target_link_libraries(hil_can PUBLIC hil::error Threads::Threads)
 add_library(hil::can ALIAS hil_can)

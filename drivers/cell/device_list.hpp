@@ -10,6 +10,8 @@
 
 #include <cstdint>
 #include <stdexcept>
+
+#include "drivers/error/error.hpp"
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,9 +20,9 @@ namespace hil::cell {
 
 /// A device list or one of its entries is inconsistent (the message names
 /// the key and the value). Setup path only.
-class DeviceListError : public std::runtime_error {
+class DeviceListError : public hil::Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit DeviceListError(const std::string& what) : hil::Error(Errc::kConfig, what) {}
 };
 
 /// A position sensor a drive reports in its TPDOs.
