@@ -4,9 +4,10 @@ add_subdirectory(canopen)  # CiA 301 services: OD, NMT, SYNC, SDO, PDO, heartbea
 add_subdirectory(cia402)   # CiA 402 drive profile (CST), device and master side
 add_subdirectory(ati)      # ATI Net CAN OEM F/T sensor protocol, device and master side
 add_subdirectory(rt)       # hand-off from the cyclic loops to writer threads
+add_subdirectory(process)  # child programs and shell quoting (runner, vcan tests)
 
 add_library(hil_drivers INTERFACE)
-foreach(module can canopen cia402 ati rt)
+foreach(module can canopen cia402 ati rt process)
   if(TARGET hil_${module})
     target_link_libraries(hil_drivers INTERFACE hil_${module})
   endif()

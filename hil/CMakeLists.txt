@@ -2,7 +2,6 @@
 add_library(hil_runner
   lib/bus_load.cpp
   lib/bus_recorder.cpp
-  lib/child_process.cpp
   lib/csv_table.cpp
   lib/metrics.cpp
   lib/scenario.cpp

@@ -16,7 +16,7 @@
 
 #include "hil/lib/bus_load.hpp"
 #include "hil/lib/bus_recorder.hpp"
-#include "hil/lib/child_process.hpp"
+#include "drivers/process/child_process.hpp"
 #include "hil/lib/scenario.hpp"
 
 namespace hil::runner {

@@ -14,7 +14,7 @@
 #include <spdlog/spdlog.h>
 #include <toml++/toml.h>
 
-#include "hil/lib/child_process.hpp"
+#include "drivers/process/child_process.hpp"
 #include "hil/runner/paper_tables.hpp"
 #include "hil/runner/run_command.hpp"
 

@@ -1,0 +1,5 @@
+# hil_process: child programs (fork/exec, pipes, exit status) and shell
+# quoting; shared by the runner and the vcan tests. Not for the cycle.
+add_library(hil_process child_process.cpp shell_quote.cpp)
+target_include_directories(hil_process PUBLIC ${PROJECT_SOURCE_DIR})
+add_library(hil::process ALIAS hil_process)
