@@ -48,6 +48,11 @@ struct Streams {
 Streams open_streams(const std::string& name, const ChildOptions& o) {
   Streams s;
   try {
+    if (o.inherit_output) {
+      s.out = ::fcntl(STDOUT_FILENO, F_DUPFD_CLOEXEC, 0);
+      s.err = ::fcntl(STDERR_FILENO, F_DUPFD_CLOEXEC, 0);
+      return s;
+    }
     if (o.stdout_path.empty()) {
       int fds[2];
       if (::pipe2(fds, O_CLOEXEC) != 0)
@@ -113,7 +118,8 @@ std::string find_program(const std::string& program) {
 }
 
 ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv, const ChildOptions& o)
-    : name_(std::move(name)), stderr_path_(o.stderr_path.empty() ? o.stdout_path : o.stderr_path) {
+    : name_(std::move(name)),
+      stderr_path_(o.inherit_output ? std::string() : o.stderr_path.empty() ? o.stdout_path : o.stderr_path) {
   if (argv.empty()) throw std::runtime_error(name_ + ": empty command line");
   std::string path;
   try {

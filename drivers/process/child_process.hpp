@@ -20,6 +20,8 @@ struct ChildOptions {
   /// stderr to this file (truncated; the same file as stdout when the paths
   /// are equal); empty: wherever stdout goes.
   std::string stderr_path;
+  /// stdout and stderr stay this process's (the paths above are ignored).
+  bool inherit_output = false;
   /// Working directory of the child; empty: this process's.
   std::string cwd;
   /// Look argv[0] up in PATH when it has no '/' (like execvp).

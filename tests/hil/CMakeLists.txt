@@ -8,7 +8,7 @@ gtest_discover_tests(controller_config_tests DISCOVERY_MODE PRE_TEST)
 
 # End to end over vcan: needs the hil, plant and controller programs.
 add_executable(hil_vcan_tests hil_vcan_test.cpp)
-target_link_libraries(hil_vcan_tests PRIVATE GTest::gtest_main)
+target_link_libraries(hil_vcan_tests PRIVATE hil::process GTest::gtest_main)
 target_compile_definitions(hil_vcan_tests PRIVATE HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                                                   HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(hil_vcan_tests hil controller)

@@ -3,10 +3,11 @@
 // against the physics, and the runner's failure paths are exercised.
 #include <gtest/gtest.h>
 
-#include <stdlib.h>
-#include <sys/wait.h>
+#include "drivers/process/child_process.hpp"
+#include "drivers/process/shell_quote.hpp"
 
-#include <array>
+#include <stdlib.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +19,8 @@
 #include <thread>
 
 namespace fs = std::filesystem;
+using hil::process::shell_command;
+using hil::process::shell_quote;
 
 namespace {
 
@@ -29,15 +32,10 @@ struct Result {
   std::string output;
 };
 
+// Runs `command` under /bin/sh (stdout and stderr together), up to 14 min.
 Result run(const std::string& command) {
-  Result r;
-  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-  return r;
+  const auto r = hil::process::run({"/bin/sh", "-c", command}, std::chrono::minutes(14));
+  return {r.status, r.output};
 }
 
 std::string read_file(const fs::path& p) {
@@ -74,10 +72,10 @@ fs::path out_dir(const std::string& name) {
   return d;
 }
 
-std::string hil_run(const std::string& scenario, const std::string& iface, const fs::path& out,
-                    const std::string& extra = "") {
-  return kBin + "/hil run " + scenario + " --can " + iface + " --out " + out.string() +
-         " --no-progress --no-report " + extra;
+// The shell command line of `hil run` (every argument quoted).
+std::string hil_run(const std::string& scenario, const std::string& iface, const fs::path& out) {
+  return shell_command({kBin + "/hil", "run", scenario, "--can", iface, "--out", out.string(),
+                        "--no-progress", "--no-report"});
 }
 
 // Removes the keys that measure the machine, not the physics.
@@ -171,8 +169,9 @@ TEST(HilRun, ADyingChildFailsTheRunWithItsError) {
   // Kill the plant once the controller runs the task; the runner must stop
   // the controller and report the plant's death.
   const std::string killer =
-      "( for i in $(seq 1 600); do if grep -q 'Operation enabled' " + (out / "controller.log").string() +
-      " 2>/dev/null; then pkill -KILL -f '^" + kBin + "/plant --can vcan3'; exit 0; fi; sleep 0.1; done ) &";
+      "( for i in $(seq 1 600); do if grep -q 'Operation enabled' " + shell_quote((out / "controller.log").string()) +
+      " 2>/dev/null; then pkill -KILL -f " + shell_quote("^" + kBin + "/plant --can vcan3") +
+      "; exit 0; fi; sleep 0.1; done ) &";
   const auto r = run(killer + " " + hil_run(kShort, "vcan3", out));
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("plant ended during the run (killed by SIGKILL)"), std::string::npos) << r.output;
@@ -212,7 +211,7 @@ TEST(HilRun, RealtimeRunAgainstThePlantReportsItsOverruns) {
 // from SYNC to torques out; pinning every process to one vCPU made it
 // worse (half the cycles overran), so the processes are not pinned.
 TEST(ControllerRealtime, RunsTheTaskAt4msAndReportsOverruns) {
-  const std::string b = kBin + "/";
+  const std::string b = shell_quote(kBin) + "/";
   // Joint angles of home C = (0.20, 0.35) m, elbow up; load inertias close
   // to the arm's diagonal of M at C (p1 + 2 p3 cos q2 ≈ 3.0, p2 = 0.12 kg·m²).
   // The drives' SYNC-loss supervision is widened to 25 periods (100 ms) for
@@ -224,10 +223,10 @@ TEST(ControllerRealtime, RunsTheTaskAt4msAndReportsOverruns) {
           "--initial-position-rad 2.237946866091115 --sync-timeout-factor 25 >/dev/null 2>&1 & " +
       b + "ft-emu --can vcan0 --base 1 >/dev/null 2>&1 & sleep 1; ";
   const auto log = test_root() / "controller_realtime.csv";
-  const auto r = run(devices + b + "controller --can vcan0 --config " + kSrc +
-                     "/tests/hil/realtime_4ms.toml --log " +
-                     log.string() + "; rc=$?; pkill -f '^" + b + "drive-emu'; pkill -f '^" + b +
-                     "ft-emu'; exit $rc");
+  const auto r = run(devices + b + "controller --can vcan0 --config " +
+                     shell_quote(kSrc + "/tests/hil/realtime_4ms.toml") + " --log " + shell_quote(log.string()) +
+                     "; rc=$?; pkill -f " + shell_quote("^" + kBin + "/drive-emu") + "; pkill -f " +
+                     shell_quote("^" + kBin + "/ft-emu") + "; exit $rc");
   ASSERT_EQ(r.status, 0) << r.output;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.output, m, std::regex(R"(overruns (\d+) of (\d+) cycles)"))) << r.output;

@@ -20,7 +20,7 @@ target_link_libraries(bench_plant_contact PRIVATE hil::plant benchmark::benchmar
 # End to end over kernel SocketCAN (tools/vcan-vm): the plant program and a
 # scripted master on $HIL_VCAN (default vcan0).
 add_executable(plant_vcan_tests plant_vcan_test.cpp)
-target_link_libraries(plant_vcan_tests PRIVATE hil::drivers GTest::gtest_main)
+target_link_libraries(plant_vcan_tests PRIVATE hil::drivers hil::process GTest::gtest_main)
 target_compile_definitions(plant_vcan_tests PRIVATE PLANT_BIN="$<TARGET_FILE:plant>")
 add_dependencies(plant_vcan_tests plant)
 gtest_discover_tests(plant_vcan_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS vcan TIMEOUT 600)

@@ -3,7 +3,6 @@
 // scripted master holding torques and reading back motion (TPDO1) and force
 // (ATI READ_SG) through the real protocols; two runs give the same frames.
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -15,10 +14,12 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <memory>
 #include <sstream>
 #include <vector>
 
 #include "drivers/can/bus_factory.hpp"
+#include "drivers/process/child_process.hpp"
 #include "scripted_master.hpp"
 
 #ifndef PLANT_BIN
@@ -44,22 +45,16 @@ class PlantProcess {
     const std::string cfg = (dir_ / "s.toml").string();
     std::ofstream(cfg) << config_text;
     truth_ = (dir_ / "truth.csv").string();
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      const std::string can = iface();
-      ::execl(PLANT_BIN, PLANT_BIN, "--can", can.c_str(), "--config", cfg.c_str(), "--truth", truth_.c_str(),
-              "--log-level", "warn", static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
+    hil::process::ChildOptions o;
+    o.inherit_output = true;  // the plant's log in the test's output
+    child_ = std::make_unique<hil::process::ChildProcess>(
+        "plant",
+        std::vector<std::string>{PLANT_BIN, "--can", iface(), "--config", cfg, "--truth", truth_,
+                                 "--log-level", "warn"},
+        o);
   }
-  int stop() {
-    if (pid_ <= 0) return -1;
-    ::kill(pid_, SIGTERM);
-    int status = 0;
-    ::waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
+  /// SIGTERM (SIGKILL after 30 s); the exit status, or 128 + signal.
+  int stop() { return child_->stop(SIGTERM, std::chrono::seconds(30)); }
   ~PlantProcess() {
     stop();
     std::error_code ec;
@@ -70,7 +65,7 @@ class PlantProcess {
  private:
   fs::path dir_;
   std::string truth_;
-  pid_t pid_ = -1;
+  std::unique_ptr<hil::process::ChildProcess> child_;
 };
 
 // Waits for both drives' boot-up messages (0x701, 0x702), up to 60 s (VM).

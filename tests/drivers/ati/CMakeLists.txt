@@ -20,7 +20,7 @@ endif()
 # Integration over kernel SocketCAN: the master against an ft-emu process.
 if(TARGET ft-emu)
   add_executable(ft_emu_vcan_tests ft_emu_vcan_test.cpp)
-  target_link_libraries(ft_emu_vcan_tests PRIVATE hil::ati hil::can GTest::gtest_main)
+  target_link_libraries(ft_emu_vcan_tests PRIVATE hil::ati hil::can hil::process GTest::gtest_main)
   target_compile_definitions(ft_emu_vcan_tests PRIVATE FT_EMU_PATH="$<TARGET_FILE:ft-emu>")
   add_dependencies(ft_emu_vcan_tests ft-emu)
   gtest_discover_tests(ft_emu_vcan_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS vcan)

@@ -4,8 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <string>
@@ -15,6 +13,7 @@
 #include "drivers/ati/ft_sensor_master.hpp"
 #include "drivers/ati/gauge_model.hpp"
 #include "drivers/can/bus_factory.hpp"
+#include "drivers/process/child_process.hpp"
 
 using namespace hil::ati;
 using namespace std::chrono_literals;
@@ -26,42 +25,26 @@ const char* iface() {
   return e ? e : "vcan0";
 }
 
-/// ft-emu as a child process; SIGTERM and reaped on destruction.
+/// ft-emu as a child process (its output in the test's); SIGTERM and
+/// reaped on destruction.
 class FtEmuProcess {
  public:
-  explicit FtEmuProcess(std::vector<std::string> args) {
-    args.insert(args.begin(), FT_EMU_PATH);
-    pid_ = fork();
-    if (pid_ == 0) {
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-  }
-  /// SIGTERM, then wait up to 20 s; returns the exit status (-1 if killed/hung).
-  int stop() {
-    if (pid_ <= 0) return -1;
-    kill(pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 200; ++i) {
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = 0;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      }
-      std::this_thread::sleep_for(100ms);
-    }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, &status, 0);
-    pid_ = 0;
-    return -1;
-  }
-  ~FtEmuProcess() { stop(); }
-  bool running() const { return pid_ > 0; }
+  explicit FtEmuProcess(std::vector<std::string> args) : child_("ft-emu", with_path(std::move(args)), options()) {}
+  /// SIGTERM, then SIGKILL after 20 s; the exit status (128 + signal when killed).
+  int stop() { return child_.stop(SIGTERM, 20s); }
+  bool running() { return child_.running(); }
 
  private:
-  pid_t pid_ = -1;
+  static std::vector<std::string> with_path(std::vector<std::string> args) {
+    args.insert(args.begin(), FT_EMU_PATH);
+    return args;
+  }
+  static hil::process::ChildOptions options() {
+    hil::process::ChildOptions o;
+    o.inherit_output = true;
+    return o;
+  }
+  hil::process::ChildProcess child_;
 };
 
 FtSensorMasterConfig vm_config(std::uint8_t base, bool streaming) {

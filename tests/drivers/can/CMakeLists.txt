@@ -14,7 +14,7 @@ gtest_discover_tests(can_unit_tests DISCOVERY_MODE PRE_TEST)
 add_executable(can_vcan_tests
   socketcan_vcan_test.cpp
 )
-target_link_libraries(can_vcan_tests PRIVATE hil::can GTest::gtest_main Threads::Threads)
+target_link_libraries(can_vcan_tests PRIVATE hil::can hil::process GTest::gtest_main Threads::Threads)
 gtest_discover_tests(can_vcan_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS vcan)
 
 # Benchmarks (not tests): build/bin/bench_can_frame (text form speed) and

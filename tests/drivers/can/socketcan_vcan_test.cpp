@@ -23,7 +23,7 @@
 #include "drivers/can/bus_factory.hpp"
 #include "drivers/can/candump_format.hpp"
 #include "drivers/can/socketcan_bus.hpp"
-#include "tests/drivers/can/child_process.hpp"
+#include "drivers/process/child_process.hpp"
 
 namespace hil::can {
 // gtest prints frames in candump form.
@@ -32,10 +32,27 @@ inline void PrintTo(const CanFrame& f, std::ostream* os) { *os << to_compact(f);
 
 using namespace hil::can;
 using namespace std::chrono_literals;
-using hil::can::test::ChildProcess;
-using hil::can::test::run;
+using hil::process::ChildProcess;
 
 namespace {
+
+// Runs a program found in PATH to completion (20 s bound); {exit status,
+// stdout and stderr together}; {127, why} when it cannot be started.
+std::pair<int, std::string> run(std::vector<std::string> argv) {
+  try {
+    auto r = hil::process::run(std::move(argv));
+    return {r.status, r.output};
+  } catch (const std::runtime_error& e) {
+    return {127, e.what()};
+  }
+}
+
+// A program found in PATH with stdout and stderr on one pipe.
+hil::process::ChildOptions piped_from_path() {
+  hil::process::ChildOptions o;
+  o.search_path = true;
+  return o;
+}
 
 constexpr auto kReceiveTimeout = 10s;  // generous: the VM is slow
 
@@ -122,7 +139,7 @@ const CanFrame kEndMarker = CanFrame::classic(0x1FFFFFF1, {0xE0}, true);
 class Candump {
  public:
   explicit Candump(const std::string& iface)
-      : iface_(iface), child_({"candump", "-L", "-T", "60000", iface}) {}
+      : iface_(iface), child_("candump", {"candump", "-L", "-T", "60000", iface}, piped_from_path()) {}
 
   /// Send start markers through `bus` until candump prints one, so candump
   /// is surely listening. False (with `error` set) if it never does.

@@ -18,7 +18,7 @@ target_link_libraries(cia402_test_master PRIVATE hil::cia402 hil::can CLI11::CLI
 # Integration over kernel SocketCAN with drive-emu processes and candump -l
 # (label vcan: tools/test runs it in tools/vcan-vm).
 add_executable(cia402_vcan_tests cia402_vcan_test.cpp)
-target_link_libraries(cia402_vcan_tests PRIVATE hil::can GTest::gtest_main Threads::Threads)
+target_link_libraries(cia402_vcan_tests PRIVATE hil::can hil::process GTest::gtest_main Threads::Threads)
 target_compile_definitions(cia402_vcan_tests PRIVATE
   DRIVE_EMU_PATH="$<TARGET_FILE:drive-emu>"
   TEST_MASTER_PATH="$<TARGET_FILE:cia402_test_master>")

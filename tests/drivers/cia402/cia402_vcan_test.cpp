@@ -19,14 +19,15 @@
 
 #include "drivers/can/bus_factory.hpp"
 #include "drivers/can/candump_format.hpp"
-#include "tests/drivers/cia402/child_process.hpp"
+#include "drivers/process/child_process.hpp"
 
 namespace hil::cia402 {
 namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-using testing::ChildProcess;
+using hil::process::ChildProcess;
+using hil::process::read_text;
 
 std::string iface() {
   const char* e = std::getenv("HIL_VCAN_IFACE");
@@ -38,6 +39,18 @@ std::uint16_t u16(const can::CanFrame& f, std::size_t i) {
 }
 std::int16_t i16(const can::CanFrame& f, std::size_t i) { return static_cast<std::int16_t>(u16(f, i)); }
 
+/// `argv` (argv[0] a path, or a name looked up in PATH) with stdout to
+/// `dir/<stem>.out` and stderr to `dir/<stem>.err`, run in `cwd` if given.
+std::unique_ptr<ChildProcess> start(std::vector<std::string> argv, const fs::path& dir,
+                                    const std::string& stem, const std::string& cwd = {}) {
+  hil::process::ChildOptions o;
+  o.stdout_path = (dir / (stem + ".out")).string();
+  o.stderr_path = (dir / (stem + ".err")).string();
+  o.cwd = cwd;
+  o.search_path = true;
+  return std::make_unique<ChildProcess>(stem, std::move(argv), o);
+}
+
 constexpr std::uint32_t kMarkerId = 0x1FFFF0AA;  // extended: no CANopen node reacts
 
 // candump -l in its own folder; ready once the kernel lists its receiver.
@@ -45,9 +58,7 @@ class Recorder {
  public:
   explicit Recorder(const fs::path& dir) : dir_(dir) {
     const std::size_t before = receivers();
-    child_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{"candump", "-l", iface()}, (dir / "candump.out").string(),
-        (dir / "candump.err").string(), dir.string());
+    child_ = start({"candump", "-l", iface()}, dir, "candump", dir.string());
     for (int i = 0; i < 500 && receivers() <= before; ++i) std::this_thread::sleep_for(10ms);
     std::this_thread::sleep_for(100ms);
   }
@@ -93,11 +104,9 @@ fs::path make_dir(const std::string& name) {
 
 std::unique_ptr<ChildProcess> start_drive(const fs::path& dir, int node,
                                           const std::string& sync_factor) {
-  return std::make_unique<ChildProcess>(
-      std::vector<std::string>{DRIVE_EMU_PATH, "--can", iface(), "--node-id", std::to_string(node),
-                               "--sync-timeout-factor", sync_factor, "--log-level", "info"},
-      (dir / ("drive" + std::to_string(node) + ".out")).string(),
-      (dir / ("drive" + std::to_string(node) + ".err")).string());
+  return start({DRIVE_EMU_PATH, "--can", iface(), "--node-id", std::to_string(node),
+                "--sync-timeout-factor", sync_factor, "--log-level", "info"},
+               dir, "drive" + std::to_string(node));
 }
 
 // Index of the first entry at or after `from` that satisfies `pred`; npos if none.
@@ -129,15 +138,15 @@ TEST_F(Cia402Vcan, BringUpOfTwoDriveEmuProcessesShowsTheExpectedSequenceInCandum
   auto d1 = start_drive(dir, 1, "25");
   auto d2 = start_drive(dir, 2, "25");
   std::this_thread::sleep_for(300ms);
-  ChildProcess master({TEST_MASTER_PATH, "--can", iface(), "--nodes", "1,2", "--cycles", "250",
+  auto master = start({TEST_MASTER_PATH, "--can", iface(), "--nodes", "1,2", "--cycles", "250",
                        "--heartbeat-timeout-ms", "300"},
-                      (dir / "master.out").string(), (dir / "master.err").string());
-  const auto rc = master.wait_for(120s);
-  EXPECT_EQ(rc, std::optional<int>(0)) << ChildProcess::read_text((dir / "master.err").string());
-  EXPECT_NE(master.stdout_text().find("READY"), std::string::npos);
-  EXPECT_NE(master.stdout_text().find("DONE"), std::string::npos);
-  EXPECT_EQ(d1->stop(SIGTERM, 10s), std::optional<int>(0)) << "drive-emu exits cleanly on SIGTERM";
-  EXPECT_EQ(d2->stop(SIGINT, 10s), std::optional<int>(0)) << "drive-emu exits cleanly on SIGINT";
+                      dir, "master");
+  const auto rc = master->wait_for(120s);
+  EXPECT_EQ(rc, std::optional<int>(0)) << read_text((dir / "master.err").string());
+  EXPECT_NE(read_text((dir / "master.out").string()).find("READY"), std::string::npos);
+  EXPECT_NE(read_text((dir / "master.out").string()).find("DONE"), std::string::npos);
+  EXPECT_EQ(d1->stop(SIGTERM, 10s), 0) << "drive-emu exits cleanly on SIGTERM";
+  EXPECT_EQ(d2->stop(SIGINT, 10s), 0) << "drive-emu exits cleanly on SIGINT";
   const auto log = rec.finish();
   std::cout << "[ candump  ] " << rec.log_path() << " (" << log.size() << " frames)\n";
   ASSERT_GT(log.size(), 500u);
@@ -202,18 +211,18 @@ TEST_F(Cia402Vcan, KillingTheMasterMakesBothDrivesFaultWithEmcyAndZeroTorque) {
   auto d1 = start_drive(dir, 1, "25");  // SYNC loss after 100 ms
   auto d2 = start_drive(dir, 2, "0");   // SYNC supervision off: heartbeat only
   std::this_thread::sleep_for(300ms);
-  ChildProcess master({TEST_MASTER_PATH, "--can", iface(), "--nodes", "1,2", "--cycles", "0",
+  auto master = start({TEST_MASTER_PATH, "--can", iface(), "--nodes", "1,2", "--cycles", "0",
                        "--heartbeat-timeout-ms", "300", "--offset-nm", "3", "--amplitude-nm", "1"},
-                      (dir / "master.out").string(), (dir / "master.err").string());
+                      dir, "master");
   bool ready = false;
-  for (int i = 0; i < 1200 && !ready && master.running(); ++i) {
+  for (int i = 0; i < 1200 && !ready && master->running(); ++i) {
     std::this_thread::sleep_for(50ms);
-    ready = master.stdout_text().find("READY") != std::string::npos;
+    ready = read_text((dir / "master.out").string()).find("READY") != std::string::npos;
   }
-  ASSERT_TRUE(ready) << ChildProcess::read_text((dir / "master.err").string());
+  ASSERT_TRUE(ready) << read_text((dir / "master.err").string());
   std::this_thread::sleep_for(500ms);
-  master.signal(SIGKILL);
-  EXPECT_EQ(master.wait_for(10s), std::optional<int>(128 + SIGKILL));
+  master->signal(SIGKILL);
+  EXPECT_EQ(master->wait_for(10s), std::optional<int>(128 + SIGKILL));
   std::this_thread::sleep_for(2s);  // > heartbeat timeout, also in the slow VM
   d1->stop(SIGTERM, 10s);
   d2->stop(SIGTERM, 10s);
