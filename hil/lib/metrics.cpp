@@ -18,13 +18,6 @@ constexpr const char* kEn = "e_n_m";
 constexpr const char* kTruthFn = "contact_normal_force_n";
 constexpr const char* kTruthPenetration = "penetration_m";  // tool into the true surface, < 0: gap
 
-double rms(const std::vector<double>& v) {
-  if (v.empty()) return 0.0;
-  double s = 0;
-  for (double x : v) s += x * x;
-  return std::sqrt(s / static_cast<double>(v.size()));
-}
-
 std::string num(double x) {
   if (!std::isfinite(x)) return "null";
   std::ostringstream o;
@@ -44,6 +37,148 @@ std::string quote(const std::string& s) {
 
 }  // namespace
 
+double rms(std::span<const double> v) {
+  if (v.empty()) return 0.0;
+  double s = 0;
+  for (double x : v) s += x * x;
+  return std::sqrt(s / static_cast<double>(v.size()));
+}
+
+ContactEvents detect_contacts(std::span<const double> t_s, std::span<const double> f_n_n,
+                              std::span<const double> penetration_m, const MeasureConfig& cfg) {
+  const bool have_gap = !penetration_m.empty();
+  ContactEvents events;
+  bool in_contact = false;
+  for (std::size_t i = 0; i < t_s.size(); ++i) {
+    if (!in_contact && f_n_n[i] > cfg.contact_on_n) {
+      in_contact = true;
+      if (events.first_contact_s < 0) events.first_contact_s = t_s[i];
+    } else if (in_contact &&
+               (have_gap ? penetration_m[i] < -cfg.bounce_gap_m : f_n_n[i] < cfg.contact_off_n)) {
+      in_contact = false;
+      events.loss_times_s.push_back(t_s[i]);
+    }
+  }
+  return events;
+}
+
+PhaseWindows find_phase_windows(std::span<const double> t_s, std::span<const std::string> phase) {
+  PhaseWindows w;
+  for (std::size_t i = 1; i < phase.size(); ++i) {
+    if (phase[i] != phase[i - 1]) {
+      std::ostringstream o;
+      o << "t=" << t_s[i] << " " << phase[i - 1] << "->" << phase[i];
+      w.switches.push_back(o.str());
+    }
+    if (phase[i] == "constrained") {
+      if (w.constrained_start_s < 0) w.constrained_start_s = t_s[i];
+      w.constrained_end_s = t_s[i];
+    }
+  }
+  return w;
+}
+
+double impact_window_end_s(const PhaseWindows& phases, double first_contact_s, const MeasureConfig& cfg) {
+  return phases.constrained_start_s >= 0 ? phases.constrained_start_s + cfg.steady_after_s
+                                         : first_contact_s + cfg.impact_window_s;
+}
+
+double peak_in_window(std::span<const double> t_s, std::span<const double> values, double from_s,
+                      double to_s) {
+  double peak = 0.0;
+  for (std::size_t i = 0; i < t_s.size(); ++i)
+    if (t_s[i] >= from_s && t_s[i] <= to_s) peak = std::max(peak, values[i]);
+  return peak;
+}
+
+int count_bounces(std::span<const double> loss_times_s, double end_s) {
+  int bounces = 0;
+  for (double tl : loss_times_s)
+    if (tl < end_s) ++bounces;
+  return bounces;
+}
+
+TimeWindow steady_window(const PhaseWindows& phases, const MeasureConfig& cfg) {
+  return {phases.constrained_start_s + cfg.steady_after_s, phases.constrained_end_s - cfg.steady_end_margin_s};
+}
+
+SteadyStatistics steady_statistics(std::span<const double> t_s, std::span<const std::string> phase,
+                                   std::span<const double> f_n_n, std::span<const double> e_t_m,
+                                   std::span<const double> e_n_m, TimeWindow window, double f_nd_n) {
+  std::vector<double> ef, et, en, f;
+  for (std::size_t i = 0; i < t_s.size(); ++i) {
+    if (phase[i] != "constrained" || t_s[i] < window.from_s || t_s[i] > window.to_s) continue;
+    ef.push_back(f_n_n[i] - f_nd_n);
+    f.push_back(f_n_n[i]);
+    et.push_back(e_t_m[i]);
+    en.push_back(e_n_m[i]);
+  }
+  SteadyStatistics st;
+  st.samples = f.size();
+  if (f.empty()) return st;
+  double mean = 0;
+  for (double x : f) mean += x;
+  mean /= static_cast<double>(f.size());
+  double var = 0;
+  for (double x : f) var += (x - mean) * (x - mean);
+  st.force_mean_n = mean;
+  st.force_std_n = std::sqrt(var / static_cast<double>(f.size()));
+  st.force_rms_error_n = rms(ef);
+  st.tangential_rms_error_m = rms(et);
+  st.normal_rms_error_m = rms(en);
+  return st;
+}
+
+ProfileMetrics profile_metrics(const ProfileColumns& p) {
+  ProfileMetrics m;
+  const auto& x = p.x_m;
+  std::vector<double> dev;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double dx = i + 1 < x.size() ? x[i + 1] - x[i] : (i > 0 ? x[i] - x[i - 1] : 0.0);
+    m.removed_volume_m3 += (p.initial_height_m[i] - p.final_height_m[i]) * dx * p.width_m;
+    if (p.worked[i] > 0.5) {
+      const double d = p.final_height_m[i] - p.target_height_m[i];
+      dev.push_back(d);
+      m.max_deviation_m = std::max(m.max_deviation_m, std::abs(d));
+    }
+  }
+  m.rms_deviation_m = rms(dev);
+  return m;
+}
+
+namespace {
+
+/// Largest |τ| per joint, final ξ̂ and p̂, overruns and the longest compute.
+void add_controller_totals(const CsvTable& ctl, Summary& s) {
+  for (int j = 0; j < 2; ++j) {
+    const auto& tau = ctl.numbers("tau" + std::to_string(j + 1) + "_nm");
+    for (double x : tau) s.max_abs_torque_nm[j] = std::max(s.max_abs_torque_nm[j], std::abs(x));
+  }
+  s.xi_estimate = ctl.numbers("xi_hat").back();
+  for (int i = 0; i < 3; ++i) s.p_hat_final[i] = ctl.numbers("p" + std::to_string(i + 1) + "_hat").back();
+  if (ctl.has("overrun"))
+    for (double x : ctl.numbers("overrun")) s.overruns += x > 0.5 ? 1 : 0;
+  if (ctl.has("compute_us"))
+    for (double x : ctl.numbers("compute_us")) s.max_cycle_compute_us = std::max(s.max_cycle_compute_us, x);
+}
+
+/// profile_metrics() of the profile CSV's columns (throws naming a missing one).
+void add_profile(const CsvTable& profile, Summary& s) {
+  ProfileColumns cols;
+  cols.x_m = profile.numbers("x_m");
+  cols.initial_height_m = profile.numbers("initial_height_m");
+  cols.final_height_m = profile.numbers("final_height_m");
+  cols.target_height_m = profile.numbers("target_height_m");
+  cols.worked = profile.numbers("worked");
+  cols.width_m = profile.has("width_m") ? profile.numbers("width_m").front() : 0.0;
+  const ProfileMetrics m = profile_metrics(cols);
+  s.removed_volume_m3 = m.removed_volume_m3;
+  s.profile_max_deviation_m = m.max_deviation_m;
+  s.profile_rms_deviation_m = m.rms_deviation_m;
+}
+
+}  // namespace
+
 Summary compute_summary(const CsvTable& ctl, const CsvTable& truth,
                         const std::optional<CsvTable>& profile, const MeasureConfig& cfg) {
   Summary s;
@@ -57,122 +192,38 @@ Summary compute_summary(const CsvTable& ctl, const CsvTable& truth,
   if (ctl.rows() == 0) throw std::runtime_error("controller log has no cycles");
   s.sim_s = t.back() + cfg.period_s;
 
-  // Ground-truth contact with hysteresis: on when the true f_n rises above
-  // contact_on_n; lost when the tool has separated by more than bounce_gap_m
-  // (penetration_m below −gap), or, for a truth without penetration_m, when
-  // the true f_n falls below contact_off_n.
   const auto& tt = truth.numbers(kT);
   const auto& tfn = truth.numbers(kTruthFn);
-  const bool have_gap = truth.has(kTruthPenetration);
   const std::vector<double> no_gap;
-  const auto& pen = have_gap ? truth.numbers(kTruthPenetration) : no_gap;
-  bool in_contact = false;
-  double first_contact = -1.0;
-  std::vector<double> contact_loss_times;
-  for (std::size_t i = 0; i < tt.size(); ++i) {
-    if (!in_contact && tfn[i] > cfg.contact_on_n) {
-      in_contact = true;
-      if (first_contact < 0) first_contact = tt[i];
-    } else if (in_contact && (have_gap ? pen[i] < -cfg.bounce_gap_m : tfn[i] < cfg.contact_off_n)) {
-      in_contact = false;
-      contact_loss_times.push_back(tt[i]);
-    }
-  }
-  s.first_contact_s = first_contact;
+  const auto& pen = truth.has(kTruthPenetration) ? truth.numbers(kTruthPenetration) : no_gap;
+  const ContactEvents contacts = detect_contacts(tt, tfn, pen, cfg);
+  s.first_contact_s = contacts.first_contact_s;
 
-  // Phase switches and the constrained interval.
-  double constrained_start = -1.0, constrained_end = -1.0;
-  for (std::size_t i = 1; i < phase.size(); ++i) {
-    if (phase[i] != phase[i - 1]) {
-      std::ostringstream o;
-      o << "t=" << t[i] << " " << phase[i - 1] << "->" << phase[i];
-      s.phase_switches.push_back(o.str());
-    }
-    if (phase[i] == "constrained") {
-      if (constrained_start < 0) constrained_start = t[i];
-      constrained_end = t[i];
-    }
-  }
+  PhaseWindows phases = find_phase_windows(t, phase);
+  s.phase_switches = std::move(phases.switches);
 
-  // The impact window: from the first contact until the steady constrained
-  // phase begins (constrained start + steady_after_s); without a constrained
-  // phase, impact_window_s after the first contact.
-  const double window_end = constrained_start >= 0 ? constrained_start + cfg.steady_after_s
-                                                   : first_contact + cfg.impact_window_s;
   // peak_normal_force_n: the largest true contact normal force (ground truth,
   // the plant's maximum over each row's window), as Table 1 compares;
   // peak_measured_normal_force_n: the largest f_n the controller received.
-  if (first_contact >= 0) {
-    for (std::size_t i = 0; i < tt.size(); ++i)
-      if (tt[i] >= first_contact && tt[i] <= window_end)
-        s.peak_normal_force_n = std::max(s.peak_normal_force_n, tfn[i]);
-    for (std::size_t i = 0; i < t.size(); ++i)
-      if (t[i] >= first_contact && t[i] <= window_end)
-        s.peak_measured_normal_force_n = std::max(s.peak_measured_normal_force_n, fn[i]);
+  if (contacts.first_contact_s >= 0) {
+    const double window_end = impact_window_end_s(phases, contacts.first_contact_s, cfg);
+    s.peak_normal_force_n = peak_in_window(tt, tfn, contacts.first_contact_s, window_end);
+    s.peak_measured_normal_force_n = peak_in_window(t, fn, contacts.first_contact_s, window_end);
   }
-  // bounces: contact losses after the first contact, until the end of the
-  // constrained phase (leaving the surface at B is not a bounce).
-  const double bounce_end = constrained_end >= 0 ? constrained_end : s.sim_s;
-  for (double tl : contact_loss_times)
-    if (tl < bounce_end) ++s.bounces;
+  s.bounces = count_bounces(contacts.loss_times_s,
+                            phases.constrained_end_s >= 0 ? phases.constrained_end_s : s.sim_s);
 
-  // Steady constrained phase.
-  if (constrained_start >= 0) {
-    const double a = constrained_start + cfg.steady_after_s;
-    const double b = constrained_end - cfg.steady_end_margin_s;
-    std::vector<double> ef, et, en, f;
-    const auto& e_t = ctl.numbers(kEt);
-    const auto& e_n = ctl.numbers(kEn);
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      if (phase[i] != "constrained" || t[i] < a || t[i] > b) continue;
-      ef.push_back(fn[i] - cfg.f_nd_n);
-      f.push_back(fn[i]);
-      et.push_back(e_t[i]);
-      en.push_back(e_n[i]);
-    }
-    if (!f.empty()) {
-      double mean = 0;
-      for (double x : f) mean += x;
-      mean /= static_cast<double>(f.size());
-      double var = 0;
-      for (double x : f) var += (x - mean) * (x - mean);
-      s.force_mean_n = mean;
-      s.force_std_n = std::sqrt(var / static_cast<double>(f.size()));
-      s.force_rms_error_n = rms(ef);
-      s.tangential_rms_error_m = rms(et);
-      s.normal_rms_error_m = rms(en);
-    }
+  if (phases.constrained_start_s >= 0) {
+    const SteadyStatistics st = steady_statistics(t, phase, fn, ctl.numbers(kEt), ctl.numbers(kEn),
+                                                  steady_window(phases, cfg), cfg.f_nd_n);
+    s.force_mean_n = st.force_mean_n;
+    s.force_std_n = st.force_std_n;
+    s.force_rms_error_n = st.force_rms_error_n;
+    s.tangential_rms_error_m = st.tangential_rms_error_m;
+    s.normal_rms_error_m = st.normal_rms_error_m;
   }
-
-  for (int j = 0; j < 2; ++j) {
-    const auto& tau = ctl.numbers("tau" + std::to_string(j + 1) + "_nm");
-    for (double x : tau) s.max_abs_torque_nm[j] = std::max(s.max_abs_torque_nm[j], std::abs(x));
-  }
-  s.xi_estimate = ctl.numbers("xi_hat").back();
-  for (int i = 0; i < 3; ++i) s.p_hat_final[i] = ctl.numbers("p" + std::to_string(i + 1) + "_hat").back();
-  if (ctl.has("overrun"))
-    for (double x : ctl.numbers("overrun")) s.overruns += x > 0.5 ? 1 : 0;
-  if (ctl.has("compute_us"))
-    for (double x : ctl.numbers("compute_us")) s.max_cycle_compute_us = std::max(s.max_cycle_compute_us, x);
-
-  if (profile && profile->rows() > 0) {
-    const auto& x = profile->numbers("x_m");
-    const auto& h0 = profile->numbers("initial_height_m");
-    const auto& h1 = profile->numbers("final_height_m");
-    const auto& target = profile->numbers("target_height_m");
-    const auto& worked = profile->numbers("worked");
-    const double width = profile->has("width_m") ? profile->numbers("width_m").front() : 0.0;
-    std::vector<double> dev;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      const double dx = i + 1 < x.size() ? x[i + 1] - x[i] : (i > 0 ? x[i] - x[i - 1] : 0.0);
-      s.removed_volume_m3 += (h0[i] - h1[i]) * dx * width;
-      if (worked[i] > 0.5) {
-        dev.push_back(h1[i] - target[i]);
-        s.profile_max_deviation_m = std::max(s.profile_max_deviation_m, std::abs(h1[i] - target[i]));
-      }
-    }
-    s.profile_rms_deviation_m = rms(dev);
-  }
+  add_controller_totals(ctl, s);
+  if (profile && profile->rows() > 0) add_profile(*profile, s);
   return s;
 }
 

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,96 @@ struct Summary {
   /// JSON object with the keys documented in README.md.
   std::string to_json() const;
 };
+
+// --- The steps of compute_summary, each reachable by a test -----------------
+// They take plain columns (times in s, forces in N, lengths in m) and never
+// throw; none is for the cycle (they allocate).
+
+/// Ground-truth contact, with hysteresis.
+struct ContactEvents {
+  double first_contact_s = -1.0;          ///< first time true f_n > contact_on_n; −1: never
+  std::vector<double> loss_times_s;       ///< every time contact was lost afterwards
+};
+
+/// Contact from the plant's truth rows: on when the true f_n rises above
+/// `contact_on_n`; lost when the tool has separated by more than
+/// `bounce_gap_m` (penetration_m < −gap) or, when `penetration_m` is empty
+/// (a truth without that column), when f_n falls below `contact_off_n`.
+/// `t_s`, `f_n_n` and a non-empty `penetration_m` have one entry per row.
+ContactEvents detect_contacts(std::span<const double> t_s, std::span<const double> f_n_n,
+                              std::span<const double> penetration_m, const MeasureConfig& config);
+
+/// Where the controller's phases change, and its constrained interval.
+struct PhaseWindows {
+  double constrained_start_s = -1.0;  ///< first cycle in "constrained" (after row 0); −1: none
+  double constrained_end_s = -1.0;    ///< last cycle in "constrained"
+  std::vector<std::string> switches;  ///< "t=1.234 free->transition", one per change
+};
+
+/// Scans the controller's `phase` column (one entry per cycle at `t_s`).
+/// Row 0 only serves as the phase before row 1 (the loop never starts
+/// constrained).
+PhaseWindows find_phase_windows(std::span<const double> t_s, std::span<const std::string> phase);
+
+/// End of the impact window [s]: constrained start + steady_after_s, or,
+/// without a constrained phase, first contact + impact_window_s.
+double impact_window_end_s(const PhaseWindows& phases, double first_contact_s,
+                           const MeasureConfig& config);
+
+/// Largest `values[i]` with `from_s` ≤ t_s[i] ≤ `to_s`, and never below 0
+/// (0 when no sample lies in the window). Used for both peak forces [N].
+double peak_in_window(std::span<const double> t_s, std::span<const double> values, double from_s,
+                      double to_s);
+
+/// Contact losses strictly before `end_s` (the end of the constrained phase,
+/// or of the run): leaving the surface at B is not a bounce.
+int count_bounces(std::span<const double> loss_times_s, double end_s);
+
+/// The statistics of the steady constrained phase.
+struct SteadyStatistics {
+  std::size_t samples = 0;
+  double force_mean_n = 0.0;
+  double force_std_n = 0.0;            ///< population standard deviation of f_n
+  double force_rms_error_n = 0.0;      ///< rms(f_n − f_nd)
+  double tangential_rms_error_m = 0.0; ///< rms(e_t)
+  double normal_rms_error_m = 0.0;     ///< rms(e_n)
+};
+
+/// The steady window [s]: steady_after_s after entering constrained motion
+/// to steady_end_margin_s before leaving it.
+struct TimeWindow {
+  double from_s = 0.0;
+  double to_s = 0.0;
+};
+TimeWindow steady_window(const PhaseWindows& phases, const MeasureConfig& config);
+
+/// Statistics over the cycles in "constrained" with `window.from_s` ≤ t ≤
+/// `window.to_s` (all zero when there are none). Columns one per cycle.
+SteadyStatistics steady_statistics(std::span<const double> t_s, std::span<const std::string> phase,
+                                   std::span<const double> f_n_n, std::span<const double> e_t_m,
+                                   std::span<const double> e_n_m, TimeWindow window,
+                                   double f_nd_n);
+
+/// Root mean square of `v` (0 for no samples).
+double rms(std::span<const double> v);
+
+/// What the finished profile says: removed volume and deviation from target.
+struct ProfileMetrics {
+  double removed_volume_m3 = 0.0;
+  double max_deviation_m = 0.0;  ///< max |final − target| over worked cells
+  double rms_deviation_m = 0.0;  ///< rms(final − target) over worked cells
+};
+
+/// The profile's columns (one entry per cell, x ascending) and edge width.
+struct ProfileColumns {
+  std::span<const double> x_m, initial_height_m, final_height_m, target_height_m, worked;
+  double width_m = 0.0;
+};
+
+/// Removed volume = Σ (initial − final) · dx · width, dx the distance to the
+/// next cell (the last cell: to the previous one; a single cell: 0); the
+/// deviations over the cells with worked > 0.5.
+ProfileMetrics profile_metrics(const ProfileColumns& profile);
 
 /// Computes the summary from the controller's per-cycle CSV, the plant's
 /// ground-truth CSV and (optional) finished profile CSV. Throws

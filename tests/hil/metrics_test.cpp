@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 using namespace hil::runner;
 
@@ -96,4 +98,126 @@ TEST(Metrics, MissingColumnIsNamed) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("phase"), std::string::npos);
   }
+}
+
+// --- The steps of compute_summary, on small hand-made columns ---------------
+
+TEST(MetricsSteps, ContactWithoutPenetrationIsLostBelowTheOffForce) {
+  const std::vector<double> t = {0, 1, 2, 3, 4, 5, 6};
+  const std::vector<double> f = {0, 3, 0.1, 0.1, 3, 2.5, 0};
+  MeasureConfig cfg;  // on 2 N, off 0.5 N
+  const auto c = detect_contacts(t, f, {}, cfg);
+  EXPECT_DOUBLE_EQ(c.first_contact_s, 1.0);
+  EXPECT_EQ(c.loss_times_s, (std::vector<double>{2, 6}));  // 0.1 N < 0.5 N at t = 2
+}
+
+TEST(MetricsSteps, ContactWithPenetrationIsLostOnlyBeyondTheGap) {
+  const std::vector<double> t = {0, 1, 2, 3, 4, 5, 6};
+  const std::vector<double> f = {0, 3, 0.1, 0.1, 3, 2.5, 0};
+  const std::vector<double> pen = {-1e-3, 1e-6, -5e-6, -2e-5, 1e-6, 0, -1e-3};
+  MeasureConfig cfg;  // gap 10 µm: 5 µm apart at t = 2 is still contact, 20 µm at t = 3 is not
+  const auto c = detect_contacts(t, f, pen, cfg);
+  EXPECT_DOUBLE_EQ(c.first_contact_s, 1.0);
+  EXPECT_EQ(c.loss_times_s, (std::vector<double>{3, 6}));
+  const std::vector<double> none(7, 0.0);
+  const auto never = detect_contacts(t, none, {}, cfg);
+  EXPECT_DOUBLE_EQ(never.first_contact_s, -1.0);
+  EXPECT_TRUE(never.loss_times_s.empty());
+}
+
+TEST(MetricsSteps, PhaseWindowsListSwitchesAndTheConstrainedInterval) {
+  const std::vector<double> t = {0, 0.004, 0.008, 0.012, 0.016, 0.020};
+  const std::vector<std::string> phase = {"free", "free", "transition", "constrained", "constrained", "free"};
+  const auto w = find_phase_windows(t, phase);
+  EXPECT_DOUBLE_EQ(w.constrained_start_s, 0.012);
+  EXPECT_DOUBLE_EQ(w.constrained_end_s, 0.016);
+  EXPECT_EQ(w.switches, (std::vector<std::string>{"t=0.008 free->transition", "t=0.012 transition->constrained",
+                                                  "t=0.02 constrained->free"}));
+  const std::vector<std::string> free_only(6, "free");
+  const auto none = find_phase_windows(t, free_only);
+  EXPECT_DOUBLE_EQ(none.constrained_start_s, -1.0);
+  EXPECT_TRUE(none.switches.empty());
+}
+
+TEST(MetricsSteps, ImpactWindowEndsAtTheSteadyPhaseOrAfterTheImpactWindow) {
+  MeasureConfig cfg;
+  cfg.steady_after_s = 1.0;
+  cfg.impact_window_s = 0.5;
+  PhaseWindows w;
+  w.constrained_start_s = 2.0;
+  EXPECT_DOUBLE_EQ(impact_window_end_s(w, 1.5, cfg), 3.0);
+  w.constrained_start_s = -1.0;
+  EXPECT_DOUBLE_EQ(impact_window_end_s(w, 1.5, cfg), 2.0);
+}
+
+TEST(MetricsSteps, PeakIsTheLargestValueInTheClosedWindowAndNeverNegative) {
+  const std::vector<double> t = {0, 1, 2, 3};
+  const std::vector<double> v = {5, -1, 7, 9};
+  EXPECT_DOUBLE_EQ(peak_in_window(t, v, 1, 2), 7.0);  // bounds included, 5 and 9 outside
+  EXPECT_DOUBLE_EQ(peak_in_window(t, v, 1, 1), 0.0);  // only −1 inside
+  EXPECT_DOUBLE_EQ(peak_in_window(t, v, 10, 20), 0.0);
+}
+
+TEST(MetricsSteps, BouncesAreLossesStrictlyBeforeTheEnd) {
+  const std::vector<double> losses = {1.0, 2.0, 3.0};
+  EXPECT_EQ(count_bounces(losses, 3.0), 2);  // leaving at the end is not a bounce
+  EXPECT_EQ(count_bounces(losses, 10.0), 3);
+  EXPECT_EQ(count_bounces({}, 10.0), 0);
+}
+
+TEST(MetricsSteps, SteadyWindowIsInsetFromTheConstrainedInterval) {
+  MeasureConfig cfg;
+  cfg.steady_after_s = 1.0;
+  cfg.steady_end_margin_s = 0.2;
+  PhaseWindows w;
+  w.constrained_start_s = 1.2;
+  w.constrained_end_s = 3.0;
+  const auto win = steady_window(w, cfg);
+  EXPECT_DOUBLE_EQ(win.from_s, 2.2);
+  EXPECT_DOUBLE_EQ(win.to_s, 2.8);
+}
+
+TEST(MetricsSteps, SteadyStatisticsUseOnlyConstrainedCyclesInTheWindow) {
+  // Rows 1-4 count; row 0 is before the window, row 5 is in it but free.
+  const std::vector<double> t = {0, 1, 2, 3, 4, 5};
+  const std::vector<std::string> phase = {"constrained", "constrained", "constrained",
+                                          "constrained", "constrained", "free"};
+  const std::vector<double> fn = {1000, 44, 46, 43, 47, 1000};
+  const std::vector<double> et = {1, 0.001, -0.001, 0.001, -0.001, 1};
+  const std::vector<double> en = {1, 0.003, 0, 0, 0.004, 1};
+  const auto s = steady_statistics(t, phase, fn, et, en, {1.0, 5.0}, 45.0);
+  EXPECT_EQ(s.samples, 4u);
+  EXPECT_NEAR(s.force_mean_n, 45.0, 1e-12);
+  EXPECT_NEAR(s.force_std_n, std::sqrt(2.5), 1e-12);        // (1 + 1 + 4 + 4) / 4
+  EXPECT_NEAR(s.force_rms_error_n, std::sqrt(2.5), 1e-12);  // mean is f_nd here
+  EXPECT_NEAR(s.tangential_rms_error_m, 0.001, 1e-15);
+  EXPECT_NEAR(s.normal_rms_error_m, 0.0025, 1e-15);         // sqrt((9 + 16) / 4) mm
+  const auto shifted = steady_statistics(t, phase, fn, et, en, {1.0, 5.0}, 44.0);
+  EXPECT_NEAR(shifted.force_rms_error_n, std::sqrt(3.5), 1e-12);  // (0 + 4 + 1 + 9) / 4
+  const auto empty = steady_statistics(t, phase, fn, et, en, {10.0, 20.0}, 45.0);
+  EXPECT_EQ(empty.samples, 0u);
+  EXPECT_EQ(empty.force_mean_n, 0.0);
+}
+
+TEST(MetricsSteps, RmsOfSamples) {
+  EXPECT_NEAR(rms(std::vector<double>{3, 4}), std::sqrt(12.5), 1e-15);
+  EXPECT_EQ(rms(std::vector<double>{}), 0.0);
+}
+
+TEST(MetricsSteps, ProfileVolumeAndDeviationOverWorkedCells) {
+  const std::vector<double> x = {0, 0.01, 0.03};
+  const std::vector<double> h0 = {1e-3, 1e-3, 1e-3};
+  const std::vector<double> h1 = {0.8e-3, 0.5e-3, 1e-3};
+  const std::vector<double> target = {0.7e-3, 0.6e-3, 0.0};  // cell 3 unworked: its target is ignored
+  const std::vector<double> worked = {1, 1, 0};
+  ProfileColumns p{x, h0, h1, target, worked, 0.002};
+  const auto m = profile_metrics(p);
+  // dx = 0.01, 0.02, 0.02 (last cell: to the previous one)
+  EXPECT_NEAR(m.removed_volume_m3, (0.2e-3 * 0.01 + 0.5e-3 * 0.02) * 0.002, 1e-20);
+  EXPECT_NEAR(m.max_deviation_m, 1e-4, 1e-15);
+  EXPECT_NEAR(m.rms_deviation_m, 1e-4, 1e-15);
+  const std::vector<double> one = {0.0}, worked_one = {1}, h0_one = {1e-3}, h1_one = {0.5e-3};
+  const auto single = profile_metrics({one, h0_one, h1_one, h1_one, worked_one, 0.002});
+  EXPECT_EQ(single.removed_volume_m3, 0.0);  // one cell has no length
+  EXPECT_EQ(single.max_deviation_m, 0.0);
 }
