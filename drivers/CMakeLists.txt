@@ -7,9 +7,10 @@ add_subdirectory(ati)      # ATI Net CAN OEM F/T sensor protocol, device and mas
 add_subdirectory(rt)       # hand-off from the cyclic loops to writer threads
 add_subdirectory(config)   # strict TOML scenario reading (hil::config; not part of hil::drivers)
 add_subdirectory(cell)     # a cell's devices as data, shared by plant and controller (hil::cell)
+add_subdirectory(process)  # child programs and shell quoting (runner, vcan tests)
 
 add_library(hil_drivers INTERFACE)
-foreach(module error can canopen cia402 ati rt)
+foreach(module error can canopen cia402 ati rt process)
   if(TARGET hil_${module})
     target_link_libraries(hil_drivers INTERFACE hil_${module})
   endif()

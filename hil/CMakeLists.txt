@@ -2,7 +2,6 @@
 add_library(hil_runner
   lib/bus_load.cpp
   lib/bus_recorder.cpp
-  lib/child_process.cpp
   lib/csv_table.cpp
   lib/metrics.cpp
   lib/scenario.cpp
@@ -11,7 +10,7 @@ add_library(hil_runner
   runner/sweep_command.cpp
 )
 hil_library_includes(hil_runner hil/lib hil/runner)
-target_link_libraries(hil_runner PUBLIC hil::can tomlplusplus::tomlplusplus PRIVATE hil::config spdlog::spdlog)
+target_link_libraries(hil_runner PUBLIC hil::can hil::error hil::process tomlplusplus::tomlplusplus PRIVATE hil::config spdlog::spdlog)
 target_compile_definitions(hil_runner PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_library(hil::runner ALIAS hil_runner)
 

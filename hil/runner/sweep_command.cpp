@@ -16,7 +16,7 @@
 #include <toml++/toml.h>
 
 #include "drivers/config/toml_file.hpp"
-#include "hil/lib/child_process.hpp"
+#include "drivers/process/child_process.hpp"
 #include "hil/runner/paper_tables.hpp"
 #include "hil/runner/run_command.hpp"
 

@@ -17,7 +17,7 @@ hil_library_includes(can_test_support tests/drivers/can)
 add_executable(can_vcan_tests
   socketcan_vcan_test.cpp
 )
-target_link_libraries(can_vcan_tests PRIVATE hil::can can_test_support GTest::gtest_main Threads::Threads)
+target_link_libraries(can_vcan_tests PRIVATE hil::can hil::process can_test_support GTest::gtest_main Threads::Threads)
 gtest_discover_tests(can_vcan_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS vcan)
 
 # Benchmarks (not tests): build/bin/bench_can_frame (text form speed) and
