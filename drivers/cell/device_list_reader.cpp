@@ -61,13 +61,31 @@ std::vector<DriveSpec> read_drives(const Section& dev, const std::string& source
 }  // namespace
 
 const std::set<std::string>& device_list_keys() {
-  static const std::set<std::string> keys{"drive", "master_node_id", "sensor_kind", "sensor_base", "sensor_streaming"};
+  static const std::set<std::string> keys{"drive",           "master_node_id",  "sensor_kind",
+                                          "sensor_base",     "sensor_streaming", "drive1_node_id",
+                                          "drive2_node_id",  "rated_torque_nm", "torque_limit_nm",
+                                          "counts_per_rev"};  // the last five only to refuse them by name
   return keys;
 }
+
+namespace {
+
+// The keys of the two-drive layout before the device list; refused with
+// the way to say it now, so an old file cannot silently talk to the wrong
+// nodes.
+void refuse_old_layout(const Section& dev) {
+  for (const char* key : {"drive1_node_id", "drive2_node_id", "rated_torque_nm", "torque_limit_nm", "counts_per_rev"})
+    if (dev.has(key))
+      dev.fail(key, "the drives are a list now: give one [[devices.drive]] table per joint with node_id, "
+                    "rated_torque_nm, torque_limit_nm, counts_per_rev (docs/architecture.md)");
+}
+
+}  // namespace
 
 DeviceList read_device_list(const toml::table& root, const std::string& source, std::string_view robot_model) {
   DeviceList d = robot_devices(robot_model);
   const Section dev(root, "devices", source, false);
+  refuse_old_layout(dev);
   d.drives = read_drives(dev, source, d.drives);
   d.master_node_id = static_cast<std::uint8_t>(dev.integer("master_node_id", d.master_node_id, 1, 127));
   try {

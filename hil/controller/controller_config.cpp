@@ -70,11 +70,17 @@ ControllerProgramConfig from_table(const toml::table& root, const std::string& s
   cfg.pagilla = read_pagilla_law_config(root, source, ctl);
   cfg.devices.tare_samples = static_cast<int>(ctl.integer("tare_samples", cfg.devices.tare_samples, 0, 10000));
   ctl.finish();
+  std::unique_ptr<hil::control::CellLaw> law;
   try {
-    make_law(cfg);  // the law's own checks (gains, trajectory)
+    law = make_law(cfg);  // the law's own checks (gains, trajectory)
   } catch (const std::exception& e) {
     throw std::runtime_error(source + ": " + e.what());
   }
+  if (law->joint_count() != cfg.devices.list.drives.size())
+    throw std::runtime_error(source + ": devices.drive: the " + cfg.robot_model + " law commands " +
+                             std::to_string(law->joint_count()) + " joints but the device list has " +
+                             std::to_string(cfg.devices.list.drives.size()) +
+                             " drives; give one [[devices.drive]] per joint");
   return cfg;
 }
 

@@ -9,6 +9,7 @@ add_executable(control_unit_tests
   arm2link_dynamics_test.cpp
   arm2link_kinematics_test.cpp
   constrained_motion_law_test.cpp
+  pagilla_law_test.cpp
   phase_supervisor_test.cpp
   straight_constraint_test.cpp
   surface_finishing_controller_test.cpp

@@ -2,7 +2,7 @@ add_executable(hil_unit_tests bus_load_test.cpp metrics_test.cpp scenario_test.c
 target_link_libraries(hil_unit_tests PRIVATE hil::runner GTest::gtest_main)
 gtest_discover_tests(hil_unit_tests DISCOVERY_MODE PRE_TEST)
 
-add_executable(controller_config_tests controller_config_test.cpp sensor_frame_test.cpp cycle_log_test.cpp)
+add_executable(controller_config_tests controller_config_test.cpp cycle_log_test.cpp cell_hardware_test.cpp)
 target_link_libraries(controller_config_tests PRIVATE hil_controller_lib GTest::gtest_main)
 gtest_discover_tests(controller_config_tests DISCOVERY_MODE PRE_TEST)
 

@@ -66,13 +66,16 @@ void BM_LockstepRunInProcess(benchmark::State& state) {
       error = std::string("bring-up failed: ") + e.what();
     }
     double f_n_sum = 0.0;  // the run must do the task: f_n regulated at 45 N
+    const auto layout = loop.log_layout();
+    std::size_t f_n_index = 0;
+    while (std::strcmp(layout.signals[f_n_index].name, "f_n_n") != 0) ++f_n_index;
     long f_n_count = 0;
     hil::controller::LoopResult res;
     if (error.empty()) {
       const std::atomic<bool> never{false};
       res = loop.run(never, nullptr, [&](const hil::controller::CycleRecord& r, double task_t_s) {
         if (std::strcmp(r.phase, "constrained") == 0 && task_t_s > 3.5 && task_t_s < 4.8) {
-          f_n_sum += r.f_n_n;
+          f_n_sum += r.signals[f_n_index];
           ++f_n_count;
         }
       });
@@ -83,7 +86,7 @@ void BM_LockstepRunInProcess(benchmark::State& state) {
     const long cycles = res.cycles;
     stop = true;
     plant.join();
-    if (error.empty() && !(f_n_count > 0 && std::abs(f_n_sum / f_n_count - cfg.control.constrained.f_nd_n) < 5.0))
+    if (error.empty() && !(f_n_count > 0 && std::abs(f_n_sum / f_n_count - cfg.pagilla.controller.constrained.f_nd_n) < 5.0))
       error = "the run did not regulate f_n near f_nd in the constrained phase";
     if (!error.empty()) {
       state.SkipWithError(error.c_str());

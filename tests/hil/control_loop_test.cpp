@@ -56,9 +56,11 @@ TEST(ControlLoop, RunsTheFollowingTaskAgainstThePlantAndLogsEveryCycle) {
   const auto cfg = lockstep_config();
   ControlLoop loop(*cell.ctl_bus, cfg, "loopback");
   loop.bring_up();
-  EXPECT_EQ(loop.sensor_info().serial, "FTEMU001");
+  EXPECT_NE(loop.sensor_identity().find("serial 'FTEMU001'"), std::string::npos) << loop.sensor_identity();
   const std::string log_path = "/tmp/control_loop_test_" + std::to_string(::getpid()) + ".csv";
-  CycleLog log(log_path);
+  CycleLog log(log_path, loop.log_layout());
+  std::size_t f_n_index = 0;
+  while (std::strcmp(loop.log_layout().signals[f_n_index].name, "f_n_n") != 0) ++f_n_index;
   double f_n_sum = 0.0, last_task_t = -1.0;
   long f_n_count = 0, observed = 0;
   bool monotonic = true;
@@ -68,18 +70,21 @@ TEST(ControlLoop, RunsTheFollowingTaskAgainstThePlantAndLogsEveryCycle) {
     if (task_t_s < last_task_t) monotonic = false;
     last_task_t = task_t_s;
     if (std::strcmp(r.phase, "constrained") == 0 && task_t_s > 3.5 && task_t_s < 4.8) {
-      f_n_sum += r.f_n_n;
+      f_n_sum += r.signals[f_n_index];
       ++f_n_count;
     }
   });
-  ASSERT_EQ(res.exit_code, 0) << res.fault;
+  ASSERT_EQ(exit_code(res), 0) << res.fault;
   EXPECT_TRUE(res.fault.empty());
+  // The law's phase switches come back with the result (no logging in the cycle).
+  ASSERT_FALSE(res.events.empty());
+  EXPECT_NE(std::string(res.events.front().c_str()).find("->"), std::string::npos) << res.events.front().c_str();
   EXPECT_EQ(res.cycles, res.total_cycles);
   EXPECT_EQ(observed, res.cycles);
   EXPECT_TRUE(monotonic);
   EXPECT_EQ(res.overruns, 0);  // lockstep: no deadline but the feedback's
   ASSERT_GT(f_n_count, 200);
-  EXPECT_NEAR(f_n_sum / static_cast<double>(f_n_count), cfg.control.constrained.f_nd_n, 1.0);
+  EXPECT_NEAR(f_n_sum / static_cast<double>(f_n_count), cfg.pagilla.controller.constrained.f_nd_n, 1.0);
   // Every cycle is in the log behind the header (the run closed it).
   std::ifstream in(log_path);
   long lines = 0;
@@ -108,10 +113,11 @@ TEST(ControlLoop, LockstepRunsOfAScenarioAreIdenticalCycleForCycle) {
     ControlLoop loop(*cell.ctl_bus, cfg, "loopback");
     loop.bring_up();
     const std::atomic<bool> stop{false};
+    const auto layout = loop.log_layout();
     const auto res = loop.run(stop, nullptr, [&](const CycleRecord& r, double) {
-      rows.push_back(physics_columns(CycleLog::format(r)));
+      rows.push_back(physics_columns(layout.format(r)));
     });
-    ASSERT_EQ(res.exit_code, 0) << res.fault;
+    ASSERT_EQ(exit_code(res), 0) << res.fault;
     // The task's first cycle answers SYNC number lockstep_start_sync, however
     // many SYNCs the bring-up took: t_s = (that number - 1) T.
     ASSERT_FALSE(rows.empty());
@@ -134,7 +140,7 @@ TEST(ControlLoop, APlantThatStopsAnsweringIsAFaultNamingTheDrives) {
   const auto res = loop.run(stop, nullptr, [&](const CycleRecord&, double task_t_s) {
     if (task_t_s >= 1.0 && !cell.plant_stop) cell.plant_stop = true;  // the plant dies at t = 1 s
   });
-  EXPECT_EQ(res.exit_code, 1);
+  EXPECT_EQ(exit_code(res), 1);
   EXPECT_NE(res.fault.find("no TPDO from drive(s) 1 2"), std::string::npos) << res.fault;
   EXPECT_NE(res.fault.find("loopback"), std::string::npos) << res.fault;
   EXPECT_LT(res.cycles, res.total_cycles);
@@ -151,7 +157,7 @@ TEST(ControlLoop, StopEndsTheRunCleanly) {
   const auto res = loop.run(stop, nullptr, [&](const CycleRecord&, double task_t_s) {
     if (task_t_s >= 0.5) stop = true;  // SIGINT, as the program's handler sets it
   });
-  EXPECT_EQ(res.exit_code, 130);
+  EXPECT_EQ(exit_code(res), 130);
   EXPECT_NE(res.fault.find("interrupted"), std::string::npos) << res.fault;
   cell.stop_plant();
   EXPECT_TRUE(cell.host.drives_stopped());
@@ -164,7 +170,7 @@ TEST(ControlLoop, RunningWithoutBringUpIsAFaultNotACrash) {
   ControlLoop loop(*bus, lockstep_config(), "loopback");
   const std::atomic<bool> stop{false};
   const auto res = loop.run(stop, nullptr);
-  EXPECT_EQ(res.exit_code, 1);
+  EXPECT_EQ(exit_code(res), 1);
   EXPECT_NE(res.fault.find("bring_up"), std::string::npos) << res.fault;
 }
 

@@ -3,6 +3,8 @@
 #include "hil/controller/controller_config.hpp"
 
 #include <gtest/gtest.h>
+
+#include "control/pagilla_law.hpp"
 #include <unistd.h>
 
 #include <filesystem>
@@ -34,11 +36,24 @@ TEST(ControllerConfig, AnEmptyFileGivesTheDocumentedDefaults) {
   EXPECT_DOUBLE_EQ(c.pacing.period_s, 0.004);
   EXPECT_EQ(c.pacing.max_late_cycles, 2);
   EXPECT_EQ(c.pacing.drive_sync_timeout_periods, 0);
-  EXPECT_DOUBLE_EQ(c.control.constrained.f_nd_n, 45.0);
-  EXPECT_DOUBLE_EQ(c.control.transition.sgn_boundary_rad_s, 0.1);
+  EXPECT_DOUBLE_EQ(c.pagilla.controller.constrained.f_nd_n, 45.0);
+  EXPECT_DOUBLE_EQ(c.pagilla.controller.transition.sgn_boundary_rad_s, 0.1);
+  EXPECT_DOUBLE_EQ(c.pagilla.controller.tangent_sign, -1.0);
   EXPECT_EQ(c.devices.drive_heartbeat_timeout_ms, 1000);  // lockstep
+  // The controller's own model of the cell: the nominal one.
+  EXPECT_EQ(c.robot_model, "pagilla");
+  EXPECT_DOUBLE_EQ(c.pagilla.controller.geometry.l1_m, 0.5);
+  EXPECT_DOUBLE_EQ(c.pagilla.controller.geometry.l2_m, 0.4);
+  EXPECT_DOUBLE_EQ(c.pagilla.tool_radius_m, 0.005);
+  EXPECT_DOUBLE_EQ(c.pagilla.sensor_mount_angle_rad, 0.0);
+  EXPECT_DOUBLE_EQ(c.pagilla.controller.trajectory.surface_y_m, 0.55);
   // The tool centre follows the nominal surface offset by the 5 mm radius.
-  EXPECT_NEAR(c.control.trajectory.surface_y_m, 0.55 - 0.005, 1e-12);
+  EXPECT_NEAR(hil::control::PagillaLaw::centre_config(c.pagilla).trajectory.surface_y_m, 0.55 - 0.005, 1e-12);
+  // The robot's devices: two drives (nodes 1, 2), the ATI board at 0x01.
+  ASSERT_EQ(c.devices.list.drives.size(), 2u);
+  EXPECT_EQ(c.devices.list.drives[0].node_id, 1);
+  EXPECT_EQ(c.devices.list.drives[1].node_id, 2);
+  EXPECT_EQ(c.devices.list.sensor.base, 0x01);
 }
 
 TEST(ControllerConfig, ValuesComeFromTheFile) {
@@ -46,15 +61,20 @@ TEST(ControllerConfig, ValuesComeFromTheFile) {
                                               "[pacing]\nmode = \"realtime\"\nperiod_s = 0.001\n"
                                               "drive_sync_timeout_periods = 25\n"
                                               "[controller]\nf_nd_n = 15\nlambda_p_per_s = [30, 25]\n"
-                                              "[tool]\nradius_m = 0.01\n"));
+                                              "[tool]\nradius_m = 0.01\n"
+                                              "[control_model]\ntool_radius_m = 0.008\nsensor_mount_angle_rad = 0.1\n"));
   EXPECT_TRUE(c.pacing.realtime);
   EXPECT_DOUBLE_EQ(c.pacing.period_s, 0.001);
   EXPECT_EQ(c.pacing.drive_sync_timeout_periods, 25);
-  EXPECT_DOUBLE_EQ(c.control.constrained.f_nd_n, 15.0);
-  EXPECT_DOUBLE_EQ(c.control.constrained.Lambda_p(0, 0), 30.0);
-  EXPECT_DOUBLE_EQ(c.control.constrained.Lambda_p(1, 1), 25.0);
+  EXPECT_DOUBLE_EQ(c.pagilla.controller.constrained.f_nd_n, 15.0);
+  EXPECT_DOUBLE_EQ(c.pagilla.controller.constrained.Lambda_p(0, 0), 30.0);
+  EXPECT_DOUBLE_EQ(c.pagilla.controller.constrained.Lambda_p(1, 1), 25.0);
   EXPECT_EQ(c.devices.drive_heartbeat_timeout_ms, 150);  // realtime default
-  EXPECT_NEAR(c.control.trajectory.surface_y_m, 0.55 - 0.01, 1e-12);
+  // The controller never reads the plant's true tool radius (tool.radius_m):
+  // its model says 8 mm, so a calibration error can be simulated.
+  EXPECT_DOUBLE_EQ(c.pagilla.tool_radius_m, 0.008);
+  EXPECT_DOUBLE_EQ(c.pagilla.sensor_mount_angle_rad, 0.1);
+  EXPECT_NEAR(hil::control::PagillaLaw::centre_config(c.pagilla).trajectory.surface_y_m, 0.55 - 0.008, 1e-12);
 }
 
 TEST(ControllerConfig, AMistypedKeyIsNamedWithTheNearestKnownKey) {
@@ -71,8 +91,17 @@ TEST(ControllerConfig, BadValuesNameTheKeyAndTheProblem) {
             std::string::npos);
   EXPECT_NE(error_of("[controller]\nlambda_p_per_s = [1, 2, 3]\n").find("expected 2 numbers, got 3"),
             std::string::npos);
-  EXPECT_NE(error_of("[devices]\ndrive1_node_id = 2\n").find("devices.drive2_node_id: must differ"),
-            std::string::npos);
+  EXPECT_NE(error_of("[[devices.drive]]\nnode_id = 2\n[[devices.drive]]\nnode_id = 2\n")
+                .find("devices.drive[2].node_id: node 2 is already used by devices.drive[1].node_id"),
+            std::string::npos)
+      << error_of("[[devices.drive]]\nnode_id = 2\n[[devices.drive]]\nnode_id = 2\n");
+  EXPECT_NE(error_of("[devices]\ndrive1_node_id = 2\n").find("[[devices.drive]]"), std::string::npos)
+      << error_of("[devices]\ndrive1_node_id = 2\n");
+  EXPECT_NE(error_of("[[devices.drive]]\nnode_id = 3\n").find("the pagilla law commands 2 joints"), std::string::npos)
+      << error_of("[[devices.drive]]\nnode_id = 3\n");
+  EXPECT_NE(error_of("[robot]\nmodel = \"scara\"\n").find("robot.model: \"scara\" is not one of \"pagilla\""),
+            std::string::npos)
+      << error_of("[robot]\nmodel = \"scara\"\n");
   EXPECT_NE(error_of("[pacing]\nperiod_s = \"4 ms\"\n").find("pacing.period_s: expected a number, got a string"),
             std::string::npos);
 }

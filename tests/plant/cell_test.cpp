@@ -17,7 +17,7 @@ using testing::torque_for_tool_force;
 
 struct Collect : TruthSink {
   std::vector<std::string> rows;
-  void record(const TruthSample& s) noexcept override { rows.push_back(TruthCsvWriter::format(s)); }
+  void record(const TruthSample& s) noexcept override { rows.push_back(TruthCsvWriter::format(s, 2)); }
 };
 
 // A run with impacts, contact, process and sensor noise: returns every truth
@@ -70,7 +70,7 @@ TEST(Cell, PeriodThatIsNotAWholeNumberOfStepsIsRejected) {
 
 TEST(Cell, SaturatedTorqueIsWhatMovesTheArm) {
   PlantConfig c = quiet_config(0.0, 0.05);
-  for (auto& d : c.devices.drives) d.torque_time_constant_s = 0.0;
+  c.devices.torque_time_constant_s = 0.0;
   Cell a(c), b(c);
   const std::array<double, 2> big{400.0, 0.0}, limit{245.0, 0.0};
   a.set_torque_commands(big);

@@ -125,7 +125,7 @@ TEST_P(ImpactPeak, OdeCellMatchesOneDofModel) {
   c.workpiece.rigidity = high ? Rigidity::kHigh : Rigidity::kNormal;
   c.workpiece.friction_mu = 0.0;
   c.sim.truth_period_s = c.sim.step_s;  // the truth row's window max sees every sub-step
-  for (auto& d : c.devices.drives) d.torque_time_constant_s = 0.0;  // the push acts at once, as in the model
+  c.devices.torque_time_constant_s = 0.0;  // the push acts at once, as in the model
   Cell cell(c);
   PeakSink sink;
   cell.set_truth_sink(&sink);

@@ -23,18 +23,21 @@ TEST(PlantConfig, EmptyFileGivesTheCellMdDefaults) {
   const PlantConfig c = parse_plant_config("", "s.toml");
   EXPECT_DOUBLE_EQ(c.workpiece.surface_y_m, 0.55);
   EXPECT_DOUBLE_EQ(c.workpiece.zeta_m, 0.0);
-  EXPECT_DOUBLE_EQ(c.devices.drives[0].torque_limit_nm, 245.0);
-  EXPECT_DOUBLE_EQ(c.devices.drives[1].torque_limit_nm, 40.0);
-  EXPECT_DOUBLE_EQ(c.devices.drives[0].counts_per_rev, 156400.0);
+  EXPECT_EQ(c.robot.model, "pagilla");
+  ASSERT_EQ(c.devices.list.drives.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.devices.drive_params(0).torque_limit_nm, 245.0);
+  EXPECT_DOUBLE_EQ(c.devices.drive_params(1).torque_limit_nm, 40.0);
+  EXPECT_DOUBLE_EQ(c.devices.drive_params(0).counts_per_rev, 156400.0);
+  EXPECT_DOUBLE_EQ(c.devices.drive_params(1).torque_time_constant_s, 0.001);
   EXPECT_DOUBLE_EQ(c.sim.step_s, 1e-4);
   EXPECT_DOUBLE_EQ(c.sim.period_s, 0.004);
   EXPECT_DOUBLE_EQ(c.workpiece.workpiece_stiffness_n_per_m(), kNormalRigidityStiffness_n_per_m);
   // start at C = (0.20, 0.35) with q2 > 0
-  const double x = 0.5 * std::cos(c.q0_rad[0]) + 0.4 * std::cos(c.q0_rad[0] + c.q0_rad[1]);
-  const double y = 0.5 * std::sin(c.q0_rad[0]) + 0.4 * std::sin(c.q0_rad[0] + c.q0_rad[1]);
+  const double x = 0.5 * std::cos(c.robot.q0_rad[0]) + 0.4 * std::cos(c.robot.q0_rad[0] + c.robot.q0_rad[1]);
+  const double y = 0.5 * std::sin(c.robot.q0_rad[0]) + 0.4 * std::sin(c.robot.q0_rad[0] + c.robot.q0_rad[1]);
   EXPECT_NEAR(x, 0.20, 1e-12);
   EXPECT_NEAR(y, 0.35, 1e-12);
-  EXPECT_GT(c.q0_rad[1], 0.0);
+  EXPECT_GT(c.robot.q0_rad[1], 0.0);
 }
 
 TEST(PlantConfig, ReadsTheSectionsItOwns) {
@@ -65,7 +68,7 @@ mode = "realtime"
   EXPECT_EQ(c.process.params.kind, ProcessKind::kGrinding);
   EXPECT_DOUBLE_EQ(c.process.params.xi, 1.5);
   EXPECT_DOUBLE_EQ(c.devices.sensor.cutoff_hz, 150.0);
-  EXPECT_DOUBLE_EQ(c.devices.drives[1].torque_time_constant_s, 0.002);
+  EXPECT_DOUBLE_EQ(c.devices.drive_params(1).torque_time_constant_s, 0.002);
   EXPECT_DOUBLE_EQ(c.sim.period_s, 0.001);
 }
 
@@ -75,8 +78,6 @@ TEST(PlantConfig, AcceptsTheControllersKeysInSharedSections) {
 link1_length_m = 0.5
 link2_length_m = 0.4
 [devices]
-drive1_node_id = 1
-drive2_node_id = 2
 master_node_id = 127
 sensor_base = 1
 sensor_streaming = false
@@ -102,7 +103,8 @@ TEST(PlantConfig, WrongTypeNamesTheKeyAndTheType) {
   const std::string e = error_of("[workpiece]\nzeta_m = \"2.5 mm\"\n");
   EXPECT_NE(e.find("workpiece.zeta_m: expected a number, got a string"), std::string::npos) << e;
   EXPECT_NE(error_of("[tool]\nkind = \"drill\"\n").find("tool.kind: \"drill\" is not one of"), std::string::npos);
-  EXPECT_NE(error_of("[devices]\ntorque_limit_nm = [245]\n").find("devices.torque_limit_nm: expected 2 numbers"),
+  EXPECT_NE(error_of("[[devices.drive]]\ntorque_limit_nm = \"245\"\n")
+                .find("devices.drive[1].torque_limit_nm: expected a number, got a string"),
             std::string::npos);
 }
 
@@ -114,6 +116,48 @@ TEST(PlantConfig, OutOfRangeValuesAreErrors) {
   EXPECT_NE(error_of("[workpiece]\nrestitution = 1.5\n").find("workpiece.restitution"), std::string::npos);
   EXPECT_NE(error_of("[robot]\nstart_tool_m = [2.0, 0.0]\n").find("outside the reach"), std::string::npos);
   EXPECT_NE(error_of("[workpiece]\nrigidity = \"custom\"\n").find("workpiece.stiffness_n_per_m"), std::string::npos);
+}
+
+TEST(PlantConfig, TheDeviceListIsTheScenariosWhenItGivesOne) {
+  const PlantConfig c = parse_plant_config(R"(
+[[devices.drive]]
+node_id = 5
+rated_torque_nm = 200.0
+torque_limit_nm = 240.0
+counts_per_rev = 100000
+[[devices.drive]]
+node_id = 6
+[devices]
+sensor_base = 0x03
+)",
+                                           "s.toml");
+  ASSERT_EQ(c.devices.list.drives.size(), 2u);
+  EXPECT_EQ(c.devices.list.drives[0].node_id, 5);
+  EXPECT_DOUBLE_EQ(c.devices.list.drives[0].rated_torque_nm, 200.0);
+  EXPECT_DOUBLE_EQ(c.devices.drive_params(0).torque_limit_nm, 240.0);
+  EXPECT_DOUBLE_EQ(c.devices.drive_params(0).counts_per_rev, 100000.0);
+  // An entry not giving a value keeps the robot's default for its joint.
+  EXPECT_EQ(c.devices.list.drives[1].node_id, 6);
+  EXPECT_DOUBLE_EQ(c.devices.drive_params(1).torque_limit_nm, 40.0);
+  EXPECT_EQ(c.devices.list.drives[1].name, "elbow");
+  EXPECT_EQ(c.devices.list.sensor.base, 0x03);
+}
+
+TEST(PlantConfig, ADeviceListThatDoesNotFitTheRobotIsRefused) {
+  const std::string one = error_of("[[devices.drive]]\nnode_id = 1\n");
+  EXPECT_NE(one.find("devices.drive: 1 drives for the pagilla robot's 2 joints"), std::string::npos) << one;
+  const std::string twice = error_of("[[devices.drive]]\nnode_id = 1\n[[devices.drive]]\nnode_id = 1\n");
+  EXPECT_NE(twice.find("devices.drive[2].node_id: node 1 is already used by devices.drive[1].node_id"),
+            std::string::npos)
+      << twice;
+  const std::string master = error_of("[devices]\nmaster_node_id = 2\n");
+  EXPECT_NE(master.find("node 2 is already used by devices.master_node_id"), std::string::npos) << master;
+  const std::string old = error_of("[devices]\ndrive2_node_id = 3\n");
+  EXPECT_NE(old.find("devices.drive2_node_id: the drives are a list now"), std::string::npos) << old;
+  const std::string kind = error_of("[devices]\nsensor_kind = \"jr3\"\n");
+  EXPECT_NE(kind.find("\"jr3\" is not a known force sensor"), std::string::npos) << kind;
+  const std::string model = error_of("[robot]\nmodel = \"scara\"\n");
+  EXPECT_NE(model.find("robot.model: \"scara\" is not one of"), std::string::npos) << model;
 }
 
 TEST(PlantConfig, SyntaxErrorNamesFileLineAndColumn) {

@@ -46,8 +46,8 @@ struct Rig {
 
 PlantConfig free_config() {
   PlantConfig c;
-  c.arm.coulomb_friction_nm = {0.0, 0.0};
-  c.arm.viscous_friction_nm_s_per_rad = {0.0, 0.0};
+  c.robot.pagilla.coulomb_friction_nm = {0.0, 0.0};
+  c.robot.pagilla.viscous_friction_nm_s_per_rad = {0.0, 0.0};
   c.devices.sensor.noise_n = 0.0;
   c.devices.sensor.noise_nm = 0.0;
   return c;
@@ -67,7 +67,7 @@ TEST(PlantHost, HeldElbowTorqueMovesTheArmAsTheDynamicsSay) {
   EXPECT_EQ(r.statusword[1] & 0x6F, 0x27) << "Operation enabled";
   // q̈ = M(q0)⁻¹ τ (Eq. 41, p = 3.25, 0.12, 0.20), from rest; the torque acts
   // one period after it is sent and rises with the 1 ms lag.
-  const double q2 = c.q0_rad[1], c2 = std::cos(q2);
+  const double q2 = c.robot.q0_rad[1], c2 = std::cos(q2);
   Eigen::Matrix2d M;
   M << 3.25 + 0.4 * c2, 0.12 + 0.2 * c2, 0.12 + 0.2 * c2, 0.12;
   const Eigen::Vector2d qdd = M.inverse() * Eigen::Vector2d(0.0, 2.0);
@@ -84,7 +84,7 @@ TEST(PlantHost, PressingTorqueReadsBackAsTheContactForce) {
   PlantConfig c = free_config();
   c.workpiece.friction_mu = 0.0;
   const Eigen::Vector2d q0 = ik(0.0, 0.55 - c.tool.radius_m);  // touching the true surface
-  c.q0_rad = {q0(0), q0(1)};
+  c.robot.q0_rad = {q0(0), q0(1)};
   Rig rig(c);
   rig.master->enable();
   const Eigen::Matrix2d J = jacobian(q0(0), q0(1));

@@ -94,7 +94,7 @@ TEST_F(ChildProcessTest, StopFallsBackToSigkillWhenTheSignalIsIgnored) {
 }
 
 TEST_F(ChildProcessTest, ASignalEndsTheChildWith128PlusItsNumber) {
-  auto child = sh("echo ready; sleep 30");
+  auto child = sh("echo ready; exec sleep 30");  // exec: the signal reaches sleep, not a shell waiting for it
   ASSERT_EQ(child.read_line(5s), std::optional<std::string>("ready"));
   child.signal(SIGINT);
   EXPECT_EQ(child.wait_for(5s), std::optional<int>(128 + SIGINT));
