@@ -22,7 +22,7 @@ enum class CoriolisForm {
   kChristoffel,  ///< Christoffel symbols of the first kind (Ṁ − 2C skew)
 };
 
-/// Link masses and inertias [kg, m, kg·m²]. Defaults: CELL.md.
+/// Link masses and inertias [kg, m, kg·m²]. Defaults: docs/cells/pagilla.md.
 struct Arm2LinkInertia {
   double m1_kg = 15.0;       ///< link 1 mass
   double lc1_m = 0.35;       ///< base joint to link 1 centre of mass
@@ -39,7 +39,7 @@ struct Arm2LinkInertia {
 /// β = (p1, p2, p3) from the link parameters:
 ///   p1 = m1 lc1² + I1 + m2 (l1² + lc2²) + I2,  p2 = m2 lc2² + I2,
 ///   p3 = m2 l1 lc2   [kg·m²].
-/// With the CELL.md defaults this is exactly (3.25, 0.12, 0.20).
+/// With the docs/cells/pagilla.md defaults this is exactly (3.25, 0.12, 0.20).
 /// Throws ConfigError if either argument is invalid. Setup path.
 Vector3 inertial_parameters(const Arm2LinkGeometry& geometry,
                             const Arm2LinkInertia& inertia);

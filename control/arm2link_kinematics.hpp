@@ -1,6 +1,6 @@
 #pragma once
 // Kinematics of the planar two-link arm of Pagilla & Yu (2001), with the
-// link lengths of /work/notes/CELL.md (l1 = 0.50 m, l2 = 0.40 m):
+// link lengths of docs/cells/pagilla.md (l1 = 0.50 m, l2 = 0.40 m):
 //   x = l1 c1 + l2 c12,  y = l1 s1 + l2 s12            (tool tip, world frame W)
 //   J = [[−l1 s1 − l2 s12, −l2 s12], [l1 c1 + l2 c12, l2 c12]]
 //   J̇ = [[−l1 c1 q̇1 − l2 c12 (q̇1+q̇2), −l2 c12 (q̇1+q̇2)],
@@ -12,7 +12,7 @@
 
 namespace hil::control {
 
-/// Link lengths [m]. Defaults: CELL.md.
+/// Link lengths [m]. Defaults: docs/cells/pagilla.md.
 struct Arm2LinkGeometry {
   double l1_m = 0.50;  ///< base joint to elbow joint [m]
   double l2_m = 0.40;  ///< elbow joint to tool tip [m]

@@ -15,13 +15,13 @@ void StraightConstraintParams::validate() const {
   }
   if (tangent_sign != 1.0 && tangent_sign != -1.0) {
     throw ConfigError("StraightConstraintParams.tangent_sign = " + std::to_string(tangent_sign) +
-                      " is invalid: it must be +1 (t = (1, 0), CELL.md) or -1");
+                      " is invalid: it must be +1 (t = (1, 0), docs/cells/pagilla.md) or -1");
   }
   if (!normal.allFinite() || normal.norm() < 1e-9) {
     throw ConfigError("StraightConstraintParams.normal = (" + std::to_string(normal(0)) +
                       ", " + std::to_string(normal(1)) +
                       ") is invalid: it must be a finite non-zero vector "
-                      "(the outward normal of the workpiece, CELL.md (0, -1))");
+                      "(the outward normal of the workpiece, docs/cells/pagilla.md (0, -1))");
   }
 }
 

@@ -1,16 +1,16 @@
 #pragma once
 // A straight workpiece surface as the unilateral constraint of Pagilla & Yu
-// (2001), Section 2, with the CELL.md conventions.
+// (2001), Section 2, with the docs/cells/pagilla.md conventions.
 //
 // Cartesian (world frame W):
 //   n   unit outward normal of the workpiece, pointing from the surface into
-//       free space (toward the robot). CELL.md: n = (0, −1).
+//       free space (toward the robot). docs/cells/pagilla.md: n = (0, −1).
 //   t   unit tangent, t = s·(−n_y, n_x) (n rotated by +90°, times the
-//       tangent_sign s = ±1). CELL.md: s = +1, t = (1, 0), the feed direction.
+//       tangent_sign s = ±1). docs/cells/pagilla.md: s = +1, t = (1, 0), the feed direction.
 //       The grinding relation f_t = ξ f_n (Eq. 17) is measured along this t,
 //       so s fixes the sign meaning of ξ (docs/control.md §Grinding sign).
-//   x_s a point of the surface. CELL.md nominal: (0, y_s) with y_s = 0.55 m.
-//   φ(x) = −nᵀ (x − x_s)      (= y − y_s for CELL.md; φ < 0 free, φ = 0 on
+//   x_s a point of the surface. docs/cells/pagilla.md nominal: (0, y_s) with y_s = 0.55 m.
+//   φ(x) = −nᵀ (x − x_s)      (= y − y_s for docs/cells/pagilla.md; φ < 0 free, φ = 0 on
 //                              the surface, φ > 0 inside the workpiece)  (Eq. 2)
 //   ∇φ = −n.
 // The contact force on the tool is f = n f_n + t f_t (Eq. 3): the surface
@@ -32,11 +32,11 @@
 
 namespace hil::control {
 
-/// Nominal surface: a point on it and its outward normal. Defaults: CELL.md.
+/// Nominal surface: a point on it and its outward normal. Defaults: docs/cells/pagilla.md.
 struct StraightConstraintParams {
   Vector2 surface_point_m = Vector2(0.0, 0.55);  ///< x_s, a point on the line
   Vector2 normal = Vector2(0.0, -1.0);           ///< n (normalised on construction)
-  double tangent_sign = 1.0;  ///< s in t = s·(−n_y, n_x); +1 (CELL.md) or −1
+  double tangent_sign = 1.0;  ///< s in t = s·(−n_y, n_x); +1 (docs/cells/pagilla.md) or −1
 
   /// Throws ConfigError unless all finite, ‖n‖ > 0 and s = ±1. Setup path.
   void validate() const;
@@ -62,7 +62,7 @@ class StraightConstraint {
   bool set_surface_point(const Vector2& x_m) noexcept;
   /// Signed displacement of the current line from the nominal one along n
   /// [m]: nᵀ(x_s − x_s,nominal). Positive when the real surface is closer to
-  /// the robot than nominal (CELL.md ζ > 0).
+  /// the robot than nominal (docs/cells/pagilla.md ζ > 0).
   double offset_from_nominal_m() const noexcept;
   /// Projection of a point onto the line: x + φ(x) n.
   Vector2 project_point(const Vector2& x_m) const noexcept;

@@ -14,7 +14,7 @@ namespace {
 StraightConstraintParams nominal_surface(const ControllerConfig& cfg) {
   StraightConstraintParams c;
   c.surface_point_m = Vector2(0.0, cfg.trajectory.surface_y_m);
-  c.normal = Vector2(0.0, -1.0);  // CELL.md
+  c.normal = Vector2(0.0, -1.0);  // docs/cells/pagilla.md
   c.tangent_sign = cfg.tangent_sign;
   return c;
 }
@@ -51,7 +51,7 @@ void ControllerConfig::validate() const {
     if (!std::isfinite(torque_limit_nm(i)) || torque_limit_nm(i) <= 0.0) {
       throw ConfigError("ControllerConfig.torque_limit_nm[" + std::to_string(i) +
                         "] = " + std::to_string(torque_limit_nm(i)) +
-                        " N·m is invalid: it must be finite and > 0 (CELL.md: 245, 40)");
+                        " N·m is invalid: it must be finite and > 0 (docs/cells/pagilla.md: 245, 40)");
     }
   }
 }

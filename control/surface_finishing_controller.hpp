@@ -17,7 +17,7 @@
 // w = 1 − (10τ³ − 15τ⁴ + 6τ⁵), τ = (t − t_B)/T_BC, so it stays C².
 // Parameter estimates: β̂ adapts in free motion only (frozen in transition
 // and constrained motion, Sec. 3.2/3.4); ξ̂ adapts in constrained motion only.
-// Torques are clamped to torque_limit_nm (CELL.md: 245, 40 N·m).
+// Torques are clamped to torque_limit_nm (docs/cells/pagilla.md: 245, 40 N·m).
 
 #include <cstddef>
 #include <optional>
@@ -34,7 +34,7 @@
 namespace hil::control {
 
 /// Everything the controller needs; all defaults documented in the member
-/// structs (paper gains, CELL.md geometry, 12 s task).
+/// structs (paper gains, docs/cells/pagilla.md geometry, 12 s task).
 struct ControllerConfig {
   Arm2LinkGeometry geometry;
   TrajectoryParams trajectory;     ///< also defines the nominal surface y_s
@@ -59,7 +59,7 @@ struct ControllerConfig {
   /// grinding relation f_t = ξ f_n are taken. Default −1: Pagilla & Yu's t_P
   /// points against the feed (Sec. 5.2: with ξ = 1.5 the grinding force
   /// opposes the motion), as the plant applies it (plant/process_model.hpp);
-  /// +1 is CELL.md's t = (1, 0). See docs/control.md §Grinding sign.
+  /// +1 is docs/cells/pagilla.md's t = (1, 0). See docs/control.md §Grinding sign.
   double tangent_sign = -1.0;
 
   /// Validates every member; throws ConfigError naming the first bad value.

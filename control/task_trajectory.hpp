@@ -1,6 +1,6 @@
 #pragma once
 // Desired task trajectory C–D–A–B–C of Pagilla & Yu (2001), Section 5 / Fig. 3,
-// in the CELL.md frame (surface y = y_s, free side y < y_s, feed along +x):
+// in the docs/cells/pagilla.md frame (surface y = y_s, free side y < y_s, feed along +x):
 //
 //   C→D  free motion home C to D, quintic point-to-point (rest to rest).
 //   D→A  approach: y goes from y_s − standoff to y_s by a quintic with zero
@@ -9,7 +9,7 @@
 //        the same time x accelerates smoothly from rest to the feed speed v
 //        (quintic Hermite, ẋ = v·(3τ² − 2τ³)), so D = (x_A − v T_DA/2, y_s − standoff).
 //   A→B  constant feed x = x_A + v (t − t_A), y = y_s, for v·T_AB metres
-//        (CELL.md). No ramp inside A–B: the feed speed is already v at A.
+//        (docs/cells/pagilla.md). No ramp inside A–B: the feed speed is already v at A.
 //   B→C  leave: y quintic back to y_C (zero velocity/acceleration at B), x
 //        quintic Hermite from (x_B, v, 0) to (x_C, 0, 0).
 //   after t_total: hold at C.
@@ -39,8 +39,8 @@ const char* to_string(Segment segment) noexcept;
 
 struct TrajectoryParams {
   Vector2 home_C_m = Vector2(0.20, 0.35);  ///< home C [m]
-  double surface_y_m = 0.55;   ///< nominal surface y_s [m] (CELL.md)
-  double start_A_x_m = -0.25;  ///< x of A [m] (CELL.md A = (−0.25, y_s))
+  double surface_y_m = 0.55;   ///< nominal surface y_s [m] (docs/cells/pagilla.md)
+  double start_A_x_m = -0.25;  ///< x of A [m] (docs/cells/pagilla.md A = (−0.25, y_s))
   double standoff_D_m = 0.05;  ///< D is this far below the nominal surface [m]
   double feed_speed_m_s = 0.07;///< v along A–B [m/s] (paper: 0.07 or 0.14)
   double t_CD_s = 3.0;         ///< duration C→D [s]

@@ -1,7 +1,7 @@
 // The physical cell: ODE world, arm, workpiece (contact law), machining
 // process with material removal, and the device physics (drives, F/T
 // sensor). No clock, no bus: the owner calls, once per control period,
-//   set_torque_commands(τ_k)   (the torques latched at SYNC k, cycle.md)
+//   set_torque_commands(τ_k)   (the torques latched at SYNC k, docs/design/cycle.md)
 //   drive_sample(j), ft_sample()  (the measurements at t_k)
 //   advance_period()           (integrate [t_k, t_k + T] in fixed steps)
 // Same inputs give bit-identical outputs (single thread, fixed order).

@@ -1,7 +1,7 @@
 // The machining allowance (burr or chamfer stock) along the workpiece edge,
 // as a height profile h(s) >= 0 standing out of the base surface toward the
 // robot (along the outward normal n), sampled every `resolution` along the
-// edge coordinate s (s = x for CELL.md's surface, whose tangent is +x).
+// edge coordinate s (s = x for docs/cells/pagilla.md's surface, whose tangent is +x).
 //
 // Removal: where the tool passes, the stock above the tool's envelope is
 // removed geometrically (a disc of radius r centred at depth x_c below... see

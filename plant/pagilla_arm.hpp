@@ -1,6 +1,6 @@
 // The two-link direct-drive arm of Pagilla & Yu (2001) in ODE.
 //
-// Geometry and masses are CELL.md's (horizontal plane, hinge axes along z,
+// Geometry and masses are docs/cells/pagilla.md's (horizontal plane, hinge axes along z,
 // no gravity torque; ODE gravity is set to zero):
 //   l1 = 0.50 m, l2 = 0.40 m (tool centre at the end of link 2)
 //   link 1: m1 = 15.0 kg, CoM at lc1 = 0.35 m, I1 = 0.7925 kg·m² (about its CoM, z)

@@ -1,4 +1,4 @@
-// The plant's configuration, read from the scenario file (TOML, CELL.md).
+// The plant's configuration, read from the scenario file (TOML, docs/cells/pagilla.md).
 //
 // Sections the plant owns, every key checked (unknown key or wrong type is
 // a PlantConfigError naming `section.key`, with a suggestion for a near
@@ -39,7 +39,7 @@ struct ToolConfig {
 };
 
 struct WorkpieceConfig {
-  double surface_y_m = 0.55;      ///< nominal surface y_s (CELL.md)
+  double surface_y_m = 0.55;      ///< nominal surface y_s (docs/cells/pagilla.md)
   double zeta_m = 0.0;            ///< constraint uncertainty ζ: true surface at y_s − ζ
   Rigidity rigidity = Rigidity::kNormal;
   double stiffness_n_per_m = 0.0;  ///< > 0 overrides the preset (rigidity = "custom" needs it)

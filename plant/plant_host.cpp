@@ -79,7 +79,7 @@ bool PlantHost::awaiting_sensor_request() const noexcept {
 }
 
 void PlantHost::on_sync() {
-  cell_.set_torque_commands(tau_nm_);  // the torques that apply from t_k (cycle.md step 1)
+  cell_.set_torque_commands(tau_nm_);  // the torques that apply from t_k (docs/design/cycle.md step 1)
   sensor_requests_at_sync_ = sensor_->counters().requests;
   pending_ = true;
 }

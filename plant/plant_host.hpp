@@ -3,7 +3,7 @@
 // nodes 1 and 2) and the force sensor of its kind (an ATI Net CAN OEM board
 // at devices.sensor_base, default 0x01), all on one CanBus.
 //
-// On each SYNC k (cycle.md), in this order:
+// On each SYNC k (docs/design/cycle.md), in this order:
 //   1. the sensor is given the wrench sampled at t_k (Cell::ft_sample);
 //   2. each drive handles the SYNC: it latches the RPDO received after
 //      SYNC k−1 (its cycle callback stores applied_torque_nm() as τ_j and

@@ -2,7 +2,7 @@
 // tool body as external forces at the contact point; the base surface stays
 // an ODE contact).
 //
-// Directions: n = outward normal of the workpiece (toward the robot, CELL.md
+// Directions: n = outward normal of the workpiece (toward the robot, docs/cells/pagilla.md
 // (0, −1)), t = feed direction (+x). Forces are those ON THE TOOL.
 //
 // Grinding, Pagilla & Yu (2001) Eq. 17: f_t = ξ f_n, f_n the normal contact

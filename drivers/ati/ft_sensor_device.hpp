@@ -3,7 +3,7 @@
 // protocol.hpp from a GaugeModel, so a master is exercised the way a real
 // board exercises it.
 //
-// Sampling (cycle.md): at each SYNC (COB-ID 0x080) the board takes a sample
+// Sampling (docs/design/cycle.md): at each SYNC (COB-ID 0x080) the board takes a sample
 // of the wrench its owner last gave to set_sample(); READ_SG requests until
 // the next SYNC are answered with that sample. Before the first SYNC each
 // READ_SG takes a fresh sample. Streaming mode (OUR EXTENSION, not in the

@@ -1,6 +1,6 @@
 // ATI Net CAN OEM F/T interface: identifiers, opcodes and the byte layout
 // of every frame (encode and decode). Facts from ATI manual 9610-05-1030
-// sections 7 and 10, as summarised in /work/shared/design/ati-netcanoem.md
+// sections 7 and 10, as summarised in docs/design/ati-netcanoem.md
 // and cross-checked against public drivers (docs/ati-protocol.md).
 //
 //   CAN ID = (base << 4) | opcode   base: 7 bit (0..0x7F), standard 11-bit IDs
@@ -47,9 +47,9 @@ std::string opcode_name(std::uint8_t opcode);
 inline constexpr std::uint8_t kMaxBase = 0x7F;
 /// Factory default base (IDs 0x200..0x20F: collides with CANopen RPDO1 of nodes 1..15).
 inline constexpr std::uint8_t kFactoryBase = 0x20;
-/// The cell's base (CELL.md): IDs 0x010..0x01F.
+/// The cell's base (docs/cells/pagilla.md): IDs 0x010..0x01F.
 inline constexpr std::uint8_t kCellBase = 0x01;
-/// The CANopen SYNC COB-ID; the emulated board samples on it (cycle.md).
+/// The CANopen SYNC COB-ID; the emulated board samples on it (docs/design/cycle.md).
 inline constexpr std::uint32_t kSyncCobId = 0x080;
 
 /// Throws AtiConfigError unless `base` <= 0x7F.

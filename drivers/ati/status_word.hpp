@@ -1,5 +1,5 @@
 // The 16-bit status word at the start of the first READ_SG reply (ATI manual
-// 9610-05-1030 section 7, table in /work/shared/design/ati-netcanoem.md).
+// 9610-05-1030 section 7, table in docs/design/ati-netcanoem.md).
 // The board keeps sending data after a critical error: the host must stop.
 #pragma once
 

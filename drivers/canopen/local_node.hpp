@@ -10,7 +10,7 @@
 //   for each received frame: node.handle(frame, t_us);
 //   periodically:            node.process(t_us);
 //
-// Order at SYNC k (shared/design/cycle.md), all inside handle(SYNC, t_k):
+// Order at SYNC k (docs/design/cycle.md), all inside handle(SYNC, t_k):
 //   1. the synchronous RPDOs received after SYNC k-1 are written into the
 //      OD (the device's write hooks / written callbacks see them);
 //   2. the SYNC callback runs: the device applies the new command and

@@ -7,5 +7,5 @@ add_library(hil_cell
   robot_devices.cpp
 )
 hil_library_includes(hil_cell drivers/cell)
-target_link_libraries(hil_cell PUBLIC hil::error hil::config tomlplusplus::tomlplusplus)
+target_link_libraries(hil_cell PUBLIC hil::error hil::config tomlplusplus::tomlplusplus PRIVATE hil::ati)
 add_library(hil::cell ALIAS hil_cell)

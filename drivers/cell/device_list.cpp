@@ -3,6 +3,9 @@
 #include <cmath>
 #include <map>
 
+#include "drivers/ati/ati_error.hpp"
+#include "drivers/ati/id_collision.hpp"
+
 namespace hil::cell {
 namespace {
 
@@ -65,6 +68,14 @@ void DeviceList::validate() const {
                             it->second + "; give every drive its own node ID");
   }
   if (sensor.base > 0x7F) throw DeviceListError("devices.sensor_base: must be in 0..0x7F");
+  // The sensor's IDs must not land on a COB-ID of the drives or the master.
+  if (sensor.kind == ForceSensorKind::kAtiNetCanOem) {
+    try {
+      ati::require_no_id_collision(sensor.base, drive_node_ids(), master_node_id);
+    } catch (const ati::AtiConfigError& e) {
+      throw DeviceListError(std::string("devices.sensor_base: ") + e.what());
+    }
+  }
 }
 
 std::vector<std::uint8_t> DeviceList::drive_node_ids() const {

@@ -4,7 +4,7 @@
 // blocking setup steps never starve it), a heartbeat consumer of the
 // drives, and one Cia402Master per drive.
 //
-// Use (shared/design/cycle.md):
+// Use (docs/design/cycle.md):
 //   Cia402Group group(bus, {{.node_id = 1}, {.node_id = 2}});
 //   group.bring_up();                       // throws DriveError / SdoAbort
 //   for (k = 0; ; ++k) {

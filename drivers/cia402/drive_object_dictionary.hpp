@@ -20,7 +20,7 @@
 //   0x6077     torque actual value      INTEGER16  ro  mappable (‰ of 0x6076)
 //   0x608F     position encoder resol.  RECORD: 1 encoder increments, 2 motor revolutions (UNSIGNED32 ro)
 //   0x6502     supported drive modes    UNSIGNED32 ro  (0x00000200: CST)
-// Default PDOs (CST, chosen for bus time; /work/notes/CELL.md):
+// Default PDOs (CST, chosen for bus time; docs/cells/pagilla.md):
 //   RPDO1 0x200+id {0x6040, 0x6071} 4 bytes, type 1 (applied at the next SYNC)
 //   TPDO1 0x180+id {0x6064, 0x606C} 8 bytes, type 1 (every SYNC)
 //   TPDO2 0x280+id {0x6041, 0x6077} 4 bytes, type 0xFF (on statusword change), inhibit time

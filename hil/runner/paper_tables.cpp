@@ -14,7 +14,7 @@ constexpr Column kColumns[] = {{0.14, "normal", "v=0.14 normal"},
                                {0.07, "high", "v=0.07 high"}};
 constexpr double kZeta[] = {0.0, 0.0025, 0.005, 0.0075};
 
-// Digest of the paper (seeds/README.md): [zeta][column] = {direct, transition}; "" = not reported.
+// Pagilla & Yu (2001), Tables 1-2: [zeta][column] = {direct, transition}; "" = not reported.
 const char* kTable1[4][3][2] = {
     {{"62.3", "56.1"}, {"73.73", "56.4"}, {"67.1", "62.5"}},
     {{"101.5", "63.5"}, {"136.9", "52.4"}, {"270.6", "81.5"}},

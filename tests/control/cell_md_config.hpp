@@ -1,5 +1,5 @@
 // The controller configuration the closed-loop tests of tests/control were
-// written for: the library defaults with CELL.md's tangent t = (1, 0)
+// written for: the library defaults with docs/cells/pagilla.md's tangent t = (1, 0)
 // (tangent_sign +1) and the paper's pure sgn in Eq. 25 (ε = 0). The library
 // defaults are the controller program's (tangent_sign −1, ε = 0.1 rad/s);
 // these tests set the two values explicitly to keep testing the same thing.

@@ -147,7 +147,7 @@ INSTANTIATE_TEST_SUITE_P(PaperCases, ConstrainedClosedLoop,
                                   (info.param.xi < 0 ? "_xi_minus0p8" : "_xi_1p5");
                          });
 
-// Surface following (ξ = 0) with the CELL.md tangent, default 12 s task.
+// Surface following (ξ = 0) with the docs/cells/pagilla.md tangent, default 12 s task.
 TEST(ConstrainedClosedLoopCell, RegulatesFortyFiveNewtonsOnTheDefaultTask) {
   SurfaceFinishingController ctl(testing::cell_md_config());
   testing::ContactModel cm;

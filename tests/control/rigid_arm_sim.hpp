@@ -2,12 +2,12 @@
 // In-test rigid model of the arm (no CAN, no ODE):
 //   M(q) q̈ + C(q, q̇) q̇ = τ + Jᵀ f            (Pagilla & Yu Eq. 40, true β)
 // integrated with classical RK4 at 0.5 ms, and a spring–damper contact with
-// the straight surface y = y_true (CELL.md: free side y < y_true, n = (0,−1)):
+// the straight surface y = y_true (docs/cells/pagilla.md: free side y < y_true, n = (0,−1)):
 //   d = y − y_true (penetration), f_n = max(0, k d + c ḋ) while d > 0,
 //   f = n f_n + t ξ f_n   (f_t = ξ f_n, Eq. 17, along t, default (1, 0)).
 // run_closed_loop() samples (q, q̇, f_n, f_t) every period and applies the
 // torque computed from sample k during [t_{k+1}, t_{k+2}] (one period of
-// transport delay, /work/shared/design/cycle.md).
+// transport delay, docs/design/cycle.md).
 
 #include <algorithm>
 #include <cmath>
@@ -27,7 +27,7 @@ struct ContactModel {
   double stiffness_n_m = 1.0e5;    ///< k
   double damping_n_s_m = 400.0;    ///< c
   double xi = 0.0;                 ///< grinding coefficient: f_t = ξ f_n
-  Vector2 tangent = Vector2(1.0, 0.0);  ///< t along which f_t acts (CELL.md: (1, 0))
+  Vector2 tangent = Vector2(1.0, 0.0);  ///< t along which f_t acts (docs/cells/pagilla.md: (1, 0))
 };
 
 struct ContactForce {

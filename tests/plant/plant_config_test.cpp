@@ -156,6 +156,10 @@ TEST(PlantConfig, ADeviceListThatDoesNotFitTheRobotIsRefused) {
   EXPECT_NE(old.find("devices.drive2_node_id: the drives are a list now"), std::string::npos) << old;
   const std::string kind = error_of("[devices]\nsensor_kind = \"jr3\"\n");
   EXPECT_NE(kind.find("\"jr3\" is not a known force sensor"), std::string::npos) << kind;
+  // The ATI factory base 0x20 puts the sensor on 0x200..0x20F: RPDO1 of nodes 1 and 2.
+  const std::string base = error_of("[devices]\nsensor_base = 0x20\n");
+  EXPECT_NE(base.find("devices.sensor_base: "), std::string::npos) << base;
+  EXPECT_NE(base.find("RPDO1"), std::string::npos) << base;
   const std::string model = error_of("[robot]\nmodel = \"scara\"\n");
   EXPECT_NE(model.find("robot.model: \"scara\" is not one of"), std::string::npos) << model;
 }

@@ -1,5 +1,5 @@
 // A minimal scripted CANopen master + ATI requester written from the
-// protocols' wire format (CELL.md PDOs, ATI opcodes), independent of the
+// protocols' wire format (docs/cells/pagilla.md PDOs, ATI opcodes), independent of the
 // plant: NMT start, enable the drives (controlword 6, 7, 15), hold target
 // torques, one SYNC per cycle, READ_SG after each SYNC; it records every
 // frame it receives (id and payload) for determinism checks.
@@ -144,7 +144,7 @@ inline Eigen::Matrix<double, 6, 1> wrench_from_gauges(const std::array<std::int1
 
 inline double counts_to_rad(std::int32_t c) { return c * 2.0 * M_PI / 156400.0; }
 
-/// Tool Jacobian of the CELL.md arm.
+/// Tool Jacobian of the docs/cells/pagilla.md arm.
 inline Eigen::Matrix2d jacobian(double q1, double q2) {
   Eigen::Matrix2d J;
   J << -0.5 * std::sin(q1) - 0.4 * std::sin(q1 + q2), -0.4 * std::sin(q1 + q2),

@@ -1,7 +1,7 @@
 // tools/cell.dbc: the committed file equals the generated text, and its
 // IDs, DLCs and scale factors agree with the code's constants (COB-IDs of
 // hil::canopen, mappings of hil::cia402, the sensor's reply lengths from
-// hil::ati's encoders) and with CELL.md's numbers.
+// hil::ati's encoders) and with docs/cells/pagilla.md's numbers.
 #include "tools/can-decode/cell_dbc.hpp"
 
 #include <cmath>
@@ -100,7 +100,7 @@ TEST(CellDbc, EveryFrameOfTheStackHasItsIdAndDlc) {
   const std::size_t rpdo1 = hil::canopen::payload_bytes(hil::cia402::default_rpdo1_mapping());
   const std::size_t tpdo1 = hil::canopen::payload_bytes(hil::cia402::default_tpdo1_mapping());
   const std::size_t tpdo2 = hil::canopen::payload_bytes(hil::cia402::default_tpdo2_mapping());
-  // CELL.md: 4, 8 and 4 bytes.
+  // docs/cells/pagilla.md: 4, 8 and 4 bytes.
   EXPECT_EQ(rpdo1, 4u);
   EXPECT_EQ(tpdo1, 8u);
   EXPECT_EQ(tpdo2, 4u);
@@ -151,9 +151,9 @@ TEST(CellDbc, EveryFrameOfTheStackHasItsIdAndDlc) {
 TEST(CellDbc, ScaleFactorsMatchCellConstants) {
   const auto db = parse_dbc(read_file(kCommitted));
   const double counts_per_rev = hil::cia402::DriveParameters{}.encoder_increments;
-  ASSERT_EQ(counts_per_rev, 156400.0);  // CELL.md
+  ASSERT_EQ(counts_per_rev, 156400.0);  // docs/cells/pagilla.md
   const double rad_per_count = 2.0 * std::numbers::pi / 156400.0;
-  const double rated[2] = {245.0, 40.0};  // CELL.md: base 245 N·m, elbow 40 N·m
+  const double rated[2] = {245.0, 40.0};  // docs/cells/pagilla.md: base 245 N·m, elbow 40 N·m
   for (std::uint8_t n : {1, 2}) {
     const auto& t1 = db.at(cob::tpdo(1, n));
     // Mapping order {0x6064, 0x606C}, 32 bits each, little-endian, signed.

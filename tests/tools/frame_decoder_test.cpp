@@ -1,5 +1,5 @@
 // FrameDecoder against hand-written frames (compact candump text); expected
-// values computed by hand from CELL.md's constants (156400 counts/rev,
+// values computed by hand from docs/cells/pagilla.md's constants (156400 counts/rev,
 // rated 245 N·m and 40 N·m) and the protocols' byte layouts.
 #include "tools/can-decode/frame_decoder.hpp"
 

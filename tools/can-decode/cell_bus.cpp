@@ -36,7 +36,7 @@ void CellBus::validate() const {
       throw DecodeConfigError("--rated-torque-nm: rated torque " + std::to_string(d.rated_torque_nm) +
                               " N·m of node " + std::to_string(d.node_id) + " must be finite and > 0");
   }
-  if (counts_per_rev == 0) throw DecodeConfigError("--counts-per-rev: must be > 0 (CELL.md: 156400)");
+  if (counts_per_rev == 0) throw DecodeConfigError("--counts-per-rev: must be > 0 (docs/cells/pagilla.md: 156400)");
   if (master_node_id < 1 || master_node_id > 127)
     throw DecodeConfigError("master node ID " + std::to_string(master_node_id) + " is outside 1..127");
   if (sensor_base > 0x7F)

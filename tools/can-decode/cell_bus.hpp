@@ -1,5 +1,5 @@
 // What the decoder and the DBC generator know about the cell's bus
-// (/work/notes/CELL.md): which CANopen nodes are drives, their rated torque
+// (docs/cells/pagilla.md): which CANopen nodes are drives, their rated torque
 // (the scale of the per-mille torque objects) and encoder resolution, the
 // master's node ID and the F/T sensor's ATI base. COB-IDs, PDO mappings and
 // frame layouts are not repeated here: they come from hil::canopen,
@@ -32,10 +32,10 @@ struct DriveNode {
 };
 
 struct CellBus {
-  /// Drives, in CELL.md order (node 1 base joint 245 N·m, node 2 elbow 40 N·m).
+  /// Drives, in docs/cells/pagilla.md order (node 1 base joint 245 N·m, node 2 elbow 40 N·m).
   std::vector<DriveNode> drives{{1, 245.0}, {2, 40.0}};
   /// Encoder increments per revolution (0x608F:01, one motor revolution);
-  /// default: the drive OD's default (CELL.md: 156,400).
+  /// default: the drive OD's default (docs/cells/pagilla.md: 156,400).
   std::uint32_t counts_per_rev = cia402::DriveScaling{}.encoder_increments;
   std::uint8_t master_node_id = 0x7F;  ///< produces SYNC and heartbeat 0x77F
   std::uint8_t sensor_base = 0x01;     ///< ATI base: sensor IDs (base << 4) | 0x0..0xF

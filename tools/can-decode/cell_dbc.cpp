@@ -258,7 +258,7 @@ std::vector<Message> canopen_messages(const CellBus& bus) {
   sync.dlc = 0;
   sync.transmitter = "CONTROLLER";
   sync.comment = "SYNC from the master (node " + hex(bus.master_node_id, 2) +
-                 ") every control period, DLC 0 (no counter). Starts each cycle (cycle.md).";
+                 ") every control period, DLC 0 (no counter). Starts each cycle (docs/design/cycle.md).";
   out.push_back(sync);
 
   for (const auto& d : bus.drives) {
