@@ -1,15 +1,23 @@
 #include "plant/pagilla_robot_config.hpp"
 
+#include <array>
 #include <cmath>
 
 namespace hil::plant {
 
 using config::toml_detail::fmt;
 
+namespace {
+// The start pose by default: the tool centre at the controller's home C,
+// elbow q2 > 0 (docs/cells/pagilla.md).
+constexpr std::array<double, 2> kStartTool_m{0.20, 0.35};
+constexpr bool kElbowPositive = true;
+}  // namespace
+
 RobotConfig pagilla_default_config() {
   RobotConfig c;
   c.model = "pagilla";
-  const auto q = pagilla_inverse_kinematics(0.20, 0.35, true, c.pagilla);
+  const auto q = pagilla_inverse_kinematics(kStartTool_m[0], kStartTool_m[1], kElbowPositive, c.pagilla);
   c.q0_rad = {q[0], q[1]};
   c.qd0_rad_s = {0.0, 0.0};
   return c;
@@ -35,13 +43,14 @@ RobotConfig read_pagilla_robot(const config::TomlSection<PlantConfigError>& s) {
                              "control_model.link2_length_m");
   arm.viscous_friction_nm_s_per_rad = s.fixed<2>("viscous_friction_nm_s_per_rad", arm.viscous_friction_nm_s_per_rad);
   arm.coulomb_friction_nm = s.fixed<2>("coulomb_friction_nm", arm.coulomb_friction_nm);
-  const bool elbow_positive = s.text("elbow", "positive", {"positive", "negative"}) == "positive";
+  const bool elbow_positive =
+      s.text("elbow", kElbowPositive ? "positive" : "negative", {"positive", "negative"}) == "positive";
   if (s.has("q0_rad") && s.has("start_tool_m")) s.fail("start_tool_m", "give either q0_rad or start_tool_m, not both");
   std::array<double, 2> q0{c.q0_rad[0], c.q0_rad[1]};
   if (s.has("q0_rad")) {
     q0 = s.fixed<2>("q0_rad", q0);
-  } else if (s.has("start_tool_m") || !elbow_positive) {
-    const auto p = s.fixed<2>("start_tool_m", {0.20, 0.35});
+  } else if (s.has("start_tool_m") || elbow_positive != kElbowPositive) {
+    const auto p = s.fixed<2>("start_tool_m", kStartTool_m);
     q0 = pagilla_inverse_kinematics(p[0], p[1], elbow_positive, arm);
   }
   c.q0_rad = {q0[0], q0[1]};

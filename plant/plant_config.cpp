@@ -111,7 +111,8 @@ WorkpieceConfig read_workpiece(const toml::table& root, const std::string& sourc
   w.surface_y_m = s.number("surface_y_m", w.surface_y_m);
   w.zeta_m = s.number("zeta_m", w.zeta_m);
   if (std::abs(w.zeta_m) > 0.1) s.fail("zeta_m", fmt(w.zeta_m) + " m is implausible (|ζ| <= 0.1 m; the unit is metres)");
-  const std::string rig = s.text("rigidity", "normal", {"normal", "high", "custom"});
+  const char* rigidity_names[] = {"normal", "high", "custom"};  // Rigidity order
+  const std::string rig = s.text("rigidity", rigidity_names[static_cast<int>(w.rigidity)], {"normal", "high", "custom"});
   w.rigidity = rig == "normal" ? Rigidity::kNormal : rig == "high" ? Rigidity::kHigh : Rigidity::kCustom;
   w.stiffness_n_per_m = s.non_negative("stiffness_n_per_m", w.stiffness_n_per_m);
   w.restitution = s.number("restitution", w.restitution);
@@ -135,9 +136,11 @@ ProcessConfig read_process(const toml::table& root, const std::string& source) {
             {"model", "xi", "movement", "cutting_coefficient_n_s_per_m2", "alpha_rad", "allowance_m",
              "allowance_x_start_m", "allowance_x_end_m", "profile_m", "profile_x0_m", "resolution_m",
              "target_height_m"});
-  p.params.kind = process_kind(s.text("model", "none", {"none", "grinding", "cutting"}));
+  const char* kind_names[] = {"none", "grinding", "cutting"};  // ProcessKind order
+  p.params.kind = process_kind(s.text("model", kind_names[static_cast<int>(p.params.kind)], {"none", "grinding", "cutting"}));
   p.params.xi = s.number("xi", p.params.xi);
-  p.params.movement = s.text("movement", "concordant", {"concordant", "discordant"}) == "concordant"
+  const bool concordant = p.params.movement == CuttingMovement::kConcordant;
+  p.params.movement = s.text("movement", concordant ? "concordant" : "discordant", {"concordant", "discordant"}) == "concordant"
                           ? CuttingMovement::kConcordant
                           : CuttingMovement::kDiscordant;
   p.params.cutting_coefficient_n_s_per_m2 = s.non_negative("cutting_coefficient_n_s_per_m2", p.params.cutting_coefficient_n_s_per_m2);
