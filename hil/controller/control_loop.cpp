@@ -37,7 +37,7 @@ ControlLoop::ControlLoop(can::CanBus& bus, const ControllerProgramConfig& cfg, s
     : cfg_(cfg), interface_(std::move(interface_name)), law_(make_law(cfg)) {
   hardware_ = std::make_unique<CellHardware>(bus, hardware_config(cfg));
   if (law_->joint_count() != hardware_->joint_count())
-    throw std::runtime_error("devices.drive: the " + cfg.robot_model + " law commands " +
+    throw ControllerConfigError("devices.drive: the " + cfg.robot_model + " law commands " +
                              std::to_string(law_->joint_count()) + " joints but the device list has " +
                              std::to_string(hardware_->joint_count()) + " drives");
 }

@@ -1,6 +1,5 @@
 #include "hil/controller/controller_config.hpp"
 
-#include <stdexcept>
 
 #include "drivers/cell/device_list_reader.hpp"
 #include "drivers/config/toml_file.hpp"
@@ -12,7 +11,7 @@ namespace {
 
 // Strict TOML sections (drivers/config/toml_section.hpp): a key no one reads
 // in a strict section is an error naming it, with the nearest known key.
-using Section = hil::config::TomlSection<std::runtime_error>;
+using Section = hil::config::TomlSection<ControllerConfigError>;
 
 std::string read_robot_model(const toml::table& root, const std::string& source) {
   Section robot(root, "robot", source, false);
@@ -44,7 +43,7 @@ DevicesConfig read_devices(const toml::table& root, const std::string& source, c
   try {
     d.list = hil::cell::read_device_list(root, source, robot_model);
   } catch (const hil::cell::DeviceListError& e) {
-    throw std::runtime_error(e.what());
+    throw ControllerConfigError(e.what());
   }
   Section dev(root, "devices", source, false);
   auto ms = [&](const char* key, std::uint16_t def, std::int64_t lo) {
@@ -74,10 +73,10 @@ ControllerProgramConfig from_table(const toml::table& root, const std::string& s
   try {
     law = make_law(cfg);  // the law's own checks (gains, trajectory)
   } catch (const std::exception& e) {
-    throw std::runtime_error(source + ": " + e.what());
+    throw ControllerConfigError(source + ": " + e.what());
   }
   if (law->joint_count() != cfg.devices.list.drives.size())
-    throw std::runtime_error(source + ": devices.drive: the " + cfg.robot_model + " law commands " +
+    throw ControllerConfigError(source + ": devices.drive: the " + cfg.robot_model + " law commands " +
                              std::to_string(law->joint_count()) + " joints but the device list has " +
                              std::to_string(cfg.devices.list.drives.size()) +
                              " drives; give one [[devices.drive]] per joint");
@@ -87,16 +86,16 @@ ControllerProgramConfig from_table(const toml::table& root, const std::string& s
 }  // namespace
 
 ControllerProgramConfig parse_controller_config(const std::string& text, const std::string& source) {
-  return from_table(hil::config::parse_toml<std::runtime_error>(text, source), source);
+  return from_table(hil::config::parse_toml<ControllerConfigError>(text, source), source);
 }
 
 ControllerProgramConfig load_controller_config(const std::string& path) {
-  return from_table(hil::config::load_toml<std::runtime_error>(path), path);
+  return from_table(hil::config::load_toml<ControllerConfigError>(path), path);
 }
 
 std::unique_ptr<hil::control::CellLaw> make_law(const ControllerProgramConfig& cfg) {
   if (cfg.robot_model == "pagilla") return std::make_unique<hil::control::PagillaLaw>(cfg.pagilla);
-  throw std::runtime_error("robot.model: the controller has no law for \"" + cfg.robot_model + "\"");
+  throw ControllerConfigError("robot.model: the controller has no law for \"" + cfg.robot_model + "\"");
 }
 
 }  // namespace hil::controller

@@ -21,8 +21,16 @@
 #include "control/cell_law.hpp"
 #include "control/pagilla_law.hpp"
 #include "drivers/cell/device_list.hpp"
+#include "drivers/error/error.hpp"
 
 namespace hil::controller {
+
+/// A controller configuration that cannot work; the message names the file
+/// and `section.key`. Setup path only.
+class ControllerConfigError : public hil::Error {
+ public:
+  explicit ControllerConfigError(const std::string& what) : hil::Error(hil::Errc::kConfig, what) {}
+};
 
 struct PacingConfig {
   bool realtime = false;             ///< [pacing] mode = "realtime" | "lockstep"
@@ -70,14 +78,15 @@ struct ControllerProgramConfig {
 };
 
 /// Reads and validates the controller's part of a scenario file. Throws
-/// std::runtime_error naming the file and `section.key` of the first
+/// ControllerConfigError naming the file and `section.key` of the first
 /// problem (unknown key, wrong type, bad value).
 ControllerProgramConfig load_controller_config(const std::string& path);
 /// The same from TOML text (`source` names it in messages).
 ControllerProgramConfig parse_controller_config(const std::string& toml_text, const std::string& source = "<string>");
 
 /// The law of the configured cell, validated. Throws what the law's
-/// constructor throws (control::ConfigError) on a bad configuration.
+/// constructor throws (control::ConfigError) on a bad configuration, and
+/// ControllerConfigError for a cell without a law.
 std::unique_ptr<hil::control::CellLaw> make_law(const ControllerProgramConfig& cfg);
 
 }  // namespace hil::controller

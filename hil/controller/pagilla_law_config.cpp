@@ -1,6 +1,5 @@
 #include "hil/controller/pagilla_law_config.hpp"
 
-#include <stdexcept>
 
 namespace hil::controller {
 namespace {

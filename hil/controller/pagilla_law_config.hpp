@@ -1,7 +1,7 @@
 // Reading the Pagilla & Yu law's configuration (control::PagillaLawConfig)
 // from a scenario: [control_model] (the controller's model of the arm),
 // [trajectory], [controller], and the nominal surface [workpiece]
-// surface_y_m. Setup path; throws std::runtime_error naming `section.key`.
+// surface_y_m. Setup path; throws ControllerConfigError naming `section.key`.
 #pragma once
 
 #include <string>
@@ -10,11 +10,12 @@
 
 #include "control/pagilla_law.hpp"
 #include "drivers/config/toml_section.hpp"
+#include "hil/controller/controller_config.hpp"
 
 namespace hil::controller {
 
 /// A strict section of the controller's configuration.
-using ConfigSection = hil::config::TomlSection<std::runtime_error>;
+using ConfigSection = hil::config::TomlSection<ControllerConfigError>;
 
 /// The law's configuration from `root` (from `source`); its [controller]
 /// keys are read through `controller`, which the caller also reads its own
