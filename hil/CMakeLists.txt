@@ -6,12 +6,21 @@ add_library(hil_runner
   lib/csv_table.cpp
   lib/metrics.cpp
   lib/scenario.cpp
+  lib/shell_quote.cpp
+  runner/loopback_run.cpp
   runner/paper_tables.cpp
+  runner/progress_display.cpp
   runner/run_command.cpp
+  runner/run_steps.cpp
   runner/sweep_command.cpp
+  runner/sweep_plan.cpp
+  runner/vcan_run.cpp
 )
 target_include_directories(hil_runner PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hil_runner PUBLIC hil::drivers spdlog::spdlog tomlplusplus::tomlplusplus)
+# The in-process run (--bus loopback) links both stacks; the programs
+# build/bin/plant and build/bin/controller still link only their own.
+target_link_libraries(hil_runner PUBLIC hil::drivers hil::plant hil_controller_lib spdlog::spdlog
+                      tomlplusplus::tomlplusplus Threads::Threads)
 target_compile_definitions(hil_runner PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_library(hil::runner ALIAS hil_runner)
 

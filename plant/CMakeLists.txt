@@ -15,6 +15,7 @@ add_library(hil_plant
   plant_host.cpp
   warm_up.cpp
   plant_loop.cpp
+  plant_session.cpp
 )
 target_include_directories(hil_plant PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_plant

@@ -1,4 +1,4 @@
-add_library(hil_controller_lib controller_config.cpp cycle_log.cpp bus_setup.cpp control_loop.cpp)
+add_library(hil_controller_lib controller_config.cpp cycle_log.cpp bus_setup.cpp control_loop.cpp controller_session.cpp)
 target_include_directories(hil_controller_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hil_controller_lib PUBLIC hil::control hil::drivers tomlplusplus::tomlplusplus PRIVATE spdlog::spdlog)
 

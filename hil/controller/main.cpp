@@ -2,24 +2,21 @@
 // driving two CiA 402 drives (CST) and an ATI Net CAN OEM F/T sensor.
 //
 // The same binary drives the emulated cell (build/bin/plant) or a real bus.
-// The cycle itself is hil/controller/control_loop.hpp (ControlLoop); this
-// file is the command line, the signals and the messages.
+// The cycle itself is hil/controller/control_loop.hpp (ControlLoop), run by
+// controller_session.hpp; this file is the command line and the signals.
 #include <signal.h>
 
 #include <atomic>
 #include <cstdio>
-#include <cstring>
 #include <memory>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "control/surface_finishing_controller.hpp"
 #include "drivers/can/bus_factory.hpp"
-#include "hil/controller/control_loop.hpp"
 #include "hil/controller/controller_config.hpp"
-#include "hil/controller/cycle_log.hpp"
+#include "hil/controller/controller_session.hpp"
 
 namespace {
 
@@ -48,10 +45,10 @@ int run(const Options& opt) {
     return 2;
   }
   // The law's own checks (gains, trajectory), before anything touches the
-  // bus; the loop below builds the law it runs from the same configuration.
+  // bus; the session builds the law it runs from the same configuration.
   double task_duration_s = 0.0;
   try {
-    task_duration_s = hil::control::SurfaceFinishingController(cfg.control).trajectory().total_duration_s();
+    task_duration_s = hil::controller::validate_controller_law(cfg);
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", opt.config_path, e.what());
     return 2;
@@ -62,7 +59,6 @@ int run(const Options& opt) {
                 cfg.pacing.realtime ? "realtime" : "lockstep");
     return 0;
   }
-  const double T = cfg.pacing.period_s;
   std::unique_ptr<hil::can::CanBus> bus;
   try {
     bus = hil::can::open_bus(opt.interface);
@@ -70,51 +66,16 @@ int run(const Options& opt) {
     spdlog::error("{}", e.what());
     return 2;
   }
-  std::unique_ptr<hil::controller::CycleLog> log;
-  try {
-    log = std::make_unique<hil::controller::CycleLog>(opt.log_path);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  }
-
-  // ---- bring-up (nothing is enabled before it succeeds) ------------------
-  hil::controller::ControlLoop loop(*bus, cfg, opt.interface);
-  try {
-    loop.bring_up();
-  } catch (const std::exception& e) {
-    spdlog::error("bring-up failed: {}", e.what());
-    return 1;
-  }
-  const auto& info = loop.sensor_info();
-  spdlog::info("F/T sensor base 0x{:02X}: serial '{}', firmware {}.{}.{}, calibration {}", cfg.devices.sensor_base,
-               info.serial, info.firmware.major, info.firmware.minor, info.firmware.build, info.calibration_index);
-  spdlog::info("drives {} and {} in Operation enabled (CST), SYNC period {:.1f} ms, {} pacing",
-               cfg.devices.drive_node_ids[0], cfg.devices.drive_node_ids[1], T * 1e3,
-               cfg.pacing.realtime ? "realtime" : "lockstep");
-
-  // ---- cyclic operation ----------------------------------------------------
-  const double task_s = loop.law().trajectory().total_duration_s() + cfg.pacing.extra_time_s;
-  double next_progress_s = 0.0;
-  hil::controller::ControlLoop::CycleObserver progress;
+  hil::controller::ControllerSessionOptions session{opt.interface, opt.log_path, {}, nullptr};
   if (opt.progress)
-    progress = [&](const hil::controller::CycleRecord& r, double task_t_s) {
-      if (task_t_s < next_progress_s) return;
-      std::printf("progress t=%.2f/%.2f s phase=%s f_n=%.1f N\n", task_t_s, task_s, r.phase, r.f_n_n);
+    session.on_progress = [](const std::string& line) {
+      std::printf("progress %s\n", line.c_str());
       std::fflush(stdout);
-      next_progress_s += 0.25;
     };
-  const auto res = loop.run(g_stop, log.get(), progress);
-  if (!res.fault.empty()) {
-    spdlog::error("{}; torque set to zero, drives disabled", res.fault);
-    return res.exit_code;
-  }
-  spdlog::info("task done: {} cycles in {:.2f} s wall ({:.1f}x real time), {} overruns ({} with late feedback, "
-               "at most {} in a row of the {} allowed)",
-               res.cycles, res.wall_s, static_cast<double>(res.cycles) * T / res.wall_s, res.overruns,
-               res.late_cycles, res.longest_late_run, cfg.pacing.max_late_cycles);
-  if (cfg.pacing.realtime) std::printf("overruns %ld of %ld cycles\n", res.overruns, res.cycles);
-  return 0;
+  const auto result = hil::controller::run_controller_session(*bus, cfg, session, g_stop);
+  if (result.exit_status == 0 && cfg.pacing.realtime)
+    std::printf("overruns %ld of %ld cycles\n", result.loop.overruns, result.loop.cycles);
+  return result.exit_status;
 }
 
 }  // namespace

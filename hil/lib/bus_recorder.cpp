@@ -8,7 +8,11 @@
 namespace hil::runner {
 
 BusRecorder::BusRecorder(const std::string& interface, const std::string& log_path)
-    : interface_(interface), bus_(hil::can::open_bus(interface)), log_(log_path) {
+    : BusRecorder(hil::can::open_bus(interface), interface, log_path) {}
+
+BusRecorder::BusRecorder(std::unique_ptr<hil::can::CanBus> bus, const std::string& interface,
+                         const std::string& log_path)
+    : interface_(interface), bus_(std::move(bus)), log_(log_path) {
   if (!log_) throw std::runtime_error("cannot write bus log " + log_path);
   frames_.reserve(1 << 16);
   thread_ = std::thread([this] { run(); });

@@ -1,5 +1,6 @@
 // Records every frame on an interface to a `candump -l` compatible log, on a
-// background thread, from its own socket (it sees what every process sends).
+// background thread, from its own socket (it sees what every process sends)
+// or its own endpoint of an in-process bus.
 #pragma once
 
 #include <atomic>
@@ -20,6 +21,10 @@ class BusRecorder {
   /// hil::can::CanBusError when the interface cannot be opened and
   /// std::runtime_error when the file cannot be written.
   BusRecorder(const std::string& interface, const std::string& log_path);
+  /// Records from `bus` instead (e.g. an endpoint of an in-process
+  /// LoopbackNetwork), naming it `interface` in the log. Throws
+  /// std::runtime_error when the file cannot be written.
+  BusRecorder(std::unique_ptr<hil::can::CanBus> bus, const std::string& interface, const std::string& log_path);
   ~BusRecorder();
 
   /// Stops recording after draining what the socket holds; idempotent.

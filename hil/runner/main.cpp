@@ -23,7 +23,8 @@ std::filesystem::path self_dir() {
 
 int main(int argc, char** argv) {
   CLI::App app{"HIL runner for robotic surface finishing: starts the plant (emulated drives and "
-               "F/T sensor) and the controller as separate processes on one CAN interface, "
+               "F/T sensor) and the controller as separate processes on one CAN interface (or, with "
+               "--bus loopback, runs both stacks in this process over the in-process bus), "
                "records the bus, computes the metrics and writes a report."};
   app.require_subcommand(1);
   std::string log_level = "info";
@@ -33,7 +34,12 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "Run one scenario and write DIR/summary.json, plots and index.html");
   run_cmd->add_option("scenario", run.scenario_path, "Scenario file (TOML), e.g. hil/scenarios/finishing_mode2.toml")
       ->required()->check(CLI::ExistingFile);
-  run_cmd->add_option("--can", run.interface, "CAN interface both processes use (vcan0, can0)")->capture_default_str();
+  run_cmd->add_option("--bus", run.bus, "vcan: plant and controller as processes on the --can interface (the "
+                      "reference); loopback: both stacks in this process, each in its own thread, over the "
+                      "in-process bus (every frame encoded; no kernel CAN needed; same outputs)")
+      ->check(CLI::IsMember({"vcan", "loopback"}))->capture_default_str();
+  run_cmd->add_option("--can", run.interface, "CAN interface both processes use with --bus vcan (vcan0, can0)")
+      ->capture_default_str();
   run_cmd->add_option("--pacing", run.pacing, "Override [pacing] mode: lockstep (SYNC as soon as the torques are out; "
                       "deterministic) or realtime (SYNC every period on the monotonic clock)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
@@ -50,7 +56,11 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("sweep", sweep.sweep_path, "Sweep file (TOML: [sweep] base/out/jobs/interfaces, [grid])")
       ->required()->check(CLI::ExistingFile);
   sweep_cmd->add_option("--out", sweep.out_dir, "Output folder (default: the sweep file's sweep.out)");
-  sweep_cmd->add_option("-j,--jobs", sweep.jobs, "Runs at once, each on its own interface (default: sweep.jobs)");
+  sweep_cmd->add_option("-j,--jobs", sweep.jobs, "Runs at once, each on its own interface with --bus vcan, each "
+                        "its own process with --bus loopback (default: sweep.jobs)");
+  sweep_cmd->add_option("--bus", sweep.bus, "vcan: each cell on one of sweep.interfaces; loopback: each cell "
+                        "as `hil run --bus loopback` (no interfaces needed)")
+      ->check(CLI::IsMember({"vcan", "loopback"}))->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("hil"));

@@ -1,5 +1,6 @@
-// `hil run`: one scenario, plant + controller as separate processes on one
-// interface, the bus recorded, metrics and the report written.
+// `hil run`: one scenario, plant + controller on one bus (separate processes
+// on a vcan/CAN interface, or both stacks in this process over the
+// in-process loopback bus), the bus recorded, metrics and the report written.
 #pragma once
 
 #include <string>
@@ -9,6 +10,7 @@ namespace hil::runner {
 
 struct RunOptions {
   std::string scenario_path;
+  std::string bus = "vcan";              ///< "vcan": child processes on `interface`; "loopback": in process
   std::string interface = "vcan0";
   std::string pacing;                    ///< empty: the scenario's
   std::string out_dir;                   ///< empty: out/<scenario name>
@@ -20,7 +22,8 @@ struct RunOptions {
 };
 
 /// Runs one scenario; returns the process exit status (0 on success, 1 on a
-/// failed run, 2 on bad input). Never throws.
+/// failed run, 2 on bad input, 130 when stopped by request_stop()). Never
+/// throws. The steps are in run_steps.hpp, vcan_run.hpp, loopback_run.hpp.
 int run_scenario(const RunOptions& options);
 
 /// Set by the SIGINT/SIGTERM handler of the hil program.

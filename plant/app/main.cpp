@@ -10,7 +10,6 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <iostream>
 #include <memory>
 #include <string>
 
@@ -18,11 +17,8 @@
 #include <spdlog/spdlog.h>
 
 #include "drivers/can/bus_factory.hpp"
-#include "plant/ground_truth.hpp"
-#include "plant/warm_up.hpp"
 #include "plant/plant_config.hpp"
-#include "plant/plant_host.hpp"
-#include "plant/plant_loop.hpp"
+#include "plant/plant_session.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -72,47 +68,20 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "plant: --can IFACE is required (e.g. --can vcan0); see --help\n");
     return 2;
   }
+  std::unique_ptr<can::CanBus> bus;
   try {
-    std::unique_ptr<can::CanBus> bus = can::open_bus(can_spec);
-    // Before the bus is served: the first periods' one-off costs (page
-    // faults, cold caches, an emulator's code translation) on a scratch cell.
-    const plant::WarmUpReport warm = plant::warm_up(config);
-    spdlog::info("warmed up: {} periods ({}) in {:.1f} ms", warm.periods,
-                 warm.contact ? "free motion and contact" : "free motion; the surface is out of reach",
-                 warm.wall_s * 1e3);
-    plant::PlantHost host(*bus, config);
-    std::unique_ptr<plant::TruthCsvWriter> truth;
-    if (!truth_path.empty()) {
-      truth = std::make_unique<plant::TruthCsvWriter>(truth_path, truth_decimation);
-      host.cell().set_truth_sink(truth.get());
-    }
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-    spdlog::info("cell on {}: drives {} and {}, sensor base 0x{:02X}, zeta {} m, rigidity k = {:.3g} N/m, step {} s",
-                 bus->name(), config.devices.drive_node_ids[0], config.devices.drive_node_ids[1],
-                 config.devices.sensor_base, config.workpiece.zeta_m,
-                 config.workpiece.workpiece_stiffness_n_per_m(), config.sim.step_s);
-    const plant::PhysicsTiming timing =
-        plant::serve_bus(host, *bus, g_stop, plant::PlantLoopOptions{exit_on_nmt_stop});
-    if (!profile_path.empty())
-      host.cell().profile().write_csv(profile_path, config.process.target_height_m, config.workpiece.thickness_m);
-    if (timing.periods > 0) {
-      const double mean_s = timing.mean_s();
-      const double period_s = config.sim.period_s;
-      spdlog::info("physics per period: mean {:.3f} ms, max {:.3f} ms (period ending t = {:.3f} s), first {:.3f} ms "
-                   "wall for {:.1f} ms simulated ({:.1f}x real time)",
-                   mean_s * 1e3, timing.max_s * 1e3, timing.max_at_s, timing.first_s * 1e3, period_s * 1e3,
-                   period_s / mean_s);
-      if (mean_s > 0.8 * period_s)
-        spdlog::warn("the physics alone takes {:.0f} % of the period on this machine: realtime pacing cannot be "
-                     "held here (use lockstep, a larger plant.step_s or a faster machine)", 100.0 * mean_s / period_s);
-    }
-    spdlog::info("stopped after {} SYNCs, t = {:.3f} s, removed {:.4g} m³", host.stats().syncs,
-                 host.cell().time_s(), host.cell().removed_volume_m3());
-    if (truth) truth->close();  // throws if a row was lost: a run must not pass with a gap in its truth
+    bus = can::open_bus(can_spec);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "plant: %s\n", e.what());
     return 1;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const plant::PlantSessionOptions options{truth_path, profile_path, truth_decimation, exit_on_nmt_stop};
+  const plant::PlantSessionResult result = plant::run_plant_session(*bus, config, options, g_stop);
+  if (result.exit_status != 0) {
+    std::fprintf(stderr, "plant: %s\n", result.error.c_str());
+    return result.exit_status;
   }
   return 0;
 }

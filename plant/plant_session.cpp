@@ -1,0 +1,75 @@
+#include "plant/plant_session.hpp"
+
+#include <memory>
+
+#include <spdlog/spdlog.h>
+
+#include "plant/ground_truth.hpp"
+#include "plant/plant_host.hpp"
+#include "plant/warm_up.hpp"
+
+namespace hil::plant {
+namespace {
+
+void log_timing(spdlog::logger& log, const PhysicsTiming& timing, double period_s) {
+  if (timing.periods == 0) return;
+  const double mean_s = timing.mean_s();
+  log.info("physics per period: mean {:.3f} ms, max {:.3f} ms (period ending t = {:.3f} s), first {:.3f} ms "
+           "wall for {:.1f} ms simulated ({:.1f}x real time)",
+           mean_s * 1e3, timing.max_s * 1e3, timing.max_at_s, timing.first_s * 1e3, period_s * 1e3,
+           period_s / mean_s);
+  if (mean_s > 0.8 * period_s)
+    log.warn("the physics alone takes {:.0f} % of the period on this machine: realtime pacing cannot be "
+             "held here (use lockstep, a larger plant.step_s or a faster machine)", 100.0 * mean_s / period_s);
+}
+
+PlantSessionResult serve(can::CanBus& bus, const PlantConfig& config, const PlantSessionOptions& options,
+                         const std::atomic<bool>& stop, spdlog::logger& log) {
+  // Before the bus is served: the first periods' one-off costs (page
+  // faults, cold caches, an emulator's code translation) on a scratch cell.
+  const WarmUpReport warm = warm_up(config);
+  log.info("warmed up: {} periods ({}) in {:.1f} ms", warm.periods,
+           warm.contact ? "free motion and contact" : "free motion; the surface is out of reach",
+           warm.wall_s * 1e3);
+  PlantHost host(bus, config);
+  std::unique_ptr<TruthCsvWriter> truth;
+  if (!options.truth_path.empty()) {
+    truth = std::make_unique<TruthCsvWriter>(options.truth_path, options.truth_decimation);
+    host.cell().set_truth_sink(truth.get());
+  }
+  log.info("cell on {}: drives {} and {}, sensor base 0x{:02X}, zeta {} m, rigidity k = {:.3g} N/m, step {} s",
+           bus.name(), config.devices.drive_node_ids[0], config.devices.drive_node_ids[1],
+           config.devices.sensor_base, config.workpiece.zeta_m,
+           config.workpiece.workpiece_stiffness_n_per_m(), config.sim.step_s);
+  PlantSessionResult result;
+  result.timing = serve_bus(host, bus, stop, PlantLoopOptions{options.exit_on_nmt_stop});
+  if (!options.profile_path.empty())
+    host.cell().profile().write_csv(options.profile_path, config.process.target_height_m,
+                                    config.workpiece.thickness_m);
+  log_timing(log, result.timing, config.sim.period_s);
+  result.syncs = host.stats().syncs;
+  result.sim_time_s = host.cell().time_s();
+  result.removed_volume_m3 = host.cell().removed_volume_m3();
+  log.info("stopped after {} SYNCs, t = {:.3f} s, removed {:.4g} m³", result.syncs, result.sim_time_s,
+           result.removed_volume_m3);
+  host.cell().set_truth_sink(nullptr);
+  if (truth) truth->close();  // throws if a row was lost: a run must not pass with a gap in its truth
+  return result;
+}
+
+}  // namespace
+
+PlantSessionResult run_plant_session(can::CanBus& bus, const PlantConfig& config,
+                                     const PlantSessionOptions& options, const std::atomic<bool>& stop) {
+  spdlog::logger& log = options.log ? *options.log : *spdlog::default_logger_raw();
+  try {
+    return serve(bus, config, options, stop, log);
+  } catch (const std::exception& e) {
+    PlantSessionResult failed;
+    failed.exit_status = 1;
+    failed.error = e.what();
+    return failed;
+  }
+}
+
+}  // namespace hil::plant
