@@ -1,6 +1,14 @@
-add_executable(hil_unit_tests bus_load_test.cpp metrics_test.cpp scenario_test.cpp)
+add_executable(hil_unit_tests bus_load_test.cpp metrics_test.cpp scenario_test.cpp shell_quote_test.cpp
+                              run_steps_test.cpp sweep_plan_test.cpp)
 target_link_libraries(hil_unit_tests PRIVATE hil::runner GTest::gtest_main)
+target_compile_definitions(hil_unit_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hil_unit_tests DISCOVERY_MODE PRE_TEST)
+
+# `hil run --bus loopback` end to end in this process: no kernel CAN.
+add_executable(loopback_run_tests loopback_run_test.cpp)
+target_link_libraries(loopback_run_tests PRIVATE hil::runner GTest::gtest_main)
+target_compile_definitions(loopback_run_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(loopback_run_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 
 add_executable(controller_config_tests controller_config_test.cpp sensor_frame_test.cpp cycle_log_test.cpp)
 target_link_libraries(controller_config_tests PRIVATE hil_controller_lib GTest::gtest_main)

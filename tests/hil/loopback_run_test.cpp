@@ -1,0 +1,129 @@
+// `hil run --bus loopback` through run_scenario(): both stacks in this
+// process over the in-process bus, the same outputs as a vcan run. No
+// kernel CAN needed (the vcan comparison is in hil_vcan_test.cpp).
+#include "hil/runner/loopback_run.hpp"
+
+#include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "drivers/can/candump_format.hpp"
+#include "hil/lib/csv_table.hpp"
+#include "hil/runner/run_command.hpp"
+
+using namespace hil::runner;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kShort = std::string(HIL_SOURCE_DIR) + "/tests/hil/short_following.toml";
+
+fs::path out_dir(const std::string& name) {
+  const auto d = fs::temp_directory_path() / ("loopback_run_test_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  return d;
+}
+
+RunOptions loopback_run(const fs::path& out) {
+  RunOptions opt;
+  opt.scenario_path = kShort;
+  opt.bus = "loopback";
+  opt.out_dir = out.string();
+  opt.report = false;
+  opt.progress = false;
+  opt.source_dir = HIL_SOURCE_DIR;
+  return opt;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+double number(const std::string& json, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(json, m, std::regex("\"" + key + "\": (-?[0-9.eE+-]+)"))) {
+    ADD_FAILURE() << "no key " << key << " in " << json;
+    return std::nan("");
+  }
+  return std::stod(m[1]);
+}
+}  // namespace
+
+TEST(LoopbackRun, RunsTheFollowingTaskInProcessWithTheVcanOutputs) {
+  spdlog::set_level(spdlog::level::info);  // the stacks' logs take the runner's level
+  const auto out = out_dir("following");
+  ASSERT_EQ(run_scenario(loopback_run(out)), 0);
+  for (const char* f : {"scenario.toml", "controller.csv", "truth.csv", "profile.csv", "bus.log", "summary.json",
+                        "plant.log", "controller.log"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto json = read_file(out / "summary.json");
+  // The same physics checks as the vcan test (HilRun.SurfaceFollowingRegulatesTheNormalForce).
+  EXPECT_NEAR(number(json, "force_mean_n"), 45.0, 3.0) << json;
+  EXPECT_LT(number(json, "force_rms_error_n"), 5.0) << json;
+  EXPECT_LE(number(json, "bounces"), 1.0) << json;
+  EXPECT_GT(number(json, "peak_normal_force_n"), 40.0) << json;
+  EXPECT_LT(number(json, "peak_normal_force_n"), 70.0) << json;
+  EXPECT_EQ(number(json, "cycles"), 1500.0 + 25.0) << json;  // 6 s task + 25 tare cycles at 4 ms
+  EXPECT_GT(number(json, "wall_s"), 0.0) << json;
+  // The controller's log has one row per cycle; the plant's truth covers the run.
+  const auto ctl = CsvTable::read((out / "controller.csv").string());
+  EXPECT_EQ(ctl.rows(), 1525u);
+  EXPECT_GT(CsvTable::read((out / "truth.csv").string()).rows(), 1500u);
+  // bus.log is candump -l text: every line parses, SYNCs and both drives' TPDO1 are in it.
+  std::ifstream log(out / "bus.log");
+  std::string line;
+  long frames = 0, syncs = 0, tpdo1 = 0;
+  double previous_s = 0.0;
+  while (std::getline(log, line)) {
+    const auto entry = hil::can::parse_log_line(line);
+    EXPECT_EQ(entry.interface, kLoopbackBusName);
+    EXPECT_GE(entry.timestamp_s, previous_s) << line;
+    previous_s = entry.timestamp_s;
+    ++frames;
+    syncs += entry.frame.id == 0x080;
+    tpdo1 += entry.frame.id == 0x181 || entry.frame.id == 0x182;
+  }
+  EXPECT_GT(frames, 5 * 1525);
+  EXPECT_GE(syncs, 1525);
+  EXPECT_GE(tpdo1, 2 * 1525);
+  EXPECT_GT(previous_s, 1.7e9);  // wall-clock timestamps (seconds since the epoch), as candump -l writes
+  EXPECT_NE(read_file(out / "controller.log").find("task done: 1525 cycles"), std::string::npos);
+  EXPECT_NE(read_file(out / "plant.log").find("stopped after"), std::string::npos);
+}
+
+TEST(LoopbackRun, ARefusedConfigurationIsBadInput) {
+  spdlog::set_level(spdlog::level::off);
+  auto opt = loopback_run(out_dir("refused"));
+  opt.overrides = {"controller.lamda_in_nm=0.6"};  // the controller checks its keys
+  EXPECT_EQ(run_scenario(opt), 2);
+  opt.overrides = {"plant.step_s=-1.0"};
+  EXPECT_EQ(run_scenario(opt), 2);
+}
+
+TEST(LoopbackRun, ARunPastItsTimeoutIsStoppedControllerFirstAndFails) {
+  spdlog::set_level(spdlog::level::off);
+  const auto out = out_dir("timeout");
+  auto opt = loopback_run(out);
+  opt.overrides = {"scenario.timeout_s=0.2"};
+  EXPECT_EQ(run_scenario(opt), 1);
+  // The controller stopped cleanly (its stop sequence ran and closed its log),
+  // then the plant flushed its truth.
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  const auto ctl = CsvTable::read((out / "controller.csv").string());
+  EXPECT_LT(ctl.rows(), 1525u);
+  EXPECT_TRUE(fs::exists(out / "truth.csv"));
+}
+
+TEST(LoopbackRun, AnUnknownBusIsBadInput) {
+  spdlog::set_level(spdlog::level::off);
+  auto opt = loopback_run(out_dir("unknown_bus"));
+  opt.bus = "ethercat";
+  EXPECT_EQ(run_scenario(opt), 2);
+}
