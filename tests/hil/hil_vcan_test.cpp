@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -139,6 +141,61 @@ TEST(HilRun, LockstepRunsAreDeterministic) {
   ASSERT_EQ(rb.status, 0) << rb.output;
   EXPECT_EQ(physics_only(read_file(a / "summary.json")), physics_only(read_file(b / "summary.json")));
   EXPECT_EQ(read_file(a / "truth.csv"), read_file(b / "truth.csv"));
+}
+
+// The CSV's rows with the named columns dropped (those that measure the
+// machine: compute and cycle times, overruns, wall clock).
+std::vector<std::string> rows_without(const fs::path& csv, const std::vector<std::string>& drop) {
+  std::ifstream in(csv);
+  std::string line;
+  std::vector<bool> keep;
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (keep.empty())
+      for (const auto& c : cells) keep.push_back(std::find(drop.begin(), drop.end(), c) == drop.end());
+    std::string row;
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (i >= keep.size() || keep[i]) row += cells[i] + ",";
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The in-process run (--bus loopback) is the vcan run without the kernel:
+// the same lockstep scenario over vcan0 and over the loopback bus gives the
+// same figures and the same physics, row by row.
+TEST(HilRun, LoopbackAndVcanLockstepRunsAgree) {
+  const auto vcan = out_dir("agree_vcan"), loop = out_dir("agree_loopback");
+  const auto rv = run(hil_run(kShort, "vcan0", vcan));
+  ASSERT_EQ(rv.status, 0) << rv.output;
+  const auto rl = run(hil_run(kShort, "vcan0", loop, "--bus loopback"));
+  ASSERT_EQ(rl.status, 0) << rl.output;
+  const auto jv = read_file(vcan / "summary.json"), jl = read_file(loop / "summary.json");
+  for (const char* key : {"peak_normal_force_n", "peak_measured_normal_force_n", "bounces", "force_mean_n",
+                          "force_std_n", "force_rms_error_n", "tangential_rms_error_m", "normal_rms_error_m",
+                          "xi_estimate", "first_contact_s", "removed_volume_m3", "cycles", "sim_s"}) {
+    const double a = number(jv, key), b = number(jl, key);
+    EXPECT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(a))) << key;
+  }
+  std::smatch mv, ml;
+  const std::regex p_hat("\"p_hat_final\": \\[([^\\]]*)\\]");
+  ASSERT_TRUE(std::regex_search(jv, mv, p_hat) && std::regex_search(jl, ml, p_hat)) << jv << jl;
+  EXPECT_EQ(mv[1].str(), ml[1].str());
+  EXPECT_EQ(number(jv, "cycles"), 1525.0);
+  const auto tv = rows_without(vcan / "truth.csv", {}), tl = rows_without(loop / "truth.csv", {});
+  EXPECT_GT(tv.size(), 1500u);
+  EXPECT_EQ(tv.size(), tl.size());
+  EXPECT_TRUE(tv == tl) << "truth.csv differs";
+  const std::vector<std::string> timing = {"compute_us", "cycle_us", "overrun", "wall_s"};
+  const auto cv = rows_without(vcan / "controller.csv", timing), cl = rows_without(loop / "controller.csv", timing);
+  EXPECT_EQ(cv.size(), 1526u);  // header + 1525 cycles
+  ASSERT_EQ(cv.size(), cl.size());
+  for (std::size_t i = 0; i < cv.size(); ++i) ASSERT_EQ(cv[i], cl[i]) << "controller.csv row " << i;
+  std::printf("vcan %.2f s wall, loopback %.2f s wall for %.2f s simulated\n", number(jv, "wall_s"),
+              number(jl, "wall_s"), number(jv, "sim_s"));
 }
 
 TEST(HilRun, FinishingMode2ConvergesXi) {
