@@ -10,8 +10,10 @@ target_link_libraries(loopback_run_tests PRIVATE hil::runner GTest::gtest_main)
 target_compile_definitions(loopback_run_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(loopback_run_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 
-add_executable(controller_config_tests controller_config_test.cpp sensor_frame_test.cpp cycle_log_test.cpp)
-target_link_libraries(controller_config_tests PRIVATE hil_controller_lib GTest::gtest_main)
+add_executable(controller_config_tests controller_config_test.cpp sensor_frame_test.cpp cycle_log_test.cpp
+                                       controller_session_test.cpp)
+target_link_libraries(controller_config_tests PRIVATE hil_controller_lib GTest::gtest_main spdlog::spdlog)
+target_compile_definitions(controller_config_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(controller_config_tests DISCOVERY_MODE PRE_TEST)
 
 # End to end over vcan: needs the hil, plant and controller programs.

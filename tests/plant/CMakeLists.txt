@@ -10,8 +10,10 @@ add_executable(plant_unit_tests
   plant_host_test.cpp
   ground_truth_test.cpp
   warm_up_test.cpp
+  plant_session_test.cpp
 )
-target_link_libraries(plant_unit_tests PRIVATE hil::plant GTest::gtest_main)
+target_link_libraries(plant_unit_tests PRIVATE hil::plant GTest::gtest_main spdlog::spdlog)
+target_compile_definitions(plant_unit_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(plant_unit_tests DISCOVERY_MODE PRE_TEST)
 
 add_executable(bench_plant_contact bench_plant_contact.cpp)
