@@ -6,7 +6,8 @@
 namespace hil::runner {
 namespace {
 bool plain_char(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("_@%+=:,./-").find(c) != std::string_view::npos;
+  return std::isalnum(static_cast<unsigned char>(c)) ||
+         std::string_view("_@%+=:,./-").find(c) != std::string_view::npos;
 }
 }  // namespace
 

@@ -3,7 +3,6 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <thread>
 
 #include <spdlog/sinks/basic_file_sink.h>
@@ -202,13 +201,15 @@ RunOutcome run_in_process(const RunOptions& opt, const Scenario& scenario, const
                           const fs::path& out, std::chrono::steady_clock::time_point deadline) {
   RunOutcome outcome;
   try {
-    auto plant_log = file_logger("plant", std::make_shared<spdlog::sinks::basic_file_sink_mt>((out / "plant.log").string(), true));
-    auto controller_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((out / "controller.log").string(), true);
+    using FileSink = spdlog::sinks::basic_file_sink_mt;
+    auto plant_log = file_logger("plant", std::make_shared<FileSink>((out / "plant.log").string(), true));
+    auto controller_sink = std::make_shared<FileSink>((out / "controller.log").string(), true);
     auto controller_log = file_logger("controller", controller_sink);
     DefaultLoggerSwap libraries(file_logger("stack", controller_sink));
     spdlog::logger& log = libraries.runner();
     InProcessCell cell;
-    cell.recorder = std::make_unique<BusRecorder>(cell.net->endpoint(), kLoopbackBusName, (out / "bus.log").string());
+    cell.recorder =
+        std::make_unique<BusRecorder>(cell.net->endpoint(), kLoopbackBusName, (out / "bus.log").string());
     start_plant(cell, config, out, plant_log.get());
     outcome.status = wait_for_boot_up(cell, log);
     if (outcome.status == 0) {

@@ -75,7 +75,8 @@ int run_cells(SweepPlan& plan, const SweepOptions& opt) {
 int run_sweep(const SweepOptions& opt) {
   SweepPlan plan;
   try {
-    if (opt.bus != "vcan" && opt.bus != "loopback") throw SweepError("--bus " + opt.bus + ": expected vcan or loopback");
+    if (opt.bus != "vcan" && opt.bus != "loopback")
+      throw SweepError("--bus " + opt.bus + ": expected vcan or loopback");
     plan = load_sweep_plan(opt);
     fs::create_directories(plan.out);
   } catch (const std::exception& e) {
@@ -87,7 +88,7 @@ int run_sweep(const SweepOptions& opt) {
                  plan.cells.size(), plan.jobs);
   else
     spdlog::info("sweep {}: {} cells, {} at once on {}", opt.sweep_path, plan.cells.size(), plan.jobs,
-                 fmt::join(std::vector<std::string>(plan.interfaces.begin(), plan.interfaces.begin() + plan.jobs), ","));
+                 fmt::join(plan.interfaces.begin(), plan.interfaces.begin() + plan.jobs, ","));
   try {
     if (run_cells(plan, opt) != 0) return 130;
     const int failed = write_sweep_results(plan);

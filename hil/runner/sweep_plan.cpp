@@ -17,7 +17,8 @@ namespace {
 std::string toml_value(const toml::node& n) {
   std::ostringstream o;
   if (auto s = n.value<std::string>()) o << '"' << *s << '"';
-  else if (auto d = n.value<double>()) { o.precision(12); o << *d; if (n.is_integer()) o.str(std::to_string(*n.value<long long>())); }
+  else if (n.is_integer()) o << *n.value<long long>();
+  else if (auto d = n.value<double>()) { o.precision(12); o << *d; }
   else if (auto b = n.value<bool>()) o << (*b ? "true" : "false");
   else throw std::runtime_error("grid values must be strings, numbers or booleans");
   return o.str();
