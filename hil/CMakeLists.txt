@@ -5,12 +5,21 @@ add_library(hil_runner
   lib/csv_table.cpp
   lib/metrics.cpp
   lib/scenario.cpp
+  runner/loopback_run.cpp
   runner/paper_tables.cpp
+  runner/progress_display.cpp
   runner/run_command.cpp
+  runner/run_steps.cpp
   runner/sweep_command.cpp
+  runner/sweep_plan.cpp
+  runner/vcan_run.cpp
 )
 hil_library_includes(hil_runner hil/lib hil/runner)
-target_link_libraries(hil_runner PUBLIC hil::can hil::error hil::process tomlplusplus::tomlplusplus PRIVATE hil::config spdlog::spdlog)
+# The in-process run (--bus loopback) links both stacks; the programs
+# build/bin/plant and build/bin/controller still link only their own.
+target_link_libraries(hil_runner
+  PUBLIC hil::can hil::error hil::process hil::plant hil_controller_lib tomlplusplus::tomlplusplus Threads::Threads
+  PRIVATE hil::config spdlog::spdlog)
 target_compile_definitions(hil_runner PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_library(hil::runner ALIAS hil_runner)
 

@@ -18,6 +18,7 @@ add_library(hil_plant
   plant_host.cpp
   warm_up.cpp
   plant_loop.cpp
+  plant_session.cpp
 )
 hil_library_includes(hil_plant plant)
 target_link_libraries(hil_plant

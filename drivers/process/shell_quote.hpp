@@ -8,7 +8,9 @@
 
 namespace hil::process {
 
-/// `arg` as one POSIX shell word: wrapped in single quotes, each embedded
+/// `arg` as one POSIX shell word: as it is if it has only characters no
+/// shell treats specially (letters, digits, `_@%+=:,./-`), else wrapped in
+/// single quotes, each embedded
 /// single quote written as '\'' (so `it's` becomes 'it'\''s', and the empty
 /// string becomes ''). Nothing inside is expanded by the shell. Never throws
 /// except std::bad_alloc; not for the cycle (allocates).

@@ -4,6 +4,7 @@ add_library(hil_controller_lib
   cell_hardware.cpp
   control_loop.cpp
   controller_config.cpp
+  controller_session.cpp
   cycle_log.cpp
   pagilla_law_config.cpp
 )
@@ -11,8 +12,7 @@ add_library(hil_controller_lib
 # plant/ (hil_library_includes).
 hil_library_includes(hil_controller_lib hil/controller)
 target_link_libraries(hil_controller_lib
-  PUBLIC hil::control hil::ati hil::can hil::cia402 hil::rt hil::cell hil::config
-  PRIVATE spdlog::spdlog)
+  PUBLIC hil::control hil::ati hil::can hil::cia402 hil::rt hil::cell hil::config spdlog::spdlog)
 
 add_executable(controller main.cpp)
 target_link_libraries(controller PRIVATE hil_controller_lib hil::control hil::can hil::cell CLI11::CLI11 spdlog::spdlog)

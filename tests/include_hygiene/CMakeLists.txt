@@ -34,9 +34,13 @@ hil_include_probe(control_sees_no_drivers drivers_can hil::control FAIL drivers/
 # The lowest layer sees neither the plant nor the control laws.
 hil_include_probe(drivers_see_no_plant plant_config hil::drivers FAIL plant/plant_config.hpp)
 hil_include_probe(drivers_see_no_control control_types hil::drivers FAIL control/types.hpp)
-# The runner (hil/lib, hil/runner) sees neither the plant nor the controller.
-hil_include_probe(runner_sees_no_plant plant_config hil::runner FAIL plant/plant_config.hpp)
-hil_include_probe(runner_sees_no_controller hil_controller hil::runner FAIL hil/controller/controller_config.hpp)
+# The cell's device list (drivers/cell) is below both programs: it sees
+# neither the plant nor the controller.
+hil_include_probe(cell_sees_no_plant plant_config hil::cell FAIL plant/plant_config.hpp)
+hil_include_probe(cell_sees_no_controller hil_controller hil::cell FAIL hil/controller/controller_config.hpp)
+# The runner (hil/lib, hil/runner) runs both stacks in process (hil run
+# --bus loopback): it sees the plant and the controller, as hil/ may.
+hil_include_probe(runner_sees_plant plant_config hil::runner PASS plant/plant_config.hpp)
 
 # Right way: the owners' headers compile where the owner is linked.
 hil_include_probe(control_sees_control control_types hil::control PASS control/types.hpp)

@@ -13,7 +13,11 @@ namespace hil::process {
 namespace {
 
 TEST(ShellQuote, WrapsInSingleQuotesAndEscapesEmbeddedOnes) {
-  EXPECT_EQ(shell_quote("plain"), "'plain'");
+  EXPECT_EQ(shell_quote("plain"), "plain");  // nothing special: left as typed
+  EXPECT_EQ(shell_quote("build/bin/hil"), "build/bin/hil");
+  EXPECT_EQ(shell_quote("workpiece.zeta_m=0.0025"), "workpiece.zeta_m=0.0025");
+  EXPECT_EQ(shell_quote("workpiece.rigidity=\"high\""), "'workpiece.rigidity=\"high\"'");
+  EXPECT_EQ(shell_quote("$HOME;rm -rf *"), "'$HOME;rm -rf *'");
   EXPECT_EQ(shell_quote(""), "''");
   EXPECT_EQ(shell_quote("a b"), "'a b'");
   EXPECT_EQ(shell_quote("it's"), "'it'\\''s'");
@@ -22,7 +26,7 @@ TEST(ShellQuote, WrapsInSingleQuotesAndEscapesEmbeddedOnes) {
 }
 
 TEST(ShellCommand, JoinsQuotedWords) {
-  EXPECT_EQ(shell_command({"ls", "-l", "my dir"}), "'ls' '-l' 'my dir'");
+  EXPECT_EQ(shell_command({"ls", "-l", "my dir"}), "ls -l 'my dir'");
   EXPECT_EQ(shell_command({}), "");
 }
 
