@@ -3,8 +3,6 @@
 #include <cmath>
 #include <limits>
 
-#include <spdlog/spdlog.h>
-
 #include "drivers/canopen/communication_objects.hpp"
 #include "plant/plant_error.hpp"
 
@@ -34,8 +32,11 @@ PlantHost::PlantHost(can::CanBus& bus, const PlantConfig& config)
       const DriveSample& s = cell_.drive_sample(j);
       d.set_feedback(s.position_rad, s.velocity_rad_s, s.torque_actual_nm);
     });
-    drives_[j]->set_fault_callback([j](std::uint16_t code, cia402::PowerState) {
-      spdlog::warn("drive {}: fault 0x{:04X}, torque zero", j + 1, code);
+    drives_[j]->set_fault_callback([this, j, node = drive_parameters(config, j).node_id](std::uint16_t code,
+                                                                                         cia402::PowerState) {
+      if (stats_.fault_count < PlantHostStats::kMaxFaultEvents)
+        stats_.faults[stats_.fault_count] = DriveFaultEvent{j, node, code, cell_.time_s()};
+      ++stats_.fault_count;
     });
   }
   start_sensor(config);
@@ -90,9 +91,7 @@ void PlantHost::integrate_pending() {
   const double T = static_cast<double>(drives_[0]->od().get<std::uint32_t>(canopen::od::kCommunicationCyclePeriod, 0)) * 1e-6;
   const double period = T > 0.0 ? T : cell_.config().sim.period_s;
   if (cell_.advance_period(period) != AdvanceStatus::kOk) {
-    if (stats_.bad_periods++ == 0)
-      spdlog::error("0x1006 = {} s is not a whole number of plant steps ({} s); using {} s", period,
-                    cell_.config().sim.step_s, cell_.config().sim.period_s);
+    if (stats_.bad_periods++ == 0) stats_.bad_period_s = period;  // the owner reports it
     cell_.advance_period(cell_.config().sim.period_s);
   }
   ++stats_.syncs;

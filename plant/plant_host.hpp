@@ -29,9 +29,23 @@
 
 namespace hil::plant {
 
+/// A drive's fault reaction, as it happened (plant time).
+struct DriveFaultEvent {
+  std::size_t joint = 0;       ///< index in the device list
+  std::uint8_t node_id = 0;
+  std::uint16_t code = 0;      ///< the EMCY error code (0x8100 SYNC loss, 0x8130 heartbeat, ...)
+  double t_s = 0.0;            ///< plant time when it faulted
+};
+
 struct PlantHostStats {
   std::uint64_t syncs = 0;             ///< SYNCs integrated
   std::uint64_t bad_periods = 0;       ///< SYNCs with a 0x1006 that is not a whole number of steps
+  double bad_period_s = 0.0;           ///< the first such 0x1006 [s]
+  /// Drive faults in order (the first kMaxFaultEvents); the cycle only
+  /// records them, the owner logs them after the run.
+  static constexpr std::size_t kMaxFaultEvents = 16;
+  std::array<DriveFaultEvent, kMaxFaultEvents> faults{};
+  std::size_t fault_count = 0;         ///< all faults (may exceed kMaxFaultEvents)
 };
 
 class PlantHost {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 
-#include <spdlog/spdlog.h>
 
 #include "drivers/canopen/wall_clock.hpp"
 
@@ -31,11 +30,11 @@ PhysicsTiming serve_bus(PlantHost& host, can::CanBus& bus, const std::atomic<boo
     can::BusErrorEvent error;
     const auto rf = bus.receive_frame(timeout, &error);
     if (rf) host.handle(rf->frame, clock.now_us());
-    if (!error.description.empty()) spdlog::warn("bus error: {}", error.description);
+    if (!error.description.empty() && timing.bus_errors++ == 0) timing.first_bus_error = error.description;
     host.process(clock.now_us());
     if (host.drive(0).nmt_state() == canopen::NmtState::kOperational) seen_operational = true;
     if (options.exit_on_nmt_stop && seen_operational && host.drives_stopped()) {
-      spdlog::info("both drives NMT Stopped: ending");
+      timing.ended_on_nmt_stop = true;
       break;
     }
   }

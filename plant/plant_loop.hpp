@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <string>
 
 #include "drivers/can/can_bus.hpp"
 #include "plant/plant_host.hpp"
@@ -26,6 +27,9 @@ struct PhysicsTiming {
   double max_at_s = 0.0;  ///< simulated time at the end of the slowest period
   double first_s = 0.0;
   double mean_s() const noexcept { return periods ? total_s / static_cast<double>(periods) : 0.0; }
+  std::uint64_t bus_errors = 0;    ///< error frames / bus state events received
+  std::string first_bus_error;     ///< the first one's description (logged by the owner after the run)
+  bool ended_on_nmt_stop = false;  ///< the loop ended because both drives were put in NMT Stopped
 };
 
 struct PlantLoopOptions {

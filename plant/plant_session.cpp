@@ -1,5 +1,6 @@
 #include "plant/plant_session.hpp"
 
+#include <algorithm>
 #include <memory>
 
 #include <spdlog/spdlog.h>
@@ -21,6 +22,23 @@ void log_timing(spdlog::logger& log, const PhysicsTiming& timing, double period_
   if (mean_s > 0.8 * period_s)
     log.warn("the physics alone takes {:.0f} % of the period on this machine: realtime pacing cannot be "
              "held here (use lockstep, a larger plant.step_s or a faster machine)", 100.0 * mean_s / period_s);
+}
+
+// What the loop recorded instead of logging in the cycle: the drives' fault
+// reactions, a bad 0x1006, bus errors, why it ended.
+void log_events(spdlog::logger& log, const PlantHost& host, const PhysicsTiming& timing, const PlantConfig& config) {
+  const auto& st = host.stats();
+  for (std::size_t i = 0; i < std::min(st.fault_count, PlantHostStats::kMaxFaultEvents); ++i)
+    log.warn("t = {:.3f} s: drive node {} faulted (EMCY 0x{:04X}), torque zero", st.faults[i].t_s,
+             st.faults[i].node_id, st.faults[i].code);
+  if (st.fault_count > PlantHostStats::kMaxFaultEvents)
+    log.warn("{} more drive faults not listed", st.fault_count - PlantHostStats::kMaxFaultEvents);
+  if (st.bad_periods > 0)
+    log.error("0x1006 = {} s is not a whole number of plant steps ({} s) in {} periods; used {} s",
+              st.bad_period_s, config.sim.step_s, st.bad_periods, config.sim.period_s);
+  if (timing.bus_errors > 0)
+    log.warn("{} bus error event(s), the first: {}", timing.bus_errors, timing.first_bus_error);
+  if (timing.ended_on_nmt_stop) log.info("both drives NMT Stopped: ended");
 }
 
 PlantSessionResult serve(can::CanBus& bus, const PlantConfig& config, const PlantSessionOptions& options,
@@ -48,6 +66,7 @@ PlantSessionResult serve(can::CanBus& bus, const PlantConfig& config, const Plan
   if (!options.profile_path.empty())
     host.cell().profile().write_csv(options.profile_path, config.process.target_height_m,
                                     config.workpiece.thickness_m);
+  log_events(log, host, result.timing, config);
   log_timing(log, result.timing, config.sim.period_s);
   result.syncs = host.stats().syncs;
   result.sim_time_s = host.cell().time_s();

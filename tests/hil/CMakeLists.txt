@@ -30,7 +30,7 @@ gtest_discover_tests(hil_vcan_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS vc
 # How many times faster than real time a lockstep run goes: in process over
 # the loopback bus (anywhere) and `hil run` over vcan0 (in the VM).
 add_executable(bench_lockstep_run bench_lockstep_run.cpp)
-target_link_libraries(bench_lockstep_run PRIVATE hil_controller_lib hil::plant benchmark::benchmark Threads::Threads)
+target_link_libraries(bench_lockstep_run PRIVATE hil_controller_lib hil::plant hil::process benchmark::benchmark Threads::Threads)
 target_compile_definitions(bench_lockstep_run PRIVATE HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                                                       HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -33,6 +33,7 @@
 #include <thread>
 
 #include "drivers/can/loopback_bus.hpp"
+#include "drivers/process/child_process.hpp"
 #include "hil/controller/control_loop.hpp"
 #include "hil/controller/controller_config.hpp"
 #include "plant/plant_config.hpp"
@@ -122,10 +123,12 @@ void BM_LockstepRunOverVcan(benchmark::State& state) {
   double simulated_s = 0.0, wall_s = 0.0;
   for (auto _ : state) {
     const std::string out = std::string(dir) + "/run";
-    const std::string cmd = bin + "/hil run " + kScenario + " --can vcan0 --out " + out +
-                            " --no-progress --no-report > " + dir + "/hil.log 2>&1";
-    const int rc = std::system(cmd.c_str());
-    if (rc != 0) {
+    // No shell: the arguments go to the program as they are.
+    const auto r = hil::process::run({bin + "/hil", "run", kScenario, "--can", "vcan0", "--out", out, "--no-progress",
+                                      "--no-report"},
+                                     std::chrono::minutes(15));
+    std::ofstream(std::string(dir) + "/hil.log") << r.output;
+    if (r.status != 0) {
       const std::string msg = "hil run failed (see " + std::string(dir) + "/hil.log)";
       state.SkipWithError(msg.c_str());
       break;
