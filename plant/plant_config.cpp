@@ -27,7 +27,7 @@ double WorkpieceConfig::workpiece_stiffness_n_per_m() const noexcept {
   return rigidity == Rigidity::kHigh ? kHighRigidityStiffness_n_per_m : kNormalRigidityStiffness_n_per_m;
 }
 
-PlantConfig::PlantConfig() : robot(default_robot_config("pagilla")) {}
+PlantConfig::PlantConfig() : robot(default_robot_config(hil::cell::kDefaultRobotModel)) {}
 
 DriveParams DevicesConfig::drive_params(std::size_t j) const {
   const auto& d = list.drives.at(j);

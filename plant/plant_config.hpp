@@ -70,7 +70,7 @@ struct ProcessConfig {
 struct DevicesConfig {
   /// The drives (joint order) and the force sensor on the bus: the robot's
   /// defaults unless [[devices.drive]] / [devices] set them (drivers/cell).
-  hil::cell::DeviceList list = hil::cell::robot_devices("pagilla");
+  hil::cell::DeviceList list = hil::cell::robot_devices(hil::cell::kDefaultRobotModel);
   double torque_time_constant_s = 0.001;          ///< every drive's torque lag T_τ (0: none)
   double velocity_filter_time_constant_s = 0.0;   ///< every drive's velocity filter T_v (0: raw difference)
   FtSensorParams sensor;

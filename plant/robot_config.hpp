@@ -6,12 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "drivers/cell/device_list.hpp"
 #include "plant/pagilla_arm.hpp"
 
 namespace hil::plant {
 
 struct RobotConfig {
-  std::string model = "pagilla";    ///< robot.model: "pagilla"
+  std::string model = hil::cell::kDefaultRobotModel;  ///< robot.model: "pagilla"
   PagillaArmParams pagilla;          ///< the true arm of robot.model = "pagilla"
   std::vector<double> q0_rad;        ///< start joint positions (one per joint; set by the robot's reader)
   std::vector<double> qd0_rad_s;     ///< start joint velocities (zeros by default)

@@ -74,6 +74,9 @@ struct DeviceList {
   std::vector<std::uint8_t> drive_node_ids() const;
 };
 
+/// The robot of a scenario that does not name one ([robot] model).
+inline constexpr const char* kDefaultRobotModel = "pagilla";
+
 /// The default devices of a robot model ("pagilla", ...). Throws
 /// DeviceListError listing the known models.
 DeviceList robot_devices(std::string_view robot_model);

@@ -71,7 +71,7 @@ struct DevicesConfig {
 };
 
 struct ControllerProgramConfig {
-  std::string robot_model = "pagilla";   ///< [robot] model: the cell
+  std::string robot_model = hil::cell::kDefaultRobotModel;  ///< [robot] model: the cell
   hil::control::PagillaLawConfig pagilla; ///< the law of robot.model = "pagilla"
   PacingConfig pacing;
   DevicesConfig devices;

@@ -18,6 +18,15 @@ constexpr const char* kEn = "e_n_m";
 constexpr const char* kTruthFn = "contact_normal_force_n";
 constexpr const char* kTruthPenetration = "penetration_m";  // tool into the true surface, < 0: gap
 
+std::string num(double x);
+
+// [a, b, ...] with num() of each.
+std::string num_list(const std::vector<double>& v) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + num(v[i]);
+  return out + "]";
+}
+
 std::string num(double x) {
   if (!std::isfinite(x)) return "null";
   std::ostringstream o;
@@ -150,9 +159,10 @@ namespace {
 
 /// Largest |τ| per joint, final ξ̂ and p̂, overruns and the longest compute.
 void add_controller_totals(const CsvTable& ctl, Summary& s) {
-  for (int j = 0; j < 2; ++j) {
-    const auto& tau = ctl.numbers("tau" + std::to_string(j + 1) + "_nm");
-    for (double x : tau) s.max_abs_torque_nm[j] = std::max(s.max_abs_torque_nm[j], std::abs(x));
+  for (int j = 1; ctl.has("tau" + std::to_string(j) + "_nm"); ++j) {
+    double peak = 0.0;
+    for (double x : ctl.numbers("tau" + std::to_string(j) + "_nm")) peak = std::max(peak, std::abs(x));
+    s.max_abs_torque_nm.push_back(peak);
   }
   s.xi_estimate = ctl.numbers("xi_hat").back();
   for (int i = 0; i < 3; ++i) s.p_hat_final[i] = ctl.numbers("p" + std::to_string(i + 1) + "_hat").back();
@@ -243,8 +253,8 @@ std::string Summary::to_json() const {
   o << "  \"force_std_n\": " << num(force_std_n) << ",\n";
   o << "  \"tangential_rms_error_m\": " << num(tangential_rms_error_m) << ",\n";
   o << "  \"normal_rms_error_m\": " << num(normal_rms_error_m) << ",\n";
-  o << "  \"max_abs_torque_nm\": [" << num(max_abs_torque_nm[0]) << ", " << num(max_abs_torque_nm[1]) << "],\n";
-  o << "  \"torque_limit_nm\": [" << num(torque_limit_nm[0]) << ", " << num(torque_limit_nm[1]) << "],\n";
+  o << "  \"max_abs_torque_nm\": " << num_list(max_abs_torque_nm) << ",\n";
+  o << "  \"torque_limit_nm\": " << num_list(torque_limit_nm) << ",\n";
   o << "  \"xi_estimate\": " << num(xi_estimate) << ",\n";
   o << "  \"p_hat_final\": [" << num(p_hat_final[0]) << ", " << num(p_hat_final[1]) << ", " << num(p_hat_final[2]) << "],\n";
   o << "  \"removed_volume_m3\": " << num(removed_volume_m3) << ",\n";

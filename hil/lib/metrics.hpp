@@ -26,7 +26,8 @@ struct MeasureConfig {
   /// encoders resolve at the tool, ~25 µm).
   double bounce_gap_m = 1e-5;
   double f_nd_n = 45.0;                 ///< desired normal force (from [controller])
-  std::array<double, 2> torque_limit_nm{245.0, 40.0};
+  /// The motors' limits, one per joint (the device list's drive.torque_limit_nm).
+  std::vector<double> torque_limit_nm;
   double period_s = 0.004;
   double bitrate_bps = 1e6;
 };
@@ -41,8 +42,8 @@ struct Summary {
   double force_std_n = 0.0;
   double tangential_rms_error_m = 0.0;
   double normal_rms_error_m = 0.0;
-  std::array<double, 2> max_abs_torque_nm{0.0, 0.0};
-  std::array<double, 2> torque_limit_nm{245.0, 40.0};
+  std::vector<double> max_abs_torque_nm;  ///< per joint (every tau<j>_nm column of controller.csv)
+  std::vector<double> torque_limit_nm;    ///< per joint, from the device list
   double xi_estimate = 0.0;
   std::array<double, 3> p_hat_final{0.0, 0.0, 0.0};
   double removed_volume_m3 = 0.0;

@@ -1,5 +1,7 @@
 #include "hil/lib/scenario.hpp"
 
+#include "drivers/cell/device_list_reader.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -11,9 +13,9 @@
 namespace hil::runner {
 namespace {
 
-const std::set<std::string> kSections = {"scenario", "robot",      "tool",   "workpiece",
-                                         "process",  "trajectory", "controller", "pacing",
-                                         "devices",  "plant",      "measure"};
+const std::set<std::string> kSections = {"scenario", "robot",      "tool",       "workpiece",     "process",
+                                         "trajectory", "controller", "control_model", "pacing", "devices",
+                                         "plant",    "measure"};
 
 // The strict section reader the plant and the controller use.
 using Section = hil::config::TomlSection<ScenarioError>;
@@ -48,19 +50,33 @@ void Scenario::check_and_extract() {
   const Section ctl(table, "controller", path, false);
   name = sc.text("name", std::filesystem::path(path).stem().string(), {});
   sc.text("description", "", {});  // free text, but it must be a string
-  timeout_s = sc.number("timeout_s", 600.0);
-  pacing = pc.text("mode", "lockstep", {"lockstep", "realtime"});
-  period_s = pc.positive("period_s", 0.004);
+  timeout_s = sc.number("timeout_s", timeout_s);
+  pacing = pc.text("mode", pacing, {"lockstep", "realtime"});
+  period_s = pc.positive("period_s", period_s);
   measure.period_s = period_s;
-  measure.impact_window_s = ms.number("impact_window_s", 1.0);
-  measure.steady_after_s = ms.number("steady_after_s", 1.0);
-  measure.steady_end_margin_s = ms.number("steady_end_margin_s", 0.2);
-  measure.contact_on_n = ms.number("contact_on_n", 2.0);
-  measure.contact_off_n = ms.number("contact_off_n", 0.5);
-  measure.bounce_gap_m = ms.non_negative("bounce_gap_m", 1e-5);
-  measure.bitrate_bps = ms.number("bitrate_bps", 1e6);
+  measure.impact_window_s = ms.number("impact_window_s", measure.impact_window_s);
+  measure.steady_after_s = ms.number("steady_after_s", measure.steady_after_s);
+  measure.steady_end_margin_s = ms.number("steady_end_margin_s", measure.steady_end_margin_s);
+  measure.contact_on_n = ms.number("contact_on_n", measure.contact_on_n);
+  measure.contact_off_n = ms.number("contact_off_n", measure.contact_off_n);
+  measure.bounce_gap_m = ms.non_negative("bounce_gap_m", measure.bounce_gap_m);
+  measure.bitrate_bps = ms.number("bitrate_bps", measure.bitrate_bps);
   if (measure.contact_off_n >= measure.contact_on_n) ms.fail("contact_off_n", "must be below measure.contact_on_n");
-  measure.f_nd_n = ctl.number("f_nd_n", 45.0);
+  measure.f_nd_n = ctl.number("f_nd_n", measure.f_nd_n);
+  read_torque_limits(table, path);
+}
+
+// The motors' limits for the summary, from the cell's device list (the
+// same reader as the plant's and the controller's).
+void Scenario::read_torque_limits(const toml::table& table, const std::string& path) {
+  const Section robot(table, "robot", path, false);
+  try {
+    const auto devices = hil::cell::read_device_list(table, path, robot.text("model", hil::cell::kDefaultRobotModel, {}));
+    measure.torque_limit_nm.clear();
+    for (const auto& d : devices.drives) measure.torque_limit_nm.push_back(d.torque_limit_nm);
+  } catch (const hil::cell::DeviceListError& e) {
+    throw ScenarioError(e.what());
+  }
 }
 
 void Scenario::set(const std::string& dotted, const std::string& value) {

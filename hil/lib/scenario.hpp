@@ -44,6 +44,7 @@ struct Scenario {
 
  private:
   void check_and_extract();
+  void read_torque_limits(const toml::table& table, const std::string& path);
 };
 
 }  // namespace hil::runner

@@ -51,3 +51,14 @@ TEST(Scenario, OverridesApplyAndAreChecked) {
   EXPECT_THROW(s.set("bogus.key", "1"), ScenarioError);
   EXPECT_THROW(s.set("nodot", "1"), ScenarioError);
 }
+
+TEST(Scenario, TheTorqueLimitsComeFromTheCellsDeviceList) {
+  const auto pagilla = Scenario::load(write_file("s_limits.toml", "[robot]\nmodel = \"pagilla\"\n"));
+  EXPECT_EQ(pagilla.measure.torque_limit_nm, (std::vector<double>{245.0, 40.0}));
+  const auto custom = Scenario::load(write_file(
+      "s_limits2.toml", "[[devices.drive]]\nnode_id = 1\ntorque_limit_nm = 200.0\n[[devices.drive]]\nnode_id = 2\n"
+                        "[control_model]\ntool_radius_m = 0.006\n"));
+  EXPECT_EQ(custom.measure.torque_limit_nm, (std::vector<double>{200.0, 40.0}));
+  EXPECT_NE(error_of("[[devices.drive]]\nnode_id = 1\n[[devices.drive]]\nnode_id = 1\n").find("already used"),
+            std::string::npos);
+}
