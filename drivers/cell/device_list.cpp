@@ -28,13 +28,16 @@ const char* to_string(Encoder e) noexcept {
 const char* to_string(ForceSensorKind k) noexcept {
   switch (k) {
     case ForceSensorKind::kAtiNetCanOem: return "ati_netcanoem";
+    case ForceSensorKind::kCia401AnalogInput: return "cia401_analog";
   }
   return "?";
 }
 
 ForceSensorKind force_sensor_kind(std::string_view name) {
   if (name == "ati_netcanoem") return ForceSensorKind::kAtiNetCanOem;
-  throw DeviceListError("devices.sensor_kind: \"" + std::string(name) + "\" is not a known force sensor (known: \"ati_netcanoem\")");
+  if (name == "cia401_analog") return ForceSensorKind::kCia401AnalogInput;
+  throw DeviceListError("devices.sensor_kind: \"" + std::string(name) +
+                        "\" is not a known force sensor (known: \"ati_netcanoem\", \"cia401_analog\")");
 }
 
 void DriveSpec::validate(const std::string& what) const {
@@ -66,6 +69,15 @@ void DeviceList::validate() const {
     if (!fresh)
       throw DeviceListError(what + ".node_id: node " + std::to_string(drives[j].node_id) + " is already used by " +
                             it->second + "; give every drive its own node ID");
+  }
+  if (sensor.kind == ForceSensorKind::kCia401AnalogInput) {
+    if (sensor.node_id < 1 || sensor.node_id > 127)
+      throw DeviceListError("devices.sensor_node_id: " + std::to_string(sensor.node_id) +
+                            " is not a CANopen node ID (1..127)");
+    const auto [it, fresh] = users.emplace(sensor.node_id, "devices.sensor_node_id");
+    if (!fresh)
+      throw DeviceListError("devices.sensor_node_id: node " + std::to_string(sensor.node_id) + " is already used by " +
+                            it->second + "; give the CiA 401 module its own node ID");
   }
   if (sensor.base > 0x7F) throw DeviceListError("devices.sensor_base: must be in 0..0x7F");
   // The sensor's IDs must not land on a COB-ID of the drives or the master.

@@ -49,9 +49,10 @@ struct DriveSpec {
 /// The kinds of force sensor a cell can carry.
 enum class ForceSensorKind : std::uint8_t {
   kAtiNetCanOem,  ///< ATI Net CAN OEM F/T board (docs/ati-protocol.md), 16 IDs from base << 4
+  kCia401AnalogInput,  ///< 3-axis sensor through a CiA 401 analogue input module (drivers/cia401), a CANopen node
 };
 
-/// "ati_netcanoem" for kAtiNetCanOem.
+/// "ati_netcanoem" for kAtiNetCanOem, "cia401_analog" for kCia401AnalogInput.
 const char* to_string(ForceSensorKind k) noexcept;
 /// Parses a kind's name; throws DeviceListError listing the known names.
 ForceSensorKind force_sensor_kind(std::string_view name);
@@ -60,6 +61,7 @@ struct ForceSensorSpec {
   ForceSensorKind kind = ForceSensorKind::kAtiNetCanOem;
   std::uint8_t base = 0x01;   ///< ATI: IDs base<<4 .. base<<4 | 0xF (0x01: 0x010..0x01F)
   bool streaming = false;     ///< ATI: our SYNC-streaming extension (docs/ati-protocol.md)
+  std::uint8_t node_id = 3;   ///< CiA 401 module: its CANopen node ID (1..127)
 };
 
 struct DeviceList {
@@ -67,8 +69,10 @@ struct DeviceList {
   ForceSensorSpec sensor;
   std::uint8_t master_node_id = 0x7F;  ///< the controller's node (heartbeat producer)
 
-  /// Node IDs unique, none equal to the master's, at least one drive, each
-  /// drive valid. Throws DeviceListError naming both users of a node ID.
+  /// Node IDs unique (drives, master and, for a CiA 401 sensor, its
+  /// module), at least one drive, each drive valid, the ATI sensor's IDs
+  /// clear of the drives' COB-IDs. Throws DeviceListError naming both users
+  /// of a node ID.
   void validate() const;
   /// The drives' node IDs in joint order.
   std::vector<std::uint8_t> drive_node_ids() const;

@@ -62,7 +62,7 @@ std::vector<DriveSpec> read_drives(const Section& dev, const std::string& source
 
 const std::set<std::string>& device_list_keys() {
   static const std::set<std::string> keys{"drive",           "master_node_id",  "sensor_kind",
-                                          "sensor_base",     "sensor_streaming", "drive1_node_id",
+                                          "sensor_base",     "sensor_streaming", "sensor_node_id",  "drive1_node_id",
                                           "drive2_node_id",  "rated_torque_nm", "torque_limit_nm",
                                           "counts_per_rev"};  // the last five only to refuse them by name
   return keys;
@@ -95,6 +95,7 @@ DeviceList read_device_list(const toml::table& root, const std::string& source, 
   }
   d.sensor.base = static_cast<std::uint8_t>(dev.integer("sensor_base", d.sensor.base, 0, 0x7F));
   d.sensor.streaming = dev.boolean("sensor_streaming", d.sensor.streaming);
+  d.sensor.node_id = static_cast<std::uint8_t>(dev.integer("sensor_node_id", d.sensor.node_id, 1, 127));
   try {
     d.validate();
   } catch (const DeviceListError& e) {

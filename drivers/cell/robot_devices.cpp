@@ -17,6 +17,19 @@ DeviceList pagilla_devices() {
   return d;
 }
 
+// Uddin & Nasu five-bar (Table 2): two motors, rated 2.0 and 3.9 N·m,
+// 102 400 counts/rev, nodes 1 and 2; the 3-axis force sensor (rated
+// 19.62 N) read through a CiA 401 analogue input module at node 3, as in
+// the paper's lab (its scaling is the controller's configuration).
+DeviceList fivebar_devices() {
+  DeviceList d;
+  d.drives = {DriveSpec{1, "motor1", "CiA 402 drive", 2.0, 2.0, 102400.0, {Encoder::kMotor}},
+              DriveSpec{2, "motor2", "CiA 402 drive", 3.9, 3.9, 102400.0, {Encoder::kMotor}}};
+  d.sensor.kind = ForceSensorKind::kCia401AnalogInput;
+  d.sensor.node_id = 3;
+  return d;
+}
+
 struct RobotEntry {
   const char* model;
   DeviceList (*devices)();
@@ -24,6 +37,7 @@ struct RobotEntry {
 
 constexpr RobotEntry kRobots[] = {
     {"pagilla", &pagilla_devices},
+    {"fivebar", &fivebar_devices},
 };
 
 }  // namespace
