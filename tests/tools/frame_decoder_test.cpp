@@ -262,3 +262,45 @@ TEST(FrameDecoder, BadConfigurationIsRefusedWithTheValue) {
 }
 
 }  // namespace
+
+namespace hil::tools {
+namespace {
+
+TEST(FrameDecoderCia401, NamesTheAnalogInputModulesFramesWhenItsNodeIsGiven) {
+  CellBus bus;
+  bus.cia401_node = 3;
+  FrameDecoder d(bus);
+  // TPDO1: codes 100, -200, 2047 left-justified (x16).
+  const auto t = d.decode(can::CanFrame::classic(0x183, {0x40, 0x06, 0x80, 0xF3, 0xF0, 0x7F}));
+  EXPECT_EQ(t.name, "TPDO1 analog input node 3");
+  EXPECT_EQ(t.text, "input x 100 counts (0x6401 1600), input y -200 counts (0x6401 -3200), "
+                    "input z 2047 counts (0x6401 32752)");
+  const auto e = d.decode(can::CanFrame::classic(0x083, {0x00, 0x30, 0x05, 0x04, 0, 0, 0, 0}));
+  EXPECT_EQ(e.name, "EMCY analog input node 3");
+  EXPECT_NE(e.text.find("analog input over range, channel mask 0x04"), std::string::npos) << e.text;
+  EXPECT_EQ(d.decode(can::CanFrame::classic(0x703, {0x05})).name, "heartbeat analog input node 3");
+  EXPECT_EQ(d.name(can::CanFrame::classic(0x603, {0x40, 0x00, 0x10, 0, 0, 0, 0, 0})),
+            "SDO request analog input node 3");
+  // Short TPDO1: malformed, not a crash.
+  EXPECT_NE(d.decode(can::CanFrame::classic(0x183, {0x40, 0x06})).text.find("shorter"), std::string::npos);
+}
+
+TEST(FrameDecoderCia401, WithoutTheNodeTheNamesStayAsBefore) {
+  FrameDecoder d(CellBus{});
+  EXPECT_EQ(d.name(can::CanFrame::classic(0x183, {0, 0, 0, 0, 0, 0})), "TPDO1 node 3");
+}
+
+TEST(CellBusCia401, RefusesAModuleNodeOnADriveOrTheMaster) {
+  CellBus bus;
+  bus.cia401_node = 2;
+  EXPECT_THROW(bus.validate(), DecodeConfigError);
+  bus.cia401_node = 0x7F;
+  EXPECT_THROW(bus.validate(), DecodeConfigError);
+  bus.cia401_node = 0;
+  EXPECT_THROW(bus.validate(), DecodeConfigError);
+  bus.cia401_node = 3;
+  EXPECT_NO_THROW(bus.validate());
+}
+
+}  // namespace
+}  // namespace hil::tools

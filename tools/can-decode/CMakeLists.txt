@@ -24,7 +24,7 @@ add_library(can_decode_lib STATIC
 )
 hil_library_includes(can_decode_lib tools/can-decode)
 target_include_directories(can_decode_lib PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(can_decode_lib PUBLIC hil::ati hil::can hil::canopen hil::cia402 hil_runner)
+target_link_libraries(can_decode_lib PUBLIC hil::ati hil::can hil::canopen hil::cia402 hil::cia401 hil_runner)
 
 add_executable(can-decode main.cpp)
 target_link_libraries(can-decode PRIVATE can_decode_lib CLI11::CLI11)

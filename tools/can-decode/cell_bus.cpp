@@ -41,6 +41,14 @@ void CellBus::validate() const {
     throw DecodeConfigError("master node ID " + std::to_string(master_node_id) + " is outside 1..127");
   if (sensor_base > 0x7F)
     throw DecodeConfigError("--base: ATI base " + std::to_string(sensor_base) + " is above 0x7F");
+  if (cia401_node) {
+    const unsigned n = *cia401_node;
+    if (n < 1 || n > 127)
+      throw DecodeConfigError("--cia401-node: node ID " + std::to_string(n) + " is outside 1..127");
+    if (seen.count(n) || n == master_node_id)
+      throw DecodeConfigError("--cia401-node: node ID " + std::to_string(n) + " is already used by " +
+                              (n == master_node_id ? std::string("the master") : "a drive (--nodes)"));
+  }
 }
 
 const DriveNode* CellBus::drive(std::uint8_t node_id) const noexcept {

@@ -39,10 +39,14 @@ struct CellBus {
   std::uint32_t counts_per_rev = cia402::DriveScaling{}.encoder_increments;
   std::uint8_t master_node_id = 0x7F;  ///< produces SYNC and heartbeat 0x77F
   std::uint8_t sensor_base = 0x01;     ///< ATI base: sensor IDs (base << 4) | 0x0..0xF
+  /// Node ID of a CiA 401 analogue input module (drivers/cia401), if the
+  /// cell has one (`--cia401-node`); unset: no such node (Pagilla layout).
+  std::optional<std::uint8_t> cia401_node;
 
   /// Throws DecodeConfigError naming the value: node ID outside 1..127 or
   /// repeated, rated torque not finite and > 0, counts per revolution 0,
-  /// master ID outside 1..127, base above 0x7F.
+  /// master ID outside 1..127, base above 0x7F, a CiA 401 node outside
+  /// 1..127 or equal to a drive's or the master's.
   void validate() const;
 
   /// The drive with this node ID, or nullptr. Never throws.

@@ -11,6 +11,8 @@
 #include "drivers/canopen/nmt.hpp"
 #include "drivers/canopen/pdo_mapping.hpp"
 #include "drivers/canopen/sdo_abort.hpp"
+#include "drivers/cia401/adc_model.hpp"
+#include "drivers/cia401/analog_input_od.hpp"
 #include "drivers/cia402/cia402_drive.hpp"
 #include "drivers/cia402/drive_object_dictionary.hpp"
 #include "drivers/cia402/power_state_machine.hpp"
@@ -124,7 +126,8 @@ std::string FrameDecoder::name(const CanFrame& f) const {
   if (id == cob::kNmt) return "NMT";
   if (id == cob::kSync) return "SYNC";
   if (node == 0) return "unknown";
-  const std::string n = " node " + std::to_string(node);
+  const bool analog = bus_.cia401_node && node == *bus_.cia401_node;
+  const std::string n = (analog ? " analog input node " : " node ") + std::to_string(node);
   if (fn == cob::kEmcyBase) return "EMCY" + n;
   if (fn >= cob::kTpdo1Base && fn <= 0x500) {
     const bool transmit = (fn & 0x80) != 0;  // 0x180, 0x280, 0x380, 0x480
@@ -223,7 +226,9 @@ DecodedFrame FrameDecoder::decode_emcy(const CanFrame& f) const {
                  emcy_code_name(m->error_code).c_str(), m->error_register,
                  error_register_names(m->error_register).c_str(),
                  hex_bytes(m->manufacturer).c_str());
-  if (m->error_code == cia402::fault_code::kCommunication) {
+  if (bus_.cia401_node && (f.id & 0x7F) == *bus_.cia401_node && m->error_code == cia401::kEmcyInputOverRange) {
+    out.text += fmt(": analog input over range, channel mask 0x%02X", m->manufacturer[0]);
+  } else if (m->error_code == cia402::fault_code::kCommunication) {
     const auto r = m->manufacturer[0];
     if (r == static_cast<std::uint8_t>(cia402::CommFaultReason::kSyncLoss)) out.text += ": SYNC loss";
     if (r == static_cast<std::uint8_t>(cia402::CommFaultReason::kNmtLeftOperational))
@@ -232,9 +237,32 @@ DecodedFrame FrameDecoder::decode_emcy(const CanFrame& f) const {
   return out;
 }
 
+DecodedFrame FrameDecoder::decode_analog_pdo(const CanFrame& f, bool transmit, unsigned k) const {
+  DecodedFrame out{name(f), {}};
+  if (!transmit || k != 1) {
+    out.text = "[" + hex_bytes(f.payload()) + "] (not in the CiA 401 module's mapping: TPDO1 only)";
+    return out;
+  }
+  canopen::PdoPayload p(cia401::default_tpdo1_mapping());
+  if (!p.assign(f.payload())) {
+    out.text = malformed(f, "shorter than the " + std::to_string(p.size_bytes()) + "-byte TPDO1 {0x6401:01..03}");
+    return out;
+  }
+  static constexpr const char* kAxis[] = {"x", "y", "z"};
+  for (std::size_t i = 0; i < cia401::kChannelCount; ++i) {
+    const auto v = p.get_position<std::int16_t>(i);
+    out.text += fmt("%sinput %s %d counts (0x6401 %d)", i ? ", " : "", kAxis[i],
+                    cia401::code_from_object_value(v), v);
+  }
+  if (f.length > p.size_bytes())
+    out.text += " (+" + std::to_string(f.length - p.size_bytes()) + " bytes beyond the mapping)";
+  return out;
+}
+
 DecodedFrame FrameDecoder::decode_pdo(const CanFrame& f, bool transmit, unsigned k,
                                       std::uint8_t node) const {
   DecodedFrame out{name(f), {}};
+  if (bus_.cia401_node && node == *bus_.cia401_node) return decode_analog_pdo(f, transmit, k);
   const DriveNode* drive = bus_.drive(node);
   canopen::PdoMapping mapping;
   if (drive) {

@@ -69,6 +69,7 @@ class FrameDecoder {
   DecodedFrame decode_sync(const can::CanFrame& f) const;
   DecodedFrame decode_emcy(const can::CanFrame& f) const;
   DecodedFrame decode_pdo(const can::CanFrame& f, bool transmit, unsigned k, std::uint8_t node) const;
+  DecodedFrame decode_analog_pdo(const can::CanFrame& f, bool transmit, unsigned k) const;
   DecodedFrame decode_sdo(const can::CanFrame& f, bool request, std::uint8_t node);
   DecodedFrame decode_heartbeat(const can::CanFrame& f, std::uint8_t node) const;
   DecodedFrame decode_sensor(const can::CanFrame& f);

@@ -51,6 +51,10 @@ int main(int argc, char** argv) {
                  "encoder increments per revolution (0x608F:01); position rad = counts·2π/this")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  std::string cia401_text;
+  app.add_option("--cia401-node", cia401_text,
+                 "node ID of a CiA 401 analogue input module (force sensor front end): names its TPDO1 "
+                 "{0x6401:01..03}, EMCY, SDO and heartbeat; none by default");
   app.add_flag("--bus-load", bus_load,
                "after decoding, print the bits per control cycle (worst-case stuffing, SFF "
                "8n+47+floor((34+8n-1)/4) incl. 3-bit IFS; a cycle starts at each SYNC), mean and worst, the "
@@ -69,7 +73,11 @@ int main(int argc, char** argv) {
 
   try {
     const auto base = static_cast<std::uint8_t>(hil::tools::parse_unsigned(base_text, 0x7F, "--base"));
-    const hil::tools::CellBus bus = hil::tools::make_cell_bus(nodes_text, torques_text, counts_per_rev, base);
+    hil::tools::CellBus bus = hil::tools::make_cell_bus(nodes_text, torques_text, counts_per_rev, base);
+    if (!cia401_text.empty()) {
+      bus.cia401_node = static_cast<std::uint8_t>(hil::tools::parse_unsigned(cia401_text, 127, "--cia401-node"));
+      bus.validate();
+    }
     if (dbc) {
       const auto ati = hil::tools::embedded_ati_dbc();
       if (ati.empty())
