@@ -1,10 +1,14 @@
-# hil::control — pure control math (Pagilla & Yu 2001): kinematics, dynamics,
+# hil::control — pure control math (Pagilla & Yu 2001; Uddin & Nasu five-bar): kinematics, dynamics,
 # constraint, trajectory, laws, supervisor, controller. No I/O, no clocks;
 # links Eigen only (nothing of ours).
 add_library(hil_control
   adaptive_free_motion_law.cpp
   arm2link_dynamics.cpp
   arm2link_kinematics.cpp
+  blend_trajectory.cpp
+  fivebar_dynamics.cpp
+  fivebar_kinematics.cpp
+  fivebar_law.cpp
   constrained_motion_law.cpp
   pagilla_law.cpp
   gain_checks.cpp

@@ -57,6 +57,11 @@ enum class LawStatus {
   kOk = 0,
   kInvalidMeasurement,    ///< non-finite input or period <= 0: zero torque
   kReferenceUnreachable,  ///< the reference left the workspace: previous reference held
+  /// Sustained torque saturation (the arm cannot hold itself, e.g. no
+  /// balancer lift): the law has stopped the task and commands zero torque
+  /// from now on (latched until reset()). The loop should end the task as a
+  /// fault: deactivate the drives (quick stop) and exit non-zero. FivebarLaw.
+  kSaturationStop,
 };
 
 const char* to_string(LawStatus status) noexcept;

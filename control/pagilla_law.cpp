@@ -102,6 +102,7 @@ const char* to_string(LawStatus status) noexcept {
     case LawStatus::kOk: return "ok";
     case LawStatus::kInvalidMeasurement: return "invalid measurement";
     case LawStatus::kReferenceUnreachable: return "reference unreachable";
+    case LawStatus::kSaturationStop: return "saturation stop";
   }
   return "?";
 }
