@@ -1,6 +1,6 @@
 # Unit tests of hil::control against an in-test rigid model (rigid_arm_sim.hpp):
 # no CAN, no ODE.
-add_library(control_test_support INTERFACE)  # tests/control/rigid_arm_sim.hpp
+add_library(control_test_support INTERFACE)  # tests/control/rigid_arm_sim.hpp, fivebar_sim.hpp
 hil_library_includes(control_test_support tests/control)
 target_link_libraries(control_test_support INTERFACE hil::control Eigen3::Eigen)
 
@@ -8,6 +8,10 @@ add_executable(control_unit_tests
   adaptive_free_motion_law_test.cpp
   arm2link_dynamics_test.cpp
   arm2link_kinematics_test.cpp
+  blend_trajectory_test.cpp
+  fivebar_dynamics_test.cpp
+  fivebar_kinematics_test.cpp
+  fivebar_law_test.cpp
   constrained_motion_law_test.cpp
   pagilla_law_test.cpp
   phase_supervisor_test.cpp
