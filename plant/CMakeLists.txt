@@ -5,6 +5,8 @@ add_library(hil_plant
   ode_runtime.cpp
   pagilla_arm.cpp
   pagilla_robot_config.cpp
+  fivebar_arm.cpp
+  spring_balancer.cpp
   robot_catalog.cpp
   contact_law.cpp
   material_profile.cpp

@@ -1,6 +1,8 @@
 # tests for plant/
 add_executable(plant_unit_tests
   pagilla_arm_test.cpp
+  fivebar_arm_test.cpp
+  spring_balancer_test.cpp
   contact_test.cpp
   calibration_test.cpp
   process_test.cpp
