@@ -6,6 +6,7 @@ add_library(hil_plant
   pagilla_arm.cpp
   pagilla_robot_config.cpp
   fivebar_arm.cpp
+  fivebar_robot_config.cpp
   spring_balancer.cpp
   robot_catalog.cpp
   contact_law.cpp

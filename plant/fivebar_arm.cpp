@@ -141,8 +141,8 @@ Eigen::Vector3d FivebarKinematics::tool_position_W(std::span<const double> q) co
           params_.l1_m * std::sin(q[0]) - params_.l4_m * std::sin(q[1]), 0.0};
 }
 
-std::vector<double> FivebarKinematics::joints_for_tool(const Eigen::Vector3d& p_W, std::span<const double> near_q) const {
-  const double y = p_W.x(), z = p_W.y(), l1 = params_.l1_m, l4 = params_.l4_m;
+std::array<double, 2> fivebar_inverse_kinematics(double y, double z, bool sin_positive, const FivebarArmParams& p) {
+  const double l1 = p.l1_m, l4 = p.l4_m;
   const double r = std::hypot(y, z);
   const double ca = (l1 * l1 + r * r - l4 * l4) / (2.0 * l1 * r);
   const double cb = (l4 * l4 + r * r - l1 * l1) / (2.0 * l4 * r);
@@ -152,18 +152,17 @@ std::vector<double> FivebarKinematics::joints_for_tool(const Eigen::Vector3d& p_
     throw PlantConfigError("robot.start_tool_m: (" + fmt(y) + ", " + fmt(z) + ") m is outside the five-bar's reach " +
                            fmt(std::abs(l1 - l4)) + ".." + fmt(l1 + l4) + " m (open interval: the ends are singular)");
   }
-  const bool positive = near_q.size() < 2 || std::sin(near_q[1] - near_q[0]) >= 0.0;
   const double phi = std::atan2(z, y), alpha = std::acos(ca), beta = std::acos(cb);
-  const double sgn = positive ? 1.0 : -1.0;  // sin(q2 − q1) > 0: q1 = φ + α, q2 = φ + π − β
-  double q1 = phi + sgn * alpha, q2 = phi + kPi - sgn * beta;
-  if (near_q.size() >= 2) {
-    q1 = near_q[0] + wrap_pi(q1 - near_q[0]);
-    q2 = near_q[1] + wrap_pi(q2 - near_q[1]);
-  } else {
-    q1 = wrap_pi(q1);
-    q2 = q1 + wrap_pi(q2 - q1);
-  }
-  return {q1, q2};
+  const double sgn = sin_positive ? 1.0 : -1.0;  // sin(q2 − q1) > 0: q1 = φ + α, q2 = φ + π − β
+  const double q1 = wrap_pi(phi + sgn * alpha);
+  return {q1, q1 + wrap_pi(phi + kPi - sgn * beta - q1)};
+}
+
+std::vector<double> FivebarKinematics::joints_for_tool(const Eigen::Vector3d& p_W, std::span<const double> near_q) const {
+  const bool positive = near_q.size() < 2 || std::sin(near_q[1] - near_q[0]) >= 0.0;
+  const auto q = fivebar_inverse_kinematics(p_W.x(), p_W.y(), positive, params_);
+  if (near_q.size() < 2) return {q[0], q[1]};
+  return {near_q[0] + wrap_pi(q[0] - near_q[0]), near_q[1] + wrap_pi(q[1] - near_q[1])};
 }
 
 Eigen::MatrixXd FivebarKinematics::tool_jacobian_W(std::span<const double> q) const {

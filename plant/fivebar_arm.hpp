@@ -74,6 +74,14 @@ Eigen::Vector2d fivebar_gravity_torque(const FivebarArmParams& p, const Eigen::V
 /// Eq. 5 (W x, y rows) at q [rad]. Cycle-safe.
 Eigen::Matrix2d fivebar_jacobian(const FivebarArmParams& p, const Eigen::Vector2d& q) noexcept;
 
+/// Joint angles [rad] that put E at (x, y) [m] (W; paper (y, z)) in the
+/// assembly mode sin(q2 − q1) > 0 (sin_positive) or < 0, with q1 ∈ (−π, π]
+/// and q2 − q1 ∈ (−π, π) (formulas below). Throws PlantConfigError
+/// ("robot.start_tool_m: ... outside the reach ...") if r is outside the open
+/// interval (|l1 − l4|, l1 + l4). Setup path.
+std::array<double, 2> fivebar_inverse_kinematics(double x_m, double y_m, bool sin_positive,
+                                                 const FivebarArmParams& params);
+
 /// Eq. 1–2 forward; inverse on the assembly mode of near_q (sign of
 /// sin(q2 − q1)), each angle within π of near_q. Eq. 3–4 as printed solve
 /// for (−y, −z); applied to (−y, −z) they give

@@ -6,13 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "plant/fivebar_arm.hpp"
 #include "plant/pagilla_arm.hpp"
 
 namespace hil::plant {
 
 struct RobotConfig {
-  std::string model = "pagilla";    ///< robot.model: "pagilla"
+  std::string model = "pagilla";    ///< robot.model: "pagilla" | "fivebar"
   PagillaArmParams pagilla;          ///< the true arm of robot.model = "pagilla"
+  FivebarArmParams fivebar;          ///< the true arm of robot.model = "fivebar" (docs/fivebar.md)
   std::vector<double> q0_rad;        ///< start joint positions (one per joint; set by the robot's reader)
   std::vector<double> qd0_rad_s;     ///< start joint velocities (zeros by default)
 };

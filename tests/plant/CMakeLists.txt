@@ -2,6 +2,7 @@
 add_executable(plant_unit_tests
   pagilla_arm_test.cpp
   fivebar_arm_test.cpp
+  fivebar_robot_config_test.cpp
   spring_balancer_test.cpp
   contact_test.cpp
   calibration_test.cpp
