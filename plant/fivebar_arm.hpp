@@ -51,7 +51,7 @@ struct FivebarArmParams {
   double lc1_m = 0.154, lc2_m = 0.038, lc3_m = 0.130, lc4_m = 0.074;
   double I1_kgm2 = 0.005, I2_kgm2 = 0.002, I3_kgm2 = 0.010, I4_kgm2 = 0.0231;
   std::array<double, 2> rotor_inertia_kgm2{2.0e-3, 2.0e-3};  ///< Table 2
-  std::array<double, 2> viscous_friction_nm_s_per_rad{0.02, 0.02};
+  std::array<double, 2> viscous_friction_nm_s_per_rad{0.005, 0.005};
   std::array<double, 2> coulomb_friction_nm{0.04, 0.06};
   double end_mass_kg = 0.35;     ///< the grinder at E (0.35 kg experiment, 0.13 kg chamfering)
   double gravity_m_s2 = 9.81;    ///< g along −W y

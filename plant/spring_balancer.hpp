@@ -26,8 +26,8 @@ struct SpringBalancerParams {
   double nominal_stroke_m = 0.50;              ///< s_nom: cable length at which |F| = F_b [m]
   double max_stroke_m = 1.30;                  ///< s_max: the balancer's cable travel [m]
   double rail_height_m = 0.75;                 ///< y of the overhead rail in W [m]
-  double trolley_mass_kg = 0.30;               ///< m_t: trolley + balancer body moving on the rail [kg]
-  double trolley_rolling_friction = 0.02;      ///< μ_r: rolling resistance per newton of rail load [-]
+  double trolley_mass_kg = 0.80;               ///< m_t: trolley + balancer body moving on the rail [kg]
+  double trolley_rolling_friction = 0.01;      ///< μ_r: rolling resistance per newton of rail load [-]
   double trolley_damping_n_s_per_m = 2.0;      ///< b_t: viscous drag of the rollers [N·s/m]
   double gravity_m_s2 = 9.81;                  ///< g for the trolley's rail load [m/s²]
 

@@ -12,9 +12,9 @@ namespace hil::plant {
 namespace {
 
 // The defaults, written out: F_b = 12 N, k_s = 3 N/m at s_nom = 0.5 m,
-// s_max = 1.3 m, rail at y = 0.75 m, m_t = 0.3 kg, μ_r = 0.02, b_t = 2 N·s/m.
+// s_max = 1.3 m, rail at y = 0.75 m, m_t = 0.8 kg, μ_r = 0.01, b_t = 2 N·s/m.
 constexpr double Fb = 12.0, ks = 3.0, s_nom = 0.5, s_max = 1.3, y_rail = 0.75;
-constexpr double m_t = 0.3, mu = 0.02, b_t = 2.0, g = 9.81;
+constexpr double m_t = 0.8, mu = 0.01, b_t = 2.0, g = 9.81;
 
 TEST(SpringBalancer, ForceFollowsTheStrokeLawTowardsTheTrolley) {
   SpringBalancer b{SpringBalancerParams{}};
@@ -52,7 +52,7 @@ TEST(SpringBalancer, TrolleyLagsAMovingEndPointThenCatchesUp) {
   Eigen::Vector3d p(0.2, y, 0.0);
   b.place_above(p);
   double lag_moving = 0.0, lean_moving = 0.0;
-  for (int k = 0; k < 30000; ++k) {  // 3 s moving
+  for (int k = 0; k < 80000; ++k) {  // 8 s moving (the trolley's swing, ζ ≈ 0.2 at 0.9 Hz, has died out)
     p.x() += v * h;
     b.step(h, p);
   }
@@ -64,7 +64,7 @@ TEST(SpringBalancer, TrolleyLagsAMovingEndPointThenCatchesUp) {
   EXPECT_NEAR(b.trolley_velocity_m_s(), v, 1e-3 * v);  // steady
   EXPECT_NEAR(lag_moving, expected_lag, 1e-3 * expected_lag);
   EXPECT_GT(lean_moving, 0.1);  // N: the cable is not vertical while moving
-  for (int k = 0; k < 30000; ++k) b.step(h, p);  // 3 s stopped
+  for (int k = 0; k < 50000; ++k) b.step(h, p);  // 5 s stopped
   const double lag_stopped = p.x() - b.trolley_x_m();
   const double band = L * mu * (m_t * g + F) / F;
   EXPECT_EQ(b.trolley_velocity_m_s(), 0.0);
@@ -80,7 +80,7 @@ TEST(SpringBalancer, TrolleySticksInsideTheFrictionBandAndRollsOutsideIt) {
   inside.set_trolley(p.x() - 0.5 * band, 0.0);
   SpringBalancer outside{SpringBalancerParams{}};
   outside.set_trolley(p.x() - 3.0 * band, 0.0);
-  for (int k = 0; k < 10000; ++k) {
+  for (int k = 0; k < 50000; ++k) {  // 5 s
     inside.step(1e-4, p);
     outside.step(1e-4, p);
   }
