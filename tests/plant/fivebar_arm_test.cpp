@@ -276,7 +276,7 @@ TEST(FivebarArm, HangsStillWhenMotorsCarryWhatTheBalancerDoesNot) {
     arm.set_joint_torques(t);
     arm.step(1e-4);
   }
-  EXPECT_LT((xy(arm.tool_state().p_WT_W) - start).norm(), 1e-4);  // m
+  EXPECT_LT((xy(arm.tool_state().p_WT_W) - start).norm(), 1e-6);  // m (measured 6e-11)
 }
 
 TEST(FivebarArm, EffectiveMassIsTheResponseToAnEndImpulse) {
