@@ -142,6 +142,9 @@ TEST(FivebarArm, EndPointStaysOnEq1to2AndTheChainClosedUnderTorques) {
     travel = std::max(travel, (xy(arm.tool_state().p_WT_W) - start).norm());
   }
   EXPECT_GT(travel, 0.02);  // the arm did move
+  // The trolley followed E along the rail (within its lag of a few cm).
+  EXPECT_GT(std::abs(arm.balancer().trolley_x_m() - start.x()), 0.01);
+  EXPECT_LT(std::abs(arm.balancer().trolley_x_m() - arm.tool_state().p_WT_W.x()), 0.05);
   EXPECT_LT(worst_end, 1e-6) << "max |E_ode − Eq. 1–2(q)| [m]";
   EXPECT_LT(worst_closure, 1e-6) << "max hinge anchor gap [m]";
 }
@@ -214,6 +217,32 @@ TEST(FivebarArm, GravityTorqueOfEq8HoldsTheArmStill) {
     const Eigen::Vector2d fall = 0.5 * 0.04 * M_paper({q[0], q[1]}, 0.35).inverse() * G;
     EXPECT_GT(fall.cwiseAbs().maxCoeff(), 1e-2);
     EXPECT_LT((vec(arm.joint_positions()) - Eigen::Vector2d(q[0], q[1])).cwiseAbs().maxCoeff(), 1e-6);
+  }
+}
+
+// Coulomb friction c at the motors: an unbalanced torque below c is held,
+// one above it moves the joint.
+TEST(FivebarArm, CoulombFrictionHoldsBelowItsLevelAndSlipsAboveIt) {
+  const std::array<double, 2> q{1.9, 3.4}, qd{0.0, 0.0};
+  const FivebarArmParams defaults;
+  for (double factor : {0.5, 2.0}) {
+    OdeWorld ode;
+    FivebarArmParams params = frictionless();
+    params.coulomb_friction_nm = defaults.coulomb_friction_nm;
+    FivebarArm arm(ode.world(), params);
+    arm.set_joint_state(q, qd);
+    const Eigen::Vector2d G = G_paper({q[0], q[1]}, 0.35);
+    const std::array<double, 2> tau{G(0) + factor * params.coulomb_friction_nm[0],
+                                    G(1) - factor * params.coulomb_friction_nm[1]};
+    arm.set_joint_torques(tau);
+    for (int k = 0; k < 2000; ++k) arm.step(1e-4);  // 0.2 s
+    const Eigen::Vector2d dq = vec(arm.joint_positions()) - Eigen::Vector2d(q[0], q[1]);
+    if (factor < 1.0) {
+      EXPECT_LT(dq.cwiseAbs().maxCoeff(), 1e-6);
+    } else {
+      EXPECT_GT(dq(0), 1e-3);  // rad: slipped in the direction of the excess torque
+      EXPECT_LT(dq(1), -1e-3);
+    }
   }
 }
 
