@@ -71,6 +71,10 @@ ContactEvents detect_contacts(std::span<const double> t_s, std::span<const doubl
   return events;
 }
 
+bool is_constrained_phase(const std::string& phase) noexcept {
+  return phase == "constrained" || phase == "hybrid";
+}
+
 PhaseWindows find_phase_windows(std::span<const double> t_s, std::span<const std::string> phase) {
   PhaseWindows w;
   for (std::size_t i = 1; i < phase.size(); ++i) {
@@ -79,7 +83,7 @@ PhaseWindows find_phase_windows(std::span<const double> t_s, std::span<const std
       o << "t=" << t_s[i] << " " << phase[i - 1] << "->" << phase[i];
       w.switches.push_back(o.str());
     }
-    if (phase[i] == "constrained") {
+    if (is_constrained_phase(phase[i])) {
       if (w.constrained_start_s < 0) w.constrained_start_s = t_s[i];
       w.constrained_end_s = t_s[i];
     }
@@ -116,7 +120,7 @@ SteadyStatistics steady_statistics(std::span<const double> t_s, std::span<const 
                                    std::span<const double> e_n_m, TimeWindow window, double f_nd_n) {
   std::vector<double> ef, et, en, f;
   for (std::size_t i = 0; i < t_s.size(); ++i) {
-    if (phase[i] != "constrained" || t_s[i] < window.from_s || t_s[i] > window.to_s) continue;
+    if (!is_constrained_phase(phase[i]) || t_s[i] < window.from_s || t_s[i] > window.to_s) continue;
     ef.push_back(f_n_n[i] - f_nd_n);
     f.push_back(f_n_n[i]);
     et.push_back(e_t_m[i]);
@@ -164,8 +168,11 @@ void add_controller_totals(const CsvTable& ctl, Summary& s) {
     for (double x : ctl.numbers("tau" + std::to_string(j) + "_nm")) peak = std::max(peak, std::abs(x));
     s.max_abs_torque_nm.push_back(peak);
   }
-  s.xi_estimate = ctl.numbers("xi_hat").back();
-  for (int i = 0; i < 3; ++i) s.p_hat_final[i] = ctl.numbers("p" + std::to_string(i + 1) + "_hat").back();
+  // The Pagilla law's estimates; other laws have none (the keys stay 0).
+  if (ctl.has("xi_hat")) s.xi_estimate = ctl.numbers("xi_hat").back();
+  for (int i = 0; i < 3; ++i)
+    if (ctl.has("p" + std::to_string(i + 1) + "_hat"))
+      s.p_hat_final[i] = ctl.numbers("p" + std::to_string(i + 1) + "_hat").back();
   if (ctl.has("overrun"))
     for (double x : ctl.numbers("overrun")) s.overruns += x > 0.5 ? 1 : 0;
   if (ctl.has("compute_us"))

@@ -90,6 +90,10 @@ struct PhaseWindows {
   std::vector<std::string> switches;  ///< "t=1.234 free->transition", one per change
 };
 
+/// The phases in which a law controls the contact force: Pagilla's
+/// "constrained", the five-bar's "hybrid" (position along, force normal).
+bool is_constrained_phase(const std::string& phase) noexcept;
+
 /// Scans the controller's `phase` column (one entry per cycle at `t_s`).
 /// Row 0 only serves as the phase before row 1 (the loop never starts
 /// constrained).

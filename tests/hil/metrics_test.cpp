@@ -221,3 +221,14 @@ TEST(MetricsSteps, ProfileVolumeAndDeviationOverWorkedCells) {
   EXPECT_EQ(single.removed_volume_m3, 0.0);  // one cell has no length
   EXPECT_EQ(single.max_deviation_m, 0.0);
 }
+
+TEST(MetricsSteps, HybridControlCountsAsTheConstrainedPhase) {
+  EXPECT_TRUE(hil::runner::is_constrained_phase("constrained"));
+  EXPECT_TRUE(hil::runner::is_constrained_phase("hybrid"));
+  EXPECT_FALSE(hil::runner::is_constrained_phase("approach"));
+  const std::vector<double> t{0.0, 0.1, 0.2, 0.3};
+  const std::vector<std::string> phase{"approach", "hybrid", "hybrid", "done"};
+  const auto w = hil::runner::find_phase_windows(t, phase);
+  EXPECT_DOUBLE_EQ(w.constrained_start_s, 0.1);
+  EXPECT_DOUBLE_EQ(w.constrained_end_s, 0.2);
+}
