@@ -1,5 +1,6 @@
 #include "control/fivebar_law.hpp"
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -18,6 +19,8 @@ constexpr LawSignal kSignals[] = {
     {"sat_cycles", 6},
 };
 static_assert(std::size(kSignals) <= kMaxLawSignals);
+
+constexpr double kPi = 3.14159265358979323846;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw ConfigError("FivebarLawConfig." + what);
@@ -50,6 +53,7 @@ void FivebarLawConfig::validate() const {
             std::string(nm) + " is " + num(1e3 * std::abs(n.dot(p - surface_point_m))) +
                 " mm off the surface (at most 1 mm: the path runs on the surface)");
   require((path_end_m - path_start_m).norm() > 1e-4, "path_end_m must differ from path_start_m");
+  require(std::isfinite(sensor_mount_angle_rad), "sensor_mount_angle_rad must be finite");
   require(std::isfinite(f_d_n) && f_d_n > 0.0, "f_d_n = " + num(f_d_n) + " N must be > 0");
   require(std::isfinite(lift_n) && lift_n >= 0.0, "lift_n = " + num(lift_n) + " N must be >= 0");
   const std::pair<const char*, double> gains[] = {{"k_p_1_s2", k_p_1_s2}, {"k_v_1_s", k_v_1_s},
@@ -146,7 +150,9 @@ CellCommand FivebarLaw::step(const CellMeasurement& m) noexcept {
   const Phase phase = phase_at(m.t_s);
   const BlendSample r = reference(m.t_s, phase);
   const Vector2 x = kin.forward(q), xd = J * qd;
-  const Vector2 f_W = m.force_S_n.head<2>();  // S aligned with W
+  // S turns with link 4: its x axis at q2 + π + δ in W.
+  const Eigen::Rotation2D<double> R_WS(q[1] + kPi + config_.sensor_mount_angle_rad);
+  const Vector2 f_W = R_WS * Vector2(m.force_S_n.head<2>());
   const double f_n = n_.dot(f_W), f_t = t_.dot(f_W), e_f = config_.f_d_n - f_n;
   // Eq. 13, position part (along t) and normal damping.
   const double a_t = t_.dot(r.a_m_s2 + config_.k_v_1_s * (r.v_m_s - xd) + config_.k_p_1_s2 * (r.p_m - x));

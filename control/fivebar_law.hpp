@@ -13,8 +13,10 @@
 // paper prints no gains: K_p, K_v, k_f are ours; k_vn (normal damping) and
 // k_fp (proportional force gain) are additions (an integral-only force loop
 // on a stiff wall is undamped), see docs/fivebar_control.md.
-// Force sensor: a 3-axis sensor at E with its axes aligned with W, so
-// f_W = (f_S,x, f_S,y); f_S,z (out of the plane) is ignored.
+// Force sensor: a 3-axis sensor on link 4 at E; its x axis runs along link 4
+// from its pivot A (the joint with link 1) to E, at angle q2 + π in W (Eq.
+// 1–2: E − A = −l4 (cos q2, sin q2)), turned by the mount angle δ:
+//   f_W = R(q2 + π + δ) (f_S,x, f_S,y);  f_S,z (out of the plane) is ignored.
 // Phases: "approach" (t < approach_s: the path's first point held, force
 // loop on; the experiment starts in contact at rest), "hybrid" (the blend
 // trajectory, t_f), "done" (the end point held), "saturation_stop"
@@ -40,6 +42,8 @@ struct FivebarLawConfig {
   double t_b_s = 0.5;   ///< blend time
   Vector2 surface_point_m = Vector2(0.30, 0.0);  ///< a point of the surface line
   Vector2 surface_normal = Vector2(-1.0, 0.0);   ///< n, towards the free side (normalised)
+  /// δ: the sensor frame's x axis is at q2 + π + δ in W (0: along link 4, A -> E) [rad]
+  double sensor_mount_angle_rad = 0.0;
   double f_d_n = 5.0;     ///< desired normal force f_d [N]
   double lift_n = 12.0;   ///< balancer lift F_b along +y W [N]
   // Gains (ours; the paper prints none).

@@ -160,14 +160,15 @@ ProcessConfig read_process(const toml::table& root, const std::string& source) {
 }
 
 // [devices] keys the plant reads besides the device list, and the
-// controller's (heartbeats), accepted here so one file serves both.
+// controller's (heartbeats, the CiA 401 sensor's scaling), accepted here so one file serves both.
 const std::set<std::string>& plant_device_keys() {
   static const std::set<std::string> keys = [] {
     std::set<std::string> k{"torque_time_constant_s", "velocity_filter_time_constant_s", "sensor_sample_period_s",
                             "sensor_cutoff_hz", "sensor_noise_n", "sensor_noise_nm", "sensor_offset_n",
                             "sensor_offset_nm", "sensor_range_n", "sensor_range_nm", "sensor_seed",
                             "sensor_mount_angle_rad", "master_heartbeat_ms", "drive_heartbeat_ms",
-                            "heartbeat_consumer_ms", "drive_heartbeat_timeout_ms"};
+                            "heartbeat_consumer_ms", "drive_heartbeat_timeout_ms",
+                            "sensor_n_per_count", "sensor_offset_counts"};  // the last two: the CiA 401 scaling
     k.insert(hil::cell::device_list_keys().begin(), hil::cell::device_list_keys().end());
     return k;
   }();

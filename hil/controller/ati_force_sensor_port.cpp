@@ -36,17 +36,4 @@ std::optional<ForceSample> AtiForceSensorPort::poll() noexcept {
   return s;
 }
 
-std::unique_ptr<ForceSensorPort> make_force_sensor_port(can::CanBus& bus, const hil::cell::ForceSensorSpec& spec) {
-  switch (spec.kind) {
-    case hil::cell::ForceSensorKind::kAtiNetCanOem: {
-      ati::FtSensorMasterConfig c;
-      c.base = spec.base;
-      c.streaming = spec.streaming;
-      return std::make_unique<AtiForceSensorPort>(bus, c);
-    }
-  }
-  throw hil::cell::DeviceListError(std::string("devices.sensor_kind: the controller cannot drive \"") +
-                                   hil::cell::to_string(spec.kind) + "\"");
-}
-
 }  // namespace hil::controller

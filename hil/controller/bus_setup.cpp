@@ -34,6 +34,10 @@ CellHardwareConfig hardware_config(const ControllerProgramConfig& cfg) {
   s.group.lockstep = !cfg.pacing.realtime;
   s.group.lockstep_timeout_us = static_cast<std::uint32_t>(cfg.pacing.lockstep_timeout_s * 1e6);
   s.group.drive_heartbeat_timeout_ms = cfg.devices.drive_heartbeat_timeout_ms;
+  s.sensor.cia401_scaling = cfg.devices.sensor_scaling;
+  s.sensor.master_node_id = cfg.devices.list.master_node_id;
+  s.sensor.module_heartbeat_ms = cfg.devices.drive_heartbeat_ms;
+  s.sensor.master_heartbeat_timeout_ms = cfg.devices.heartbeat_consumer_ms;
   return s;
 }
 

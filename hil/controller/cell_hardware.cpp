@@ -16,7 +16,7 @@ CellHardware::CellHardware(can::CanBus& bus, CellHardwareConfig config)
     throw hil::cell::DeviceListError("devices.drive: " + std::to_string(config_.devices.drives.size()) +
                                      " drives, more than the " + std::to_string(hil::control::kMaxJoints) +
                                      " joints a cell may have");
-  sensor_ = make_force_sensor_port(bus_, config_.devices.sensor);
+  sensor_ = make_force_sensor_port(bus_, config_.devices.sensor, config_.sensor);
   group_ = std::make_unique<hil::cia402::Cia402Group>(bus_, config_.drives, config_.group);
   group_->set_frame_sink([this](const can::ReceivedFrame& f) { sensor_->handle(f.frame); });
 }

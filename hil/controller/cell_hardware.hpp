@@ -69,6 +69,7 @@ struct CellHardwareConfig {
   hil::cell::DeviceList devices;
   std::vector<hil::cia402::DriveMasterConfig> drives;  ///< one per devices.drives entry, same order
   hil::cia402::GroupConfig group;
+  ForceSensorPortConfig sensor;  ///< the sensor port's own settings (CiA 401: the scaling)
 };
 
 class CellHardware {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <thread>
 
 #include <spdlog/spdlog.h>
@@ -34,7 +35,12 @@ int exit_code(const LoopResult& result) noexcept {
 }
 
 ControlLoop::ControlLoop(can::CanBus& bus, const ControllerProgramConfig& cfg, std::string interface_name)
-    : cfg_(cfg), interface_(std::move(interface_name)), law_(make_law(cfg)) {
+    : ControlLoop(bus, cfg, std::move(interface_name), make_law(cfg)) {}
+
+ControlLoop::ControlLoop(can::CanBus& bus, const ControllerProgramConfig& cfg, std::string interface_name,
+                         std::unique_ptr<hil::control::CellLaw> law)
+    : cfg_(cfg), interface_(std::move(interface_name)), law_(std::move(law)) {
+  if (!law_) throw ControllerConfigError("internal: ControlLoop without a law");
   hardware_ = std::make_unique<CellHardware>(bus, hardware_config(cfg));
   if (law_->joint_count() != hardware_->joint_count())
     throw ControllerConfigError("devices.drive: the " + cfg.robot_model + " law commands " +
@@ -136,7 +142,10 @@ bool ControlLoop::run_cycle(long k, CycleState& s, LoopResult& result, CycleLog*
     }
   }
   const hil::control::CellCommand cmd = law_->step(s.m);
-  const auto& torque_nm = tare ? s.zero_torque_nm : cmd.torque_nm;  // hold still while the sensor is tared
+  // The law stopped the task (sustained saturation): zero torque, then the
+  // run ends as a fault after this cycle's row.
+  const bool law_stop = cmd.status == hil::control::LawStatus::kSaturationStop;
+  const auto& torque_nm = tare || law_stop ? s.zero_torque_nm : cmd.torque_nm;  // hold still while the sensor is tared
   const HardwareResult written = hardware_->write(std::span(torque_nm.data(), hardware_->joint_count()));
   if (written.status == HardwareStatus::kError) {
     fail(result, written.fault, hardware_->describe(written.fault) + " on " + interface_);
@@ -176,7 +185,24 @@ bool ControlLoop::run_cycle(long k, CycleState& s, LoopResult& result, CycleLog*
   if (log) log->write(r);
   if (on_cycle) on_cycle(r, s.m.t_s);
   ++result.cycles;
+  if (law_stop) {
+    fail_law_stop(cmd, result);
+    return false;
+  }
   return true;
+}
+
+// LawStatus::kSaturationStop: the run's fault, in words, with the length of
+// the saturation when the law logs it (signal "sat_cycles").
+void ControlLoop::fail_law_stop(const hil::control::CellCommand& cmd, LoopResult& result) const {
+  const auto signals = law_->signals();
+  std::string cycles;
+  for (std::size_t i = 0; i < signals.size(); ++i)
+    if (std::strcmp(signals[i].name, "sat_cycles") == 0) cycles = fmt::format(" ({:.0f} cycles at the limit)", cmd.signals[i]);
+  fail(result, {},
+       fmt::format("the {} law stopped the task: sustained torque saturation{}; check the balancer's lift",
+                   cfg_.robot_model == "fivebar" ? "five-bar" : cfg_.robot_model, cycles));
+  result.law_status = cmd.status;
 }
 
 LoopResult ControlLoop::run(const std::atomic<bool>& stop, CycleLog* log, const CycleObserver& on_cycle) {

@@ -8,8 +8,9 @@
 // apply at SYNC k+1. Pacing: realtime (SYNC on an absolute monotonic clock,
 // overruns counted) or lockstep (the next SYNC as soon as RPDO k is out).
 // Feedback late for more than pacing.max_late_cycles cycles in a row, a
-// device fault, or `stop` ends the run: zero torque, quick stop, disable,
-// NMT stop. Nothing in the cycle throws, allocates or logs; the run's
+// device fault, the law's LawStatus::kSaturationStop (a fault, named in
+// LoopResult::law_status), or `stop` ends the run: zero torque, quick stop,
+// disable, NMT stop. Nothing in the cycle throws, allocates or logs; the run's
 // events and its fault come back in the LoopResult.
 #pragma once
 
@@ -38,6 +39,8 @@ struct LoopResult {
   LoopOutcome outcome = LoopOutcome::kDone;
   std::string fault;          ///< what ended the run early, in words; empty when done
   HardwareFault cause;        ///< the hardware's cause, when the hardware ended it
+  /// The law's cause, when the law ended it (kSaturationStop); kOk otherwise.
+  hil::control::LawStatus law_status = hil::control::LawStatus::kOk;
   long cycles = 0;            ///< cycles run (tare included)
   long total_cycles = 0;      ///< cycles the task needs (tare included)
   long overruns = 0;          ///< cycles that missed the realtime deadline or had late feedback
@@ -62,6 +65,10 @@ class ControlLoop {
   /// `interface_name` only names the bus in messages. Throws what the law's
   /// constructor or CellHardware's throws on a bad configuration.
   ControlLoop(can::CanBus& bus, const ControllerProgramConfig& cfg, std::string interface_name);
+  /// The same with a given law instead of make_law(cfg) (tests, tools); the
+  /// law must command as many joints as the device list has drives.
+  ControlLoop(can::CanBus& bus, const ControllerProgramConfig& cfg, std::string interface_name,
+              std::unique_ptr<hil::control::CellLaw> law);
   ~ControlLoop();
   ControlLoop(const ControlLoop&) = delete;
   ControlLoop& operator=(const ControlLoop&) = delete;
@@ -93,6 +100,7 @@ class ControlLoop {
   bool run_cycle(long k, CycleState& s, LoopResult& result, CycleLog* log, const CycleObserver& on_cycle);
   bool accept_read(long k, const HardwareResult& read, CycleState& s, LoopResult& result);
   void fail(LoopResult& result, const HardwareFault& cause, std::string what) const;
+  void fail_law_stop(const hil::control::CellCommand& cmd, LoopResult& result) const;
   void stop_drives_and_close(CycleLog* log, LoopResult& result);
 
   ControllerProgramConfig cfg_;

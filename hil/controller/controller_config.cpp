@@ -4,6 +4,7 @@
 #include "drivers/cell/device_list_reader.hpp"
 #include "drivers/config/toml_file.hpp"
 #include "drivers/config/toml_section.hpp"
+#include "hil/controller/fivebar_law_config.hpp"
 #include "hil/controller/pagilla_law_config.hpp"
 
 namespace hil::controller {
@@ -37,6 +38,39 @@ PacingConfig read_pacing(const toml::table& root, const std::string& source) {
   return p;
 }
 
+// [devices] sensor_n_per_count / sensor_offset_counts: the CiA 401 sensor's
+// scaling (codes -> N), the controller's calibration: required for a
+// cia401_analog sensor, refused for any other kind.
+std::optional<hil::cia401::ForceScaling> read_sensor_scaling(const Section& dev, const std::string& source,
+                                                             const hil::cell::ForceSensorSpec& sensor) {
+  constexpr const char* kFactor = "sensor_n_per_count";
+  constexpr const char* kOffset = "sensor_offset_counts";
+  const bool has_factor = dev.has(kFactor), has_offset = dev.has(kOffset);
+  if (sensor.kind != hil::cell::ForceSensorKind::kCia401AnalogInput) {
+    for (const char* key : {kFactor, kOffset})
+      if (dev.has(key))
+        dev.fail(key, std::string("only for a cia401_analog sensor (devices.sensor_kind is \"") +
+                          hil::cell::to_string(sensor.kind) + "\")");
+    return std::nullopt;
+  }
+  if (!has_factor || !has_offset)
+    throw ControllerConfigError(
+        source + ": devices.sensor_n_per_count, devices.sensor_offset_counts: the cia401_analog force sensor (node " +
+        std::to_string(sensor.node_id) + ") needs its scaling, the controller's calibration (no default): give " +
+        "sensor_n_per_count = [kx, ky, kz] (N per A/D count) and sensor_offset_counts = [ox, oy, oz] (the codes at "
+        "zero force); missing: " +
+        (!has_factor && !has_offset ? std::string("both") : std::string(has_factor ? kOffset : kFactor)));
+  hil::cia401::ForceScaling s;
+  s.newton_per_count = dev.fixed<3>(kFactor, {});
+  s.offset_counts = dev.fixed<3>(kOffset, {});
+  try {
+    s.validate();
+  } catch (const hil::cia401::ForceScalingError& e) {
+    dev.fail(kFactor, e.what());
+  }
+  return s;
+}
+
 DevicesConfig read_devices(const toml::table& root, const std::string& source, const std::string& robot_model,
                            bool realtime) {
   DevicesConfig d;
@@ -56,6 +90,7 @@ DevicesConfig read_devices(const toml::table& root, const std::string& source, c
                                     realtime ? d.drive_heartbeat_timeout_ms
                                              : DevicesConfig::kLockstepDriveHeartbeatTimeout_ms,
                                     0);
+  d.sensor_scaling = read_sensor_scaling(dev, source, d.list.sensor);
   return d;
 }
 
@@ -66,7 +101,8 @@ ControllerProgramConfig from_table(const toml::table& root, const std::string& s
   cfg.devices = read_devices(root, source, cfg.robot_model, cfg.pacing.realtime);
   // The cell's law (robot.model picks it; one reader per law).
   Section ctl(root, "controller", source, true);
-  cfg.pagilla = read_pagilla_law_config(root, source, ctl);
+  if (cfg.robot_model == "pagilla") cfg.pagilla = read_pagilla_law_config(root, source, ctl);
+  else if (cfg.robot_model == "fivebar") cfg.fivebar = read_fivebar_law_config(root, source, ctl);
   cfg.devices.tare_samples = static_cast<int>(ctl.integer("tare_samples", cfg.devices.tare_samples, 0, 10000));
   ctl.finish();
   std::unique_ptr<hil::control::CellLaw> law;
@@ -95,6 +131,7 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
 
 std::unique_ptr<hil::control::CellLaw> make_law(const ControllerProgramConfig& cfg) {
   if (cfg.robot_model == "pagilla") return std::make_unique<hil::control::PagillaLaw>(cfg.pagilla);
+  if (cfg.robot_model == "fivebar") return std::make_unique<hil::control::FivebarLaw>(cfg.fivebar);
   throw ControllerConfigError("robot.model: the controller has no law for \"" + cfg.robot_model + "\"");
 }
 

@@ -2,6 +2,8 @@
 //
 // Sections the controller owns (every key checked; an unknown key is an
 // error naming it): [trajectory] [controller] [pacing] [control_model].
+// [trajectory], [controller] and [control_model] hold the keys of the law of
+// robot.model only (pagilla_law_config.hpp, fivebar_law_config.hpp).
 // [control_model] is the controller's own model of the cell (link lengths,
 // tool radius, sensor mount angle): it defaults to the nominal values and
 // never reads the plant's true parameters, so a scenario can give the
@@ -16,11 +18,14 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "control/cell_law.hpp"
+#include "control/fivebar_law.hpp"
 #include "control/pagilla_law.hpp"
 #include "drivers/cell/device_list.hpp"
+#include "drivers/cia401/analog_input_master.hpp"
 #include "drivers/error/error.hpp"
 
 namespace hil::controller {
@@ -67,12 +72,17 @@ struct DevicesConfig {
   /// (realtime default; lockstep: kLockstepDriveHeartbeatTimeout_ms).
   std::uint16_t drive_heartbeat_timeout_ms = 150;
   static constexpr std::uint16_t kLockstepDriveHeartbeatTimeout_ms = 1000;
+  /// kCia401AnalogInput sensor: codes -> N ([devices] sensor_n_per_count,
+  /// sensor_offset_counts), the controller's calibration; no default (a
+  /// cia401_analog cell without it is refused). Unset for other kinds.
+  std::optional<hil::cia401::ForceScaling> sensor_scaling;
   int tare_samples = 25;              ///< sensor tare: mean of this many samples at start ([controller] tare_samples)
 };
 
 struct ControllerProgramConfig {
   std::string robot_model = hil::cell::kDefaultRobotModel;  ///< [robot] model: the cell
   hil::control::PagillaLawConfig pagilla; ///< the law of robot.model = "pagilla"
+  hil::control::FivebarLawConfig fivebar; ///< the law of robot.model = "fivebar"
   PacingConfig pacing;
   DevicesConfig devices;
 };

@@ -1,8 +1,10 @@
 // The controller's view of a cell's force sensor, whatever its kind: start
 // it (setup), then per cycle request the sample of SYNC k, feed it frames,
 // and take the sample when it is complete. AtiForceSensorPort is the ATI
-// Net CAN OEM board's (drivers/ati); make_force_sensor_port() picks the
-// implementation from the device list's sensor kind.
+// Net CAN OEM board's (drivers/ati), Cia401ForceSensorPort a 3-axis sensor
+// behind a CiA 401 analogue input module (drivers/cia401);
+// make_force_sensor_port() picks the implementation from the device list's
+// sensor kind.
 #pragma once
 
 #include <memory>
@@ -12,6 +14,7 @@
 #include "control/types.hpp"
 #include "drivers/can/can_bus.hpp"
 #include "drivers/cell/device_list.hpp"
+#include "drivers/cia401/analog_input_master.hpp"
 
 namespace hil::controller {
 
@@ -49,8 +52,22 @@ class ForceSensorPort {
   virtual std::string describe_last_sample() const = 0;
 };
 
+/// What a sensor port needs beyond the device list: the controller's own
+/// settings (the CiA 401 module's scaling and heartbeats).
+struct ForceSensorPortConfig {
+  /// kCia401AnalogInput: codes -> N, the controller's calibration ([devices]
+  /// sensor_n_per_count, sensor_offset_counts); required for that kind.
+  std::optional<hil::cia401::ForceScaling> cia401_scaling;
+  std::uint8_t master_node_id = 0x7F;             ///< the controller's node (the module may watch its heartbeat)
+  std::uint16_t module_heartbeat_ms = 50;         ///< CiA 401 module: 0x1017
+  std::uint16_t master_heartbeat_timeout_ms = 0;  ///< CiA 401 module: 0x1016:01 (0: not watched)
+};
+
 /// The port for `spec`'s kind on `bus` (which must outlive it). Throws
-/// hil::cell::DeviceListError for a kind the controller cannot drive.
-std::unique_ptr<ForceSensorPort> make_force_sensor_port(can::CanBus& bus, const hil::cell::ForceSensorSpec& spec);
+/// hil::cell::DeviceListError for a kind the controller cannot drive or a
+/// CiA 401 sensor without `config.cia401_scaling`, and
+/// cia401::ForceScalingError for a bad scaling. Setup path.
+std::unique_ptr<ForceSensorPort> make_force_sensor_port(can::CanBus& bus, const hil::cell::ForceSensorSpec& spec,
+                                                        const ForceSensorPortConfig& config = {});
 
 }  // namespace hil::controller

@@ -54,6 +54,7 @@ LawRun run(FivebarLaw& law, FivebarSim& sim, double period_s = 0.004) {
 
 FivebarSim start_sim(const FivebarLaw& law, double plant_lift_n, const FivebarWall& wall) {
   FivebarSim sim(plant_truth(law.config().model), plant_lift_n, wall);
+  sim.sensor_mount_angle_rad = law.config().sensor_mount_angle_rad;
   EXPECT_TRUE(sim.dynamics().kinematics().inverse(law.config().path_start_m, sim.q));
   return sim;  // at the first point, touching the wall with zero force, at rest
 }
@@ -166,7 +167,10 @@ TEST(FivebarLaw, TheFirstCycleIsEquation13ComputedByHand) {
   m.t_s = 0.0;
   m.q_rad[0] = q[0], m.q_rad[1] = q[1];
   m.qdot_rad_s[0] = qd[0], m.qdot_rad_s[1] = qd[1];
-  m.force_S_n = Vector3(3.0, 0.4, 9.0);  // f_n = nᵀ f = −3 N with n = (−1, 0)
+  // f_W = (3, 0.4) N, so f_n = nᵀ f_W = −3 N with n = (−1, 0); the sensor on
+  // link 4 reports it in S (x axis at q2 + π), plus 9 N out of the plane.
+  m.force_S_n = testing::FivebarSim::to_sensor(Vector2(3.0, 0.4), q[1] + M_PI);
+  m.force_S_n[2] = 9.0;
   const CellCommand c = law.step(m);
   // By hand: t = (0, 1), n = (−1, 0), x_d = (0.3, 0), ẋ_d = ẍ_d = 0, ∫e_f = 0 in the first cycle.
   const Matrix2 J = dyn.kinematics().jacobian(q);
@@ -184,6 +188,28 @@ TEST(FivebarLaw, TheFirstCycleIsEquation13ComputedByHand) {
   EXPECT_NEAR(c.signals[signal_index(law, "f_n_n")], -3.0, 1e-12);
   EXPECT_NEAR(c.signals[signal_index(law, "f_t_n")], 0.4, 1e-12);
   EXPECT_STREQ(c.phase, "approach");
+}
+
+TEST(FivebarLaw, TheSensorFrameTurnsWithLinkFourAndItsMountAngle) {
+  // The same wall force f_W = (−2, 0.7) N read by a sensor whose x axis is
+  // along link 4 (A -> E, angle q2 + π) turned by δ = 0.3 rad: the law gives
+  // back f_n = nᵀ f_W = 2 N and f_t = tᵀ f_W = 0.7 N.
+  FivebarLawConfig cfg;
+  cfg.sensor_mount_angle_rad = 0.3;
+  FivebarLaw law(cfg);
+  Vector2 q;
+  ASSERT_TRUE(law.dynamics().kinematics().inverse(Vector2(0.30, 0.0), q));
+  // x axis along link 4 from A to E: E − A = −l4 (cos q2, sin q2) at angle q2 + π.
+  const Vector2 A(0.26 * std::cos(q[0]), 0.26 * std::sin(q[0]));
+  const Vector2 AE = Vector2(0.30, 0.0) - A;
+  EXPECT_NEAR(std::remainder(std::atan2(AE[1], AE[0]) - (q[1] + M_PI), 2 * M_PI), 0.0, 1e-9);
+  CellMeasurement m;
+  m.joints = 2;
+  m.q_rad[0] = q[0], m.q_rad[1] = q[1];
+  m.force_S_n = testing::FivebarSim::to_sensor(Vector2(-2.0, 0.7), q[1] + M_PI + 0.3);
+  const CellCommand c = law.step(m);
+  EXPECT_NEAR(c.signals[signal_index(law, "f_n_n")], 2.0, 1e-12);
+  EXPECT_NEAR(c.signals[signal_index(law, "f_t_n")], 0.7, 1e-12);
 }
 
 TEST(FivebarLaw, ANonFiniteMeasurementCommandsZeroTorque) {

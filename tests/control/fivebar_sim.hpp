@@ -64,7 +64,17 @@ class FivebarSim {
     }
   }
 
-  /// The cell's measurement: encoders and a 3-axis sensor at E aligned with W.
+  /// δ: the sensor's x axis is at q2 + π + δ in W (on link 4, from A to E).
+  double sensor_mount_angle_rad = 0.0;
+
+  /// The wall's force on the tool (f_W) in the sensor frame S on link 4:
+  /// f_S = R(−θ) f_W with θ = q2 + π + δ (written out, not via Eigen).
+  static Vector3 to_sensor(const Vector2& f_W, double theta) {
+    const double c = std::cos(theta), s = std::sin(theta);
+    return Vector3(c * f_W[0] + s * f_W[1], -s * f_W[0] + c * f_W[1], 0.0);
+  }
+
+  /// The cell's measurement: encoders and a 3-axis sensor at E on link 4.
   CellMeasurement measure(double t_s, double period_s) const {
     CellMeasurement m;
     m.t_s = t_s;
@@ -73,7 +83,7 @@ class FivebarSim {
     m.q_rad[0] = q[0], m.q_rad[1] = q[1];
     m.qdot_rad_s[0] = qdot[0], m.qdot_rad_s[1] = qdot[1];
     const Vector2 f = wall_force(q, qdot);
-    m.force_S_n = Vector3(f[0], f[1], 0.0);
+    m.force_S_n = to_sensor(f, q[1] + M_PI + sensor_mount_angle_rad);
     return m;
   }
 
