@@ -11,7 +11,8 @@ target_compile_definitions(loopback_run_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_
 gtest_discover_tests(loopback_run_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 
 add_executable(controller_config_tests controller_config_test.cpp cycle_log_test.cpp cell_hardware_test.cpp
-                                       controller_session_test.cpp)
+                                       controller_session_test.cpp fivebar_controller_config_test.cpp
+                                       cia401_force_sensor_port_test.cpp)
 target_link_libraries(controller_config_tests PRIVATE hil_controller_lib GTest::gtest_main spdlog::spdlog)
 target_compile_definitions(controller_config_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(controller_config_tests DISCOVERY_MODE PRE_TEST)
@@ -36,7 +37,7 @@ target_compile_definitions(bench_lockstep_run PRIVATE HIL_BIN_DIR="${CMAKE_RUNTI
 
 # The controller's cycle (ControlLoop) against the plant over the in-process
 # loopback bus: no kernel CAN.
-add_executable(control_loop_tests control_loop_test.cpp)
+add_executable(control_loop_tests control_loop_test.cpp control_loop_law_stop_test.cpp)
 target_link_libraries(control_loop_tests PRIVATE hil_controller_lib hil::plant GTest::gtest_main spdlog::spdlog)
 target_compile_definitions(control_loop_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(control_loop_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
