@@ -8,6 +8,13 @@
 //   poll()     this SYNC's TPDO1 -> codes -> ForceScaling -> force_S_n [N]
 //              (torque zero: the sensor has three force axes), usable
 //              unless a channel is over range (EMCY 0x3000), minus the tare.
+// A TPDO1 of a cycle declared missing() that comes later is skipped (the
+// next one is the cycle's). Limit: a TPDO1 of a drives-only cycle
+// (CellHardware::read with_sensor = false, the lockstep padding) still queued
+// when the next request() is armed is taken for that cycle's sample (one
+// cycle old, and from then on one behind); the module's TPDO1 must reach
+// the controller before the drives' TPDOs of its SYNC, or the port needs
+// the frames' receive times (not in ForceSensorPort::handle yet).
 // Units: A/D codes at the wire, N after the scaling (the controller's
 // calibration, [devices] sensor_n_per_count / sensor_offset_counts).
 #pragma once
