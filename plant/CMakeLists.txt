@@ -25,7 +25,7 @@ add_library(hil_plant
 )
 hil_library_includes(hil_plant plant)
 target_link_libraries(hil_plant
-  PUBLIC hil::ati hil::can hil::cia402 hil::rt hil::cell hil::config Eigen3::Eigen PkgConfig::ODE
+  PUBLIC hil::ati hil::can hil::cia401 hil::cia402 hil::rt hil::cell hil::config Eigen3::Eigen PkgConfig::ODE
   PRIVATE hil::canopen spdlog::spdlog)
 add_library(hil::plant ALIAS hil_plant)
 

@@ -46,6 +46,11 @@ Cell::Cell(const PlantConfig& config)
   truth_every_ = steps_in(config_.sim.truth_period_s, h);
   kw_ = config_.workpiece.workpiece_stiffness_n_per_m();
   kt_ = config_.tool.stiffness_n_per_m;
+  const auto& wp = config_.workpiece;
+  const auto n = wp.unit_normal(), t = wp.feed_direction(), s0 = wp.true_surface_point_m();
+  n_W_ = Eigen::Vector3d(n[0], n[1], 0.0);
+  t_W_ = Eigen::Vector3d(t[0], t[1], 0.0);
+  s0_W_ = Eigen::Vector3d(s0[0], s0[1], 0.0);
   for (std::size_t j = 0; j < drives_.size(); ++j) drives_[j].prime(robot_->joint_positions()[j]);
   sample_drives(config_.sim.period_s);
   sensor_.take_sample();
@@ -59,8 +64,7 @@ void Cell::set_torque_commands(std::span<const double> tau_nm) noexcept {
 
 double Cell::penetration_m() const noexcept {
   const ToolState ts = robot_->tool_state();
-  const Eigen::Vector3d s0(0.0, true_surface_y_m(), 0.0);
-  return config_.tool.radius_m - (ts.p_WT_W - s0).dot(n_W_);
+  return config_.tool.radius_m - (ts.p_WT_W - s0_W_).dot(n_W_);
 }
 
 AdvanceStatus Cell::advance_period(double period_s) noexcept {
@@ -101,7 +105,7 @@ void Cell::sub_step(double h) noexcept {
   const auto& wp = config_.workpiece;
   double x = penetration_m();
   const double xdot = -ts.v_WT_W.dot(n_W_);
-  const double s = ts.p_WT_W.dot(t_W_);  // edge coordinate (x)
+  const double s = ts.p_WT_W.dot(t_W_);  // edge coordinate along t (x for the Pagilla edge)
   const bool on_edge = s >= wp.x_min_m && s <= wp.x_max_m;
   const double m = robot_->tool_effective_mass_kg(n_W_);
   const SoftContact sc = contact_.update(on_edge ? x : std::min(x, -1.0), xdot, m, h);
@@ -198,6 +202,12 @@ TruthSample Cell::truth_now() const noexcept {
   s.removed_volume_m3 = removed_volume_m3();
   s.sensor_wrench = sensor_.latest().wrench;
   s.sensor_overload = sensor_.latest().overload;
+  s.has_lift = robot_->has_external_lift();
+  if (s.has_lift) {
+    const Eigen::Vector3d lift = robot_->external_lift_W();
+    s.lift_x_n = lift.x();
+    s.lift_y_n = lift.y();
+  }
   return s;
 }
 

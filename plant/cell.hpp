@@ -10,7 +10,9 @@
 // while an impact is under way or imminent):
 //   1. drive lag: τ_applied += α (sat τ_cmd − τ_applied)
 //   2. contact: penetration x = r − (p − s0)·n of the tool circle into the
-//      true surface y = y_s − ζ (within x_min..x_max), contact law →
+//      true surface line through s0 = p_s + ζ n with outward normal n
+//      (workpiece.surface_point_m / normal; default y = y_s − ζ, n = (0, −1)),
+//      within x_min..x_max of the edge coordinate s = pᵀt, contact law →
 //      ODE contact joint (soft ERP/CFM, Coulomb friction μ for the probe)
 //   3. process: depth of cut δ from the stock profile, process force at the
 //      contact point (dBodyAddForceAtPos), stock removed under the tool
@@ -90,6 +92,8 @@ class Cell {
   /// Normal contact force (along n) of the last step [N].
   double normal_contact_force_n() const noexcept { return f_contact_W_.dot(n_W_); }
   double true_surface_y_m() const noexcept { return config_.workpiece.true_surface_y_m(); }
+  /// A point of the true surface line [m] (W): p_s + ζ n.
+  const Eigen::Vector3d& true_surface_point_W() const noexcept { return s0_W_; }
   const Eigen::Vector3d& surface_normal_W() const noexcept { return n_W_; }
   const Eigen::Vector3d& feed_direction_W() const noexcept { return t_W_; }
   /// Geometric penetration of the tool into the true surface now [m].
@@ -113,8 +117,9 @@ class Cell {
   FtSensorPhysics sensor_;
   std::vector<DriveSample> drive_samples_;
   std::vector<double> tau_applied_;
-  Eigen::Vector3d n_W_{0.0, -1.0, 0.0};  // outward normal of the workpiece (docs/cells/pagilla.md)
-  Eigen::Vector3d t_W_{1.0, 0.0, 0.0};   // feed direction
+  Eigen::Vector3d n_W_{0.0, -1.0, 0.0};  // outward normal of the workpiece (workpiece.normal, docs/plant.md)
+  Eigen::Vector3d t_W_{1.0, 0.0, 0.0};   // feed direction: n turned by +90° about z
+  Eigen::Vector3d s0_W_{0.0, 0.55, 0.0}; // a point of the true surface line
   Eigen::Vector3d f_contact_W_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d f_process_W_ = Eigen::Vector3d::Zero();
   double depth_of_cut_ = 0.0;

@@ -122,10 +122,16 @@ class FivebarArm final : public RobotModel {
   void step(double h_s) noexcept override;
   std::span<const double> joint_positions() const noexcept override { return q_; }
   std::span<const double> joint_velocities() const noexcept override { return qd_; }
-  /// E and link 4's frame (x from A towards E). Cycle-safe.
+  /// E and link 4's frame S: x from the pivot A towards E, i.e. at the
+  /// angle q2 + π in W (E = A − l4 e(q2) = A + l4 e(q2 + π)), z = W z
+  /// (docs/fivebar.md, "Sensor frame"). Cycle-safe.
   ToolState tool_state() const noexcept override;
   double tool_effective_mass_kg(const Eigen::Vector3d& n_W) const noexcept override;
   dBodyID tool_body() const noexcept override { return link_[3]; }
+  /// The spring balancer (always there; lift_force_n = 0 makes it exert none).
+  bool has_external_lift() const noexcept override { return true; }
+  /// balancer_force_W(): the balancer's force on E in the last step [N] (W).
+  Eigen::Vector3d external_lift_W() const noexcept override { return f_balancer_W_; }
   /// Places all four links on the closed chain of (q1, q2) with their
   /// velocities, and the trolley at rest above E. Throws PlantError.
   void set_joint_state(std::span<const double> q_rad, std::span<const double> qd_rad_s) override;

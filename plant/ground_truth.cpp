@@ -7,7 +7,7 @@
 
 namespace hil::plant {
 
-std::string TruthCsvWriter::header(std::size_t joints) {
+std::string TruthCsvWriter::header(std::size_t joints, bool lift) {
   std::string h = "t_s";
   auto per_joint = [&](const char* prefix, const char* suffix) {
     for (std::size_t j = 1; j <= joints; ++j) h += std::string(",") + prefix + std::to_string(j) + suffix;
@@ -21,10 +21,10 @@ std::string TruthCsvWriter::header(std::size_t joints) {
          "contact_tangential_force_n,process_normal_force_n,process_tangential_force_n,penetration_m,"
          "max_penetration_m,surface_penetration_m,tool_deflection_m,in_contact,contact_phase,contact_episodes,"
          "impact_speed_m_s,depth_of_cut_m,removed_volume_m3,sensor_fx_n,sensor_fy_n,sensor_fz_n,sensor_tx_nm,"
-         "sensor_ty_nm,sensor_tz_nm,sensor_overload";
+         "sensor_ty_nm,sensor_tz_nm,sensor_overload" + (lift ? ",lift_x_n,lift_y_n" : "");
 }
 
-std::string TruthCsvWriter::format(const TruthSample& s, std::size_t joints) {
+std::string TruthCsvWriter::format(const TruthSample& s, std::size_t joints, bool lift) {
   rt::CsvRow row;
   row.f(s.t_s, 6);
   for (const auto* a : {&s.q_rad, &s.qd_rad_s, &s.tau_command_nm, &s.tau_applied_nm})
@@ -40,15 +40,17 @@ std::string TruthCsvWriter::format(const TruthSample& s, std::size_t joints) {
                          s.sensor_wrench[5]})
     row.g(v, 9);
   row.i(s.sensor_overload ? 1 : 0);
+  if (lift) row.g(s.lift_x_n, 9).g(s.lift_y_n, 9);
   return std::string(row.view());
 }
 
-TruthCsvWriter::TruthCsvWriter(const std::string& path, std::size_t joints, int decimation) : decimation_(decimation) {
+TruthCsvWriter::TruthCsvWriter(const std::string& path, std::size_t joints, int decimation, bool lift)
+    : decimation_(decimation) {
   if (joints > kMaxTruthJoints)
     throw PlantError("truth CSV: " + std::to_string(joints) + " joints, more than " + std::to_string(kMaxTruthJoints));
   if (decimation < 1) throw PlantError("truth CSV decimation must be >= 1 (got " + std::to_string(decimation) + ")");
   try {
-    file_ = std::make_unique<rt::CsvFileWriter<TruthSample>>(path, header(joints), [joints](const TruthSample& s) { return format(s, joints); }, kQueueRows);
+    file_ = std::make_unique<rt::CsvFileWriter<TruthSample>>(path, header(joints, lift), [joints, lift](const TruthSample& s) { return format(s, joints, lift); }, kQueueRows);
   } catch (const std::runtime_error& e) {
     throw PlantError(std::string("ground-truth CSV: ") + e.what());
   }

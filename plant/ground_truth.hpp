@@ -45,6 +45,8 @@ struct TruthSample {
   double removed_volume_m3 = 0.0;
   std::array<double, 6> sensor_wrench{};  ///< latest F/T output (S frame)
   bool sensor_overload = false;
+  bool has_lift = false;                 ///< the robot has a balancer (RobotModel::has_external_lift)
+  double lift_x_n = 0.0, lift_y_n = 0.0; ///< its force on the tool [N] (W), last step
 };
 
 /// Receives the truth rows (Cell calls it once per truth period; cyclic,
@@ -65,9 +67,10 @@ class TruthCsvWriter final : public TruthSink {
   /// Rows the queue holds while the writer is held up (at 1 ms rows, 32 s).
   static constexpr std::size_t kQueueRows = 1 << 15;
 
-  /// Opens `path` for rows of a robot with `joints` joints. Throws
-  /// PlantError if the file cannot be opened or decimation < 1.
-  TruthCsvWriter(const std::string& path, std::size_t joints, int decimation = 1);
+  /// Opens `path` for rows of a robot with `joints` joints (and the two
+  /// last columns lift_x_n, lift_y_n if `lift`: a robot with a balancer).
+  /// Throws PlantError if the file cannot be opened or decimation < 1.
+  TruthCsvWriter(const std::string& path, std::size_t joints, int decimation = 1, bool lift = false);
   ~TruthCsvWriter() override = default;
   TruthCsvWriter(const TruthCsvWriter&) = delete;
   TruthCsvWriter& operator=(const TruthCsvWriter&) = delete;
@@ -75,10 +78,12 @@ class TruthCsvWriter final : public TruthSink {
   /// Writes what is queued and closes the file; throws PlantError naming the
   /// path if a row was lost or a write failed. Idempotent.
   void close();
-  /// The column names for `joints` joints (no newline).
-  static std::string header(std::size_t joints);
-  /// One CSV line (no newline) for s (its first `joints` joints).
-  static std::string format(const TruthSample& s, std::size_t joints);
+  /// The column names for `joints` joints (no newline); `lift` appends
+  /// lift_x_n,lift_y_n.
+  static std::string header(std::size_t joints, bool lift = false);
+  /// One CSV line (no newline) for s (its first `joints` joints; the lift
+  /// columns last if `lift`).
+  static std::string format(const TruthSample& s, std::size_t joints, bool lift = false);
 
  private:
   int decimation_;

@@ -27,6 +27,27 @@ double WorkpieceConfig::workpiece_stiffness_n_per_m() const noexcept {
   return rigidity == Rigidity::kHigh ? kHighRigidityStiffness_n_per_m : kNormalRigidityStiffness_n_per_m;
 }
 
+std::array<double, 2> WorkpieceConfig::unit_normal() const noexcept {
+  const double len = std::hypot(normal[0], normal[1]);
+  return {normal[0] / len, normal[1] / len};
+}
+
+std::array<double, 2> WorkpieceConfig::feed_direction() const noexcept {
+  const auto n = unit_normal();
+  return {-n[1], n[0]};
+}
+
+std::array<double, 2> WorkpieceConfig::nominal_surface_point_m() const noexcept {
+  return surface_point_m ? *surface_point_m : std::array<double, 2>{0.0, surface_y_m};
+}
+
+std::array<double, 2> WorkpieceConfig::true_surface_point_m() const noexcept {
+  const auto p = nominal_surface_point_m();
+  const auto n = unit_normal();
+  // For the default (0, y_s), n = (0, −1): (0 ± 0, y_s + (−ζ)) = (0, y_s − ζ) exactly.
+  return {p[0] + zeta_m * n[0], p[1] + zeta_m * n[1]};
+}
+
 PlantConfig::PlantConfig() : robot(default_robot_config(hil::cell::kDefaultRobotModel)) {}
 
 DriveParams DevicesConfig::drive_params(std::size_t j) const {
@@ -68,8 +89,19 @@ void PlantConfig::validate() const {
   for (std::size_t j = 0; j < devices.list.drives.size(); ++j)
     devices.drive_params(j).validate(("devices (drive " + std::to_string(j + 1) + "):").c_str());
   devices.sensor.validate();
+  if (!(std::isfinite(devices.sensor_volts_per_newton) && devices.sensor_volts_per_newton > 0.0))
+    throw PlantConfigError("devices.sensor_volts_per_newton: must be > 0 (got " + fmt(devices.sensor_volts_per_newton) + ")");
   if (workpiece.rigidity == Rigidity::kCustom && !(workpiece.stiffness_n_per_m > 0.0))
     throw PlantConfigError("workpiece.stiffness_n_per_m: rigidity = \"custom\" needs a stiffness > 0");
+  {
+    const double len = std::hypot(workpiece.normal[0], workpiece.normal[1]);
+    if (!(std::isfinite(len) && len > 1e-9))
+      throw PlantConfigError("workpiece.normal: must be a finite non-zero vector [nx, ny] (got [" +
+                             fmt(workpiece.normal[0]) + ", " + fmt(workpiece.normal[1]) + "])");
+    if (workpiece.surface_point_m &&
+        !(std::isfinite((*workpiece.surface_point_m)[0]) && std::isfinite((*workpiece.surface_point_m)[1])))
+      throw PlantConfigError("workpiece.surface_point_m: must be finite");
+  }
   if (!(workpiece.x_max_m > workpiece.x_min_m))
     throw PlantConfigError("workpiece.x_max_m: must be > x_min_m (" + fmt(workpiece.x_max_m) + " <= " +
                            fmt(workpiece.x_min_m) + ")");
@@ -108,7 +140,8 @@ WorkpieceConfig read_workpiece(const toml::table& root, const std::string& sourc
   WorkpieceConfig w;
   Section s(root, "workpiece", source,
             {"surface_y_m", "zeta_m", "rigidity", "stiffness_n_per_m", "restitution", "restitution_threshold_m_s",
-             "settled_damping_ratio", "set_recovery_time_s", "friction_mu", "x_min_m", "x_max_m", "thickness_m"});
+             "settled_damping_ratio", "set_recovery_time_s", "friction_mu", "x_min_m", "x_max_m", "thickness_m",
+             "surface_point_m", "normal"});
   w.surface_y_m = s.number("surface_y_m", w.surface_y_m);
   w.zeta_m = s.number("zeta_m", w.zeta_m);
   if (std::abs(w.zeta_m) > 0.1) s.fail("zeta_m", fmt(w.zeta_m) + " m is implausible (|ζ| <= 0.1 m; the unit is metres)");
@@ -124,6 +157,13 @@ WorkpieceConfig read_workpiece(const toml::table& root, const std::string& sourc
   w.x_min_m = s.number("x_min_m", w.x_min_m);
   w.x_max_m = s.number("x_max_m", w.x_max_m);
   w.thickness_m = s.positive("thickness_m", w.thickness_m);
+  if (s.has("surface_point_m")) w.surface_point_m = s.fixed<2>("surface_point_m", std::array<double, 2>{0.0, w.surface_y_m});
+  if (s.has("normal")) {
+    const auto n = s.fixed<2>("normal", w.normal);
+    const double len = std::hypot(n[0], n[1]);
+    if (!(std::isfinite(len) && len > 1e-9)) s.fail("normal", "must be a non-zero vector [nx, ny] (outward, towards the robot)");
+    w.normal = {n[0] / len, n[1] / len};
+  }
   return w;
 }
 
@@ -166,7 +206,7 @@ const std::set<std::string>& plant_device_keys() {
     std::set<std::string> k{"torque_time_constant_s", "velocity_filter_time_constant_s", "sensor_sample_period_s",
                             "sensor_cutoff_hz", "sensor_noise_n", "sensor_noise_nm", "sensor_offset_n",
                             "sensor_offset_nm", "sensor_range_n", "sensor_range_nm", "sensor_seed",
-                            "sensor_mount_angle_rad", "master_heartbeat_ms", "drive_heartbeat_ms",
+                            "sensor_mount_angle_rad", "sensor_volts_per_newton", "master_heartbeat_ms", "drive_heartbeat_ms",
                             "heartbeat_consumer_ms", "drive_heartbeat_timeout_ms"};
     k.insert(hil::cell::device_list_keys().begin(), hil::cell::device_list_keys().end());
     return k;
@@ -200,6 +240,7 @@ DevicesConfig read_devices(const toml::table& root, const std::string& source, c
   d.velocity_filter_time_constant_s = s.non_negative("velocity_filter_time_constant_s", d.velocity_filter_time_constant_s);
   d.sensor = read_sensor_physics(s);
   d.sensor_mount_angle_rad = s.number("sensor_mount_angle_rad", d.sensor_mount_angle_rad);
+  d.sensor_volts_per_newton = s.positive("sensor_volts_per_newton", d.sensor_volts_per_newton);
   return d;
 }
 

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,11 +49,27 @@ struct WorkpieceConfig {
   double settled_damping_ratio = 0.2;
   double set_recovery_time_s = 0.005;  ///< recovery of the impact's permanent set
   double friction_mu = 0.1;        ///< Coulomb friction probe–surface (probe only)
-  double x_min_m = -0.40;          ///< extent of the edge along x
+  double x_min_m = -0.40;          ///< extent of the edge along the feed t (edge coordinate s = pᵀt)
   double x_max_m = 0.50;
   double thickness_m = 0.005;      ///< sheet thickness (width of the machined edge)
+  /// A point [m] (W x, y) of the nominal surface line; absent: (0, surface_y_m).
+  std::optional<std::array<double, 2>> surface_point_m;
+  /// Outward normal n (W x, y; towards the robot), stored normalised
+  /// (validate() refuses a zero or non-finite one). Default (0, −1): the
+  /// Pagilla edge. The feed t is n turned by +90° about W z:
+  /// t = (−n_y, n_x), so n = (0, −1) gives t = (1, 0).
+  std::array<double, 2> normal{0.0, -1.0};
 
   double true_surface_y_m() const noexcept { return surface_y_m - zeta_m; }
+  /// The unit outward normal n (normal / |normal|). Cycle-safe.
+  std::array<double, 2> unit_normal() const noexcept;
+  /// The feed direction t = n turned by +90°: (−n_y, n_x). Cycle-safe.
+  std::array<double, 2> feed_direction() const noexcept;
+  /// The nominal surface point p_s (surface_point_m or (0, surface_y_m)).
+  std::array<double, 2> nominal_surface_point_m() const noexcept;
+  /// A point of the true surface: p_s + ζ n (ζ moves the surface towards
+  /// the robot: for n = (0, −1) its y is y_s − ζ, as true_surface_y_m()).
+  std::array<double, 2> true_surface_point_m() const noexcept;
   double workpiece_stiffness_n_per_m() const noexcept;
 };
 
@@ -75,6 +92,10 @@ struct DevicesConfig {
   double velocity_filter_time_constant_s = 0.0;   ///< every drive's velocity filter T_v (0: raw difference)
   FtSensorParams sensor;
   double sensor_mount_angle_rad = 0.0;  ///< true sensor x axis relative to the tool link
+  /// CiA 401 cell (devices.sensor_kind = "cia401_analog"): the 3-axis
+  /// sensor's bridge-amplifier output per newton, each axis [V/N]. Default
+  /// 10 V / 19.62 N: the rated 19.62 N at the module's ±10 V full scale.
+  double sensor_volts_per_newton = 10.0 / 19.62;
 
   /// The physics of drive j (its limit and encoder from the list). Setup path.
   DriveParams drive_params(std::size_t j) const;

@@ -44,6 +44,15 @@ PlantHost::PlantHost(can::CanBus& bus, const PlantConfig& config)
 
 void PlantHost::start_sensor(const PlantConfig& config) {
   const auto& spec = config.devices.list.sensor;
+  if (spec.kind == hil::cell::ForceSensorKind::kCia401AnalogInput) {
+    cia401::AnalogInputParameters p;
+    p.node_id = spec.node_id;
+    p.device_name = "hil CiA 401 analog input (emulated)";
+    volts_per_newton_ = config.devices.sensor_volts_per_newton;
+    analog_ = std::make_unique<cia401::AnalogInputModule>(bus_, p);
+    analog_->set_inputs(analog_inputs_v(cell_.ft_sample()));
+    return;
+  }
   if (spec.kind != hil::cell::ForceSensorKind::kAtiNetCanOem)
     throw PlantConfigError(std::string("devices.sensor_kind: the plant cannot emulate \"") + hil::cell::to_string(spec.kind) + "\"");
   ati::FtSensorDeviceConfig sc;
@@ -55,8 +64,14 @@ void PlantHost::start_sensor(const PlantConfig& config) {
   sensor_ = std::make_unique<ati::FtSensorDevice>(bus_, ati::GaugeModel::mini45_like(), sc);
 }
 
+cia401::ChannelVolts PlantHost::analog_inputs_v(const FtSample& sample) const noexcept {
+  const auto& w = sample.wrench;
+  return {w[0] * volts_per_newton_, w[1] * volts_per_newton_, w[2] * volts_per_newton_};
+}
+
 void PlantHost::start(std::uint64_t t_us) {
   for (auto& d : drives_) d->start(t_us);
+  if (analog_) analog_->start(t_us);
 }
 
 void PlantHost::handle(const can::CanFrame& frame, std::uint64_t t_us) {
@@ -64,24 +79,30 @@ void PlantHost::handle(const can::CanFrame& frame, std::uint64_t t_us) {
   if (is_sync) {
     integrate_pending();  // the previous period, if the owner has not yet
     sync_us_ = t_us;
-    const auto& w = cell_.ft_sample().wrench;
-    ati::Wrench wrench;
-    wrench.force_n = Eigen::Vector3d(w[0], w[1], w[2]);
-    wrench.torque_nm = Eigen::Vector3d(w[3], w[4], w[5]);
-    sensor_->set_sample(wrench);
+    if (sensor_) {
+      const auto& w = cell_.ft_sample().wrench;
+      ati::Wrench wrench;
+      wrench.force_n = Eigen::Vector3d(w[0], w[1], w[2]);
+      wrench.torque_nm = Eigen::Vector3d(w[3], w[4], w[5]);
+      sensor_->set_sample(wrench);
+    } else {
+      analog_->set_inputs(analog_inputs_v(cell_.ft_sample()));
+    }
   }
   for (auto& d : drives_) d->handle(frame, t_us);
-  sensor_->handle(frame);
+  if (sensor_) sensor_->handle(frame);
+  else analog_->handle(frame, t_us);
   if (is_sync) on_sync();
 }
 
 bool PlantHost::awaiting_sensor_request() const noexcept {
-  return pending_ && !sensor_streaming_ && sensor_->counters().requests == sensor_requests_at_sync_;
+  // The CiA 401 module sends its TPDO1 at SYNC: nothing to wait for.
+  return pending_ && sensor_ && !sensor_streaming_ && sensor_->counters().requests == sensor_requests_at_sync_;
 }
 
 void PlantHost::on_sync() {
   cell_.set_torque_commands(tau_nm_);  // the torques that apply from t_k (docs/design/cycle.md step 1)
-  sensor_requests_at_sync_ = sensor_->counters().requests;
+  if (sensor_) sensor_requests_at_sync_ = sensor_->counters().requests;
   pending_ = true;
 }
 
@@ -112,6 +133,7 @@ std::uint64_t PlantHost::us_until_due(std::uint64_t now_us) const noexcept {
 
 void PlantHost::process(std::uint64_t now_us) {
   for (auto& d : drives_) d->process(now_us);
+  if (analog_) analog_->process(now_us);
 }
 
 bool PlantHost::drives_stopped() const {

@@ -1,10 +1,17 @@
 // The emulated cell on the bus: the Cell's physics behind the devices of its
 // device list (drivers/cell): one CiA 402 drive per joint (the Pagilla cell:
-// nodes 1 and 2) and the force sensor of its kind (an ATI Net CAN OEM board
-// at devices.sensor_base, default 0x01), all on one CanBus.
+// nodes 1 and 2) and the force sensor of its kind, all on one CanBus:
+//   - "ati_netcanoem": an ATI Net CAN OEM board at devices.sensor_base
+//     (default 0x01), polled (READ_SG) or streaming;
+//   - "cia401_analog": a 3-axis sensor's analogue outputs on a CiA 401
+//     analogue input module (drivers/cia401) at devices.sensor_node_id
+//     (the five-bar: node 3): input k = F_k (S, Cell::ft_sample) ·
+//     devices.sensor_volts_per_newton, quantised and clamped by its ±10 V
+//     12-bit A/D (EMCY 0x3000 while over range); TPDO1 at every SYNC.
 //
 // On each SYNC k (docs/design/cycle.md), in this order:
-//   1. the sensor is given the wrench sampled at t_k (Cell::ft_sample);
+//   1. the sensor is given the wrench sampled at t_k (Cell::ft_sample;
+//      the CiA 401 module: its three inputs);
 //   2. each drive handles the SYNC: it latches the RPDO received after
 //      SYNC k−1 (its cycle callback stores applied_torque_nm() as τ_j and
 //      reports the drive sample at t_k: position, velocity, torque actual),
@@ -24,6 +31,7 @@
 
 #include "drivers/ati/ft_sensor_device.hpp"
 #include "drivers/can/can_bus.hpp"
+#include "drivers/cia401/analog_input_module.hpp"
 #include "drivers/cia402/cia402_drive.hpp"
 #include "plant/cell.hpp"
 
@@ -55,7 +63,8 @@ class PlantHost {
   /// the bad value. Setup path.
   PlantHost(can::CanBus& bus, const PlantConfig& config);
 
-  /// Boot-up of the drives (boot-up messages, NMT pre-operational). Never throws.
+  /// Boot-up of the drives and a CiA 401 sensor module (boot-up messages,
+  /// NMT pre-operational). Never throws.
   void start(std::uint64_t t_us);
   /// One received frame. Never throws; cycle-safe. A SYNC latches the
   /// torques and the samples (TPDOs and a streamed wrench go out at once)
@@ -79,7 +88,8 @@ class PlantHost {
   /// Microseconds until the pending period is due (0: due now), or
   /// UINT64_MAX with none pending: a receive timeout for the owner's loop.
   std::uint64_t us_until_due(std::uint64_t now_us) const noexcept;
-  /// Drive supervision between frames (call about every 1 ms). Never throws.
+  /// Drive supervision and the CiA 401 module's timers (heartbeat) between
+  /// frames (call about every 1 ms). Never throws.
   void process(std::uint64_t now_us);
 
   /// Both drives are NMT Stopped (the master ended the run).
@@ -88,7 +98,13 @@ class PlantHost {
   Cell& cell() noexcept { return cell_; }
   const Cell& cell() const noexcept { return cell_; }
   cia402::Cia402Drive& drive(std::size_t j) noexcept { return *drives_[j]; }
+  /// The ATI board (only for devices.sensor_kind = "ati_netcanoem").
   ati::FtSensorDevice& sensor() noexcept { return *sensor_; }
+  /// The CiA 401 module, or nullptr unless devices.sensor_kind = "cia401_analog".
+  cia401::AnalogInputModule* analog_module() noexcept { return analog_.get(); }
+  /// The module's three inputs [V] for a force sample (S frame): F · volts
+  /// per newton. Cycle-safe.
+  cia401::ChannelVolts analog_inputs_v(const FtSample& sample) const noexcept;
   const PlantHostStats& stats() const noexcept { return stats_; }
 
  private:
@@ -103,7 +119,9 @@ class PlantHost {
   can::CanBus& bus_;
   Cell cell_;
   std::vector<std::unique_ptr<cia402::Cia402Drive>> drives_;  // one per joint, devices.list order
-  std::unique_ptr<ati::FtSensorDevice> sensor_;
+  std::unique_ptr<ati::FtSensorDevice> sensor_;         // kAtiNetCanOem
+  std::unique_ptr<cia401::AnalogInputModule> analog_;  // kCia401AnalogInput
+  double volts_per_newton_ = 0.0;
   std::vector<double> tau_nm_;
   PlantHostStats stats_;
 };

@@ -52,7 +52,8 @@ PlantSessionResult serve(can::CanBus& bus, const PlantConfig& config, const Plan
   PlantHost host(bus, config);
   std::unique_ptr<TruthCsvWriter> truth;
   if (!options.truth_path.empty()) {
-    truth = std::make_unique<TruthCsvWriter>(options.truth_path, host.cell().joint_count(), options.truth_decimation);
+    truth = std::make_unique<TruthCsvWriter>(options.truth_path, host.cell().joint_count(), options.truth_decimation,
+                                             host.cell().robot().has_external_lift());
     host.cell().set_truth_sink(truth.get());
   }
   std::string drives;

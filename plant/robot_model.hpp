@@ -60,6 +60,14 @@ class RobotModel {
   /// The ODE body that carries the tool (contact joints attach to it).
   virtual dBodyID tool_body() const noexcept = 0;
 
+  /// True if the robot carries an external lifting device (the five-bar's
+  /// spring balancer): the truth rows then get its force (lift_x_n,
+  /// lift_y_n). Cycle-safe.
+  virtual bool has_external_lift() const noexcept { return false; }
+  /// The force [N] (W) such a device applied on the tool body in the last
+  /// step; zero without one. Cycle-safe.
+  virtual Eigen::Vector3d external_lift_W() const noexcept { return Eigen::Vector3d::Zero(); }
+
   /// Places the arm at joint positions q_rad with velocities qd_rad_s
   /// (setup path). Throws PlantError for a wrong size or non-finite value.
   virtual void set_joint_state(std::span<const double> q_rad, std::span<const double> qd_rad_s) = 0;

@@ -25,8 +25,9 @@ WarmUpReport warm_up(const PlantConfig& config, int periods) {
   // normal (docs/plant.md), so the tool centre goes to
   // p = p0 + (r − 20 µm − (p0 − s0)·n) n.
   const auto kin = make_kinematics(config.robot);
-  const Eigen::Vector3d n_W(0.0, -1.0, 0.0);  // as Cell's n_W_
-  const Eigen::Vector3d s0(0.0, config.workpiece.true_surface_y_m(), 0.0);
+  const auto n = config.workpiece.unit_normal(), s0_m = config.workpiece.true_surface_point_m();
+  const Eigen::Vector3d n_W(n[0], n[1], 0.0);  // as Cell's n_W_
+  const Eigen::Vector3d s0(s0_m[0], s0_m[1], 0.0);
   const Eigen::Vector3d p0 = kin->tool_position_W(config.robot.q0_rad);
   const Eigen::Vector3d p_touch = p0 + (config.tool.radius_m - 20e-6 - (p0 - s0).dot(n_W)) * n_W;
   PlantConfig touching = config;
