@@ -11,6 +11,7 @@ add_executable(plant_unit_tests
   cell_test.cpp
   plant_config_test.cpp
   plant_host_test.cpp
+  fivebar_cell_test.cpp
   ground_truth_test.cpp
   warm_up_test.cpp
   plant_session_test.cpp
