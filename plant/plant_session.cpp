@@ -58,9 +58,11 @@ PlantSessionResult serve(can::CanBus& bus, const PlantConfig& config, const Plan
   }
   std::string drives;
   for (const auto& d : config.devices.list.drives) drives += (drives.empty() ? "" : ", ") + std::to_string(d.node_id);
-  log.info("{} cell on {}: drives {}, sensor {} base 0x{:02X}, zeta {} m, rigidity k = {:.3g} N/m, step {} s",
-           config.robot.model, bus.name(), drives, hil::cell::to_string(config.devices.list.sensor.kind),
-           config.devices.list.sensor.base, config.workpiece.zeta_m,
+  const auto& sensor = config.devices.list.sensor;
+  const bool cia401 = sensor.kind == hil::cell::ForceSensorKind::kCia401AnalogInput;
+  log.info("{} cell on {}: drives {}, sensor {} {} 0x{:02X}, zeta {} m, rigidity k = {:.3g} N/m, step {} s",
+           config.robot.model, bus.name(), drives, hil::cell::to_string(sensor.kind), cia401 ? "node" : "base",
+           cia401 ? sensor.node_id : sensor.base, config.workpiece.zeta_m,
            config.workpiece.workpiece_stiffness_n_per_m(), config.sim.step_s);
   PlantSessionResult result;
   result.timing = serve_bus(host, bus, stop, PlantLoopOptions{options.exit_on_nmt_stop});
