@@ -94,6 +94,16 @@ class CellLaw {
   virtual std::string check_start(const CellMeasurement& m) const = 0;
   /// Back to the start of the task. Cycle-safe.
   virtual void reset() noexcept = 0;
+  /// Torques [N·m] that hold the arm still where it was at the first call
+  /// since reset(), without the task (the loop commands them while it pads
+  /// to the task's start and tares the sensor): zero for an arm that gravity
+  /// does not move (the default), a position hold with gravity and balancer
+  /// compensation for one that it does. Writes torque_nm[0, joint_count()).
+  /// Cycle-safe.
+  virtual void hold(const CellMeasurement& m, std::span<double> torque_nm) noexcept {
+    (void)m;
+    for (double& t : torque_nm) t = 0.0;
+  }
 };
 
 }  // namespace hil::control

@@ -13,8 +13,8 @@ namespace hil::control {
 namespace {
 
 constexpr LawSignal kSignals[] = {
-    {"xd_m", 9},       {"yd_m", 9},         {"x_m", 9},          {"y_m", 9},          {"e_path_m", 9},
-    {"e_normal_m", 9}, {"f_n_n", 6},        {"f_t_n", 6},        {"e_fn_n", 6},       {"int_e_fn_ns", 6},
+    {"xd_m", 9},       {"yd_m", 9},         {"x_m", 9},          {"y_m", 9},          {"e_t_m", 9},
+    {"e_n_m", 9}, {"f_n_n", 6},        {"f_t_n", 6},        {"e_fn_n", 6},       {"int_e_fn_ns", 6},
     {"f_c_n", 6},      {"tau1_demand_nm", 6}, {"tau2_demand_nm", 6}, {"sat1", 1},     {"sat2", 1},
     {"sat_cycles", 6},
 };
@@ -100,6 +100,7 @@ void FivebarLaw::reset() noexcept {
   saturated_cycles_ = 0;
   stopped_ = false;
   last_phase_ = Phase::kApproach;
+  holding_ = false;
 }
 
 FivebarLaw::Phase FivebarLaw::phase_at(double t_s) const noexcept {
@@ -219,6 +220,23 @@ std::string FivebarLaw::check_start(const CellMeasurement& m) const {
     return buf;
   }
   return {};
+}
+
+void FivebarLaw::hold(const CellMeasurement& m, std::span<double> torque_nm) noexcept {
+  const Vector2 q(m.q_rad[0], m.q_rad[1]), qd(m.qdot_rad_s[0], m.qdot_rad_s[1]);
+  const FivebarKinematics& kin = dyn_.kinematics();
+  const Vector2 x = kin.forward(q), xd = kin.jacobian(q) * qd;
+  if (!holding_) hold_x_m_ = x;
+  holding_ = true;
+  const Vector2 a = config_.k_p_1_s2 * (hold_x_m_ - x) - config_.k_v_1_s * xd - kin.jacobian_dot(q, qd) * qd;
+  const Vector2 tau = dyn_.mass_matrix(q) * kin.jacobian(q).lu().solve(a) + dyn_.coriolis(q, qd) + dyn_.gravity(q) +
+                      dyn_.friction(qd) - dyn_.balancer_torque(q, config_.lift_n);
+  for (std::size_t j = 0; j < torque_nm.size(); ++j) {
+    const auto i = static_cast<Eigen::Index>(j);
+    torque_nm[j] = j < kJoints && std::isfinite(tau[i])
+                       ? std::clamp(tau[i], -config_.torque_limit_nm[i], config_.torque_limit_nm[i])
+                       : 0.0;
+  }
 }
 
 }  // namespace hil::control

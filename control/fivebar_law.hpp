@@ -80,6 +80,12 @@ class FivebarLaw final : public CellLaw {
   double task_duration_s() const noexcept override;
   std::string check_start(const CellMeasurement& m) const override;
   void reset() noexcept override;
+  /// Holds the end point where it was at the first call since reset():
+  /// τ = M J⁻¹ (K_p (x_h − x) − K_v ẋ − J̇ q̇) + H + G + F_f − Jᵀ(0, F_b)
+  /// (Eq. 12's balance plus a Cartesian PD with the path gains), within the
+  /// torque limits, so the arm stays still without touching the part even
+  /// where the balancer's true lift differs from the configured one.
+  void hold(const CellMeasurement& m, std::span<double> torque_nm) noexcept override;
 
   const FivebarLawConfig& config() const noexcept { return config_; }
   const FivebarDynamics& dynamics() const noexcept { return dyn_; }
@@ -103,6 +109,8 @@ class FivebarLaw final : public CellLaw {
   int saturated_cycles_ = 0;
   bool stopped_ = false;
   Phase last_phase_ = Phase::kApproach;
+  Vector2 hold_x_m_ = Vector2::Zero();  ///< the end point hold() keeps (latched at its first call)
+  bool holding_ = false;
 };
 
 }  // namespace hil::control

@@ -23,6 +23,7 @@ struct ControlLoop::CycleState {
   bool late = false;
   hil::control::CellMeasurement m;
   std::array<double, hil::control::kMaxJoints> zero_torque_nm{};
+  std::array<double, hil::control::kMaxJoints> hold_torque_nm{};
 };
 
 int exit_code(const LoopResult& result) noexcept {
@@ -75,7 +76,7 @@ bool ControlLoop::pad_to_task_start(const std::atomic<bool>& stop, LoopResult& r
   const auto budget = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(cfg_.pacing.lockstep_timeout_s));
   hil::control::CellMeasurement m;
-  const std::array<double, hil::control::kMaxJoints> zero{};
+  std::array<double, hil::control::kMaxJoints> hold_nm{};
   while (hardware_->sync_count() + 1 < first_task_sync && !stop.load(std::memory_order_relaxed)) {
     const HardwareResult r = hardware_->read(Clock::now() + budget, m, /*with_sensor=*/false);
     if (r.fault.kind == HardwareFault::Kind::kSyncSendFailed) {
@@ -91,7 +92,9 @@ bool ControlLoop::pad_to_task_start(const std::atomic<bool>& stop, LoopResult& r
                              cfg_.pacing.lockstep_timeout_s, interface_));
       return false;
     }
-    hardware_->write(zero);
+    // Hold the arm where it is (zero torque for an arm gravity does not move).
+    law_->hold(m, std::span(hold_nm.data(), hardware_->joint_count()));
+    hardware_->write(hold_nm);
   }
   return true;
 }
@@ -135,7 +138,7 @@ bool ControlLoop::run_cycle(long k, CycleState& s, LoopResult& result, CycleLog*
   const bool tare = k < s.tare_cycles;
   s.m.period_s = T;
   s.m.t_s = tare ? 0.0 : static_cast<double>(k - s.tare_cycles) * T;
-  if (k == 0) {
+  if (k == s.tare_cycles) {  // the task's first cycle, after the arm was held through the tare
     if (std::string why = law_->check_start(s.m); !why.empty()) {
       fail(result, {}, std::move(why));
       return false;
@@ -145,7 +148,10 @@ bool ControlLoop::run_cycle(long k, CycleState& s, LoopResult& result, CycleLog*
   // The law stopped the task (sustained saturation): zero torque, then the
   // run ends as a fault after this cycle's row.
   const bool law_stop = cmd.status == hil::control::LawStatus::kSaturationStop;
-  const auto& torque_nm = tare || law_stop ? s.zero_torque_nm : cmd.torque_nm;  // hold still while the sensor is tared
+  // While the sensor is tared the arm is held still (CellLaw::hold); after a
+  // law's stop, zero torque.
+  if (tare) law_->hold(s.m, std::span(s.hold_torque_nm.data(), hardware_->joint_count()));
+  const auto& torque_nm = law_stop ? s.zero_torque_nm : tare ? s.hold_torque_nm : cmd.torque_nm;
   const HardwareResult written = hardware_->write(std::span(torque_nm.data(), hardware_->joint_count()));
   if (written.status == HardwareStatus::kError) {
     fail(result, written.fault, hardware_->describe(written.fault) + " on " + interface_);

@@ -44,7 +44,7 @@ void read_control_model(const toml::table& root, const std::string& source, hil:
   // The nominal wall (the plant's true one may differ): shared section.
   Section workpiece(root, "workpiece", source, false);
   c.surface_point_m = workpiece.vector<2>("surface_point_m", c.surface_point_m);
-  c.surface_normal = workpiece.vector<2>("surface_normal", c.surface_normal);
+  c.surface_normal = workpiece.vector<2>("normal", c.surface_normal);
 }
 
 void read_trajectory(const toml::table& root, const std::string& source, hil::control::FivebarLawConfig& c) {

@@ -62,7 +62,8 @@ void Scenario::check_and_extract() {
   measure.bounce_gap_m = ms.non_negative("bounce_gap_m", measure.bounce_gap_m);
   measure.bitrate_bps = ms.number("bitrate_bps", measure.bitrate_bps);
   if (measure.contact_off_n >= measure.contact_on_n) ms.fail("contact_off_n", "must be below measure.contact_on_n");
-  measure.f_nd_n = ctl.number("f_nd_n", measure.f_nd_n);
+  // The desired normal force: Pagilla's key f_nd_n, the five-bar's f_d_n.
+  measure.f_nd_n = ctl.has("f_d_n") ? ctl.number("f_d_n", measure.f_nd_n) : ctl.number("f_nd_n", measure.f_nd_n);
   read_torque_limits(table, path);
 }
 

@@ -68,7 +68,7 @@ int signal_index(const FivebarLaw& law, const char* name) {
 }
 
 void expect_tracks(const FivebarLaw& law, const LawRun& r, double f_d) {
-  const int fn = signal_index(law, "f_n_n"), ep = signal_index(law, "e_path_m"), en = signal_index(law, "e_normal_m");
+  const int fn = signal_index(law, "f_n_n"), ep = signal_index(law, "e_t_m"), en = signal_index(law, "e_n_m");
   const auto& lim = law.config().torque_limit_nm;
   double worst_path = 0.0, worst_force = 0.0;
   for (std::size_t k = 0; k < r.cmds.size(); ++k) {

@@ -72,7 +72,7 @@ TEST(FivebarControllerConfig, TheLawsValuesComeFromTheScenario) {
                                              "[control_model]\nlink1_length_m = 0.261\nlink4_length_m = 0.379\n"
                                              "link4_mass_kg = 1.4\nend_mass_kg = 0.4\ncoulomb_friction_nm = [0.03, 0.04]\n"
                                              "sensor_mount_angle_rad = 0.05\n"
-                                             "[workpiece]\nsurface_point_m = [0.28, 0.0]\nsurface_normal = [-2, 0]\n",
+                                             "[workpiece]\nsurface_point_m = [0.28, 0.0]\nnormal = [-2, 0]\n",
                                          "fivebar.toml");
   const auto& f = c.fivebar;
   EXPECT_EQ(f.path_start_m, hil::control::Vector2(0.28, 0.22));

@@ -127,3 +127,30 @@ TEST(LoopbackRun, AnUnknownBusIsBadInput) {
   opt.bus = "ethercat";
   EXPECT_EQ(run_scenario(opt), 2);
 }
+
+// The second cell through the same loop: Uddin & Nasu's five-bar on its
+// balancer, two CiA 402 drives and the 3-axis sensor behind a CiA 401
+// module, hybrid control along the wall (hil/scenarios/fivebar_simulation.toml).
+TEST(LoopbackRun, TheFivebarCellHoldsTheForceAlongTheWall) {
+  spdlog::set_level(spdlog::level::warn);
+  const auto out = out_dir("fivebar");
+  RunOptions opt = loopback_run(out);
+  opt.scenario_path = std::string(HIL_SOURCE_DIR) + "/hil/scenarios/fivebar_simulation.toml";
+  ASSERT_EQ(run_scenario(opt), 0) << read_file(out / "controller.log");
+  const std::string json = read_file(out / "summary.json");
+  EXPECT_DOUBLE_EQ(number(json, "f_nd_n"), 5.0);
+  // The paper's simulation: f_n held at 5 N, the path followed within 1 mm.
+  EXPECT_NEAR(number(json, "force_mean_n"), 5.0, 0.1) << json;
+  EXPECT_LT(number(json, "force_rms_error_n"), 0.2) << json;
+  EXPECT_LT(number(json, "tangential_rms_error_m"), 1e-3) << json;
+  EXPECT_NE(json.find("approach->hybrid"), std::string::npos) << json;
+  EXPECT_NE(json.find("hybrid->done"), std::string::npos) << json;
+  // One torque column per drive, limits from the device list (2.0, 3.9 N·m).
+  EXPECT_NE(json.find("\"torque_limit_nm\": [2, 3.9]"), std::string::npos) << json;
+  const auto ctl = CsvTable::read((out / "controller.csv").string());
+  EXPECT_TRUE(ctl.has("tau2_nm"));
+  EXPECT_FALSE(ctl.has("tau3_nm"));
+  // The truth has the balancer's lift (the five-bar's own columns).
+  const auto truth = CsvTable::read((out / "truth.csv").string());
+  EXPECT_TRUE(truth.has("lift_y_n"));
+}
