@@ -159,6 +159,51 @@ ProfileMetrics profile_metrics(const ProfileColumns& p) {
   return m;
 }
 
+long saturated_cycles(const std::vector<std::span<const double>>& tau_nm,
+                      const std::vector<std::span<const double>>& sat_flags, std::span<const double> limit_nm) {
+  std::size_t rows = 0;
+  for (const auto& c : tau_nm) rows = std::max(rows, c.size());
+  for (const auto& c : sat_flags) rows = std::max(rows, c.size());
+  long n = 0;
+  for (std::size_t i = 0; i < rows; ++i) {
+    bool sat = false;
+    for (const auto& c : sat_flags) sat = sat || (i < c.size() && c[i] > 0.5);
+    for (std::size_t j = 0; j < tau_nm.size() && !sat; ++j)
+      sat = j < limit_nm.size() && limit_nm[j] > 0.0 && i < tau_nm[j].size() &&
+            std::abs(tau_nm[j][i]) >= limit_nm[j] * (1.0 - 1e-9);
+    n += sat ? 1 : 0;
+  }
+  return n;
+}
+
+double mean_force_ratio(std::span<const double> t_s, std::span<const std::string> phase,
+                        std::span<const double> f_n_n, std::span<const double> f_t_n, TimeWindow window,
+                        double min_f_n_n) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < t_s.size(); ++i) {
+    if (!is_constrained_phase(phase[i]) || t_s[i] < window.from_s || t_s[i] > window.to_s) continue;
+    if (!(f_n_n[i] > min_f_n_n)) continue;
+    sum += f_t_n[i] / f_n_n[i];
+    ++n;
+  }
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+double chamfer_width(std::span<const double> initial_height_m, std::span<const double> final_height_m,
+                     double min_removed_m) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < initial_height_m.size() && i < final_height_m.size(); ++i) {
+    const double d = initial_height_m[i] - final_height_m[i];
+    if (d > min_removed_m) {
+      sum += d;
+      ++n;
+    }
+  }
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
 namespace {
 
 /// Largest |τ| per joint, final ξ̂ and p̂, overruns and the longest compute.
@@ -173,6 +218,14 @@ void add_controller_totals(const CsvTable& ctl, Summary& s) {
   for (int i = 0; i < 3; ++i)
     if (ctl.has("p" + std::to_string(i + 1) + "_hat"))
       s.p_hat_final[i] = ctl.numbers("p" + std::to_string(i + 1) + "_hat").back();
+  {
+    std::vector<std::span<const double>> tau, sat;
+    for (int j = 1; ctl.has("tau" + std::to_string(j) + "_nm"); ++j) {
+      tau.emplace_back(ctl.numbers("tau" + std::to_string(j) + "_nm"));
+      if (ctl.has("sat" + std::to_string(j))) sat.emplace_back(ctl.numbers("sat" + std::to_string(j)));
+    }
+    s.saturated_cycles = saturated_cycles(tau, sat, s.torque_limit_nm);
+  }
   if (ctl.has("overrun"))
     for (double x : ctl.numbers("overrun")) s.overruns += x > 0.5 ? 1 : 0;
   if (ctl.has("compute_us"))
@@ -192,6 +245,7 @@ void add_profile(const CsvTable& profile, Summary& s) {
   s.removed_volume_m3 = m.removed_volume_m3;
   s.profile_max_deviation_m = m.max_deviation_m;
   s.profile_rms_deviation_m = m.rms_deviation_m;
+  s.chamfer_width_m = chamfer_width(cols.initial_height_m, cols.final_height_m);
 }
 
 }  // namespace
@@ -238,6 +292,9 @@ Summary compute_summary(const CsvTable& ctl, const CsvTable& truth,
     s.force_rms_error_n = st.force_rms_error_n;
     s.tangential_rms_error_m = st.tangential_rms_error_m;
     s.normal_rms_error_m = st.normal_rms_error_m;
+    if (ctl.has("f_t_n"))
+      s.f_t_over_f_n = mean_force_ratio(t, phase, fn, ctl.numbers("f_t_n"), steady_window(phases, cfg),
+                                        cfg.contact_off_n);
   }
   add_controller_totals(ctl, s);
   if (profile && profile->rows() > 0) add_profile(*profile, s);
@@ -267,6 +324,9 @@ std::string Summary::to_json() const {
   o << "  \"removed_volume_m3\": " << num(removed_volume_m3) << ",\n";
   o << "  \"profile_max_deviation_m\": " << num(profile_max_deviation_m) << ",\n";
   o << "  \"profile_rms_deviation_m\": " << num(profile_rms_deviation_m) << ",\n";
+  o << "  \"saturated_cycles\": " << saturated_cycles << ",\n";
+  o << "  \"f_t_over_f_n\": " << num(f_t_over_f_n) << ",\n";
+  o << "  \"chamfer_width_m\": " << num(chamfer_width_m) << ",\n";
   o << "  \"cycles\": " << cycles << ",\n";
   o << "  \"overruns\": " << overruns << ",\n";
   o << "  \"max_cycle_compute_us\": " << num(max_cycle_compute_us) << ",\n";

@@ -49,6 +49,12 @@ struct Summary {
   double removed_volume_m3 = 0.0;
   double profile_max_deviation_m = 0.0;   ///< max |final height − target height| on the worked length
   double profile_rms_deviation_m = 0.0;
+  /// Cycles with any motor at its limit (saturated_cycles()).
+  long saturated_cycles = 0;
+  /// Mean measured f_t / f_n over the steady window (mean_force_ratio()).
+  double f_t_over_f_n = 0.0;
+  /// Mean depth removed where material was removed (chamfer_width()).
+  double chamfer_width_m = 0.0;
   long cycles = 0;
   long overruns = 0;
   double max_cycle_compute_us = 0.0;
@@ -158,6 +164,27 @@ struct ProfileColumns {
 /// next cell (the last cell: to the previous one; a single cell: 0); the
 /// deviations over the cells with worked > 0.5.
 ProfileMetrics profile_metrics(const ProfileColumns& profile);
+
+/// Cycles in which any motor is at its limit: the law's saturation flag of
+/// joint j (`sat_flags[j][i]` > 0.5, when the law logs one) or |τ_j| ≥
+/// `limit_nm[j]` (when a limit is known, > 0). `tau_nm[j]` one entry per cycle.
+long saturated_cycles(const std::vector<std::span<const double>>& tau_nm,
+                      const std::vector<std::span<const double>>& sat_flags,
+                      std::span<const double> limit_nm);
+
+/// Mean of f_t / f_n (signed; f_t = tᵀf as the controller measured it) over
+/// the cycles in a constrained phase within `window` with f_n > `min_f_n_n`
+/// (0 when there are none).
+double mean_force_ratio(std::span<const double> t_s, std::span<const std::string> phase,
+                        std::span<const double> f_n_n, std::span<const double> f_t_n, TimeWindow window,
+                        double min_f_n_n);
+
+/// Chamfer width [m]: the mean depth removed, initial − final height, over
+/// the profile's cells where more than `min_removed_m` was removed (the
+/// chamfer's leg normal to the edge: the stock the tool took off); 0 when
+/// nothing was removed.
+double chamfer_width(std::span<const double> initial_height_m, std::span<const double> final_height_m,
+                     double min_removed_m = 1e-6);
 
 /// Computes the summary from the controller's per-cycle CSV, the plant's
 /// ground-truth CSV and (optional) finished profile CSV. Throws

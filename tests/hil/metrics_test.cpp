@@ -232,3 +232,75 @@ TEST(MetricsSteps, HybridControlCountsAsTheConstrainedPhase) {
   EXPECT_DOUBLE_EQ(w.constrained_start_s, 0.1);
   EXPECT_DOUBLE_EQ(w.constrained_end_s, 0.2);
 }
+
+// --- The five-bar cell's keys (docs/fivebar_control.md, "Summary keys") ----
+
+TEST(Metrics, SaturatedCyclesCountTheLawsFlagsOrATorqueAtItsLimit) {
+  // 6 cycles: cycle 1 flagged by sat1, cycle 2 by sat2, cycle 3 |τ1| = 2.0
+  // at its limit without a flag, cycle 4 τ2 = −3.9 at its limit; cycles 0
+  // and 5 inside both limits.
+  const std::vector<double> tau1{1.0, 1.9, 0.5, -2.0, 0.0, 1.99};
+  const std::vector<double> tau2{0.0, 0.0, 3.0, 0.0, -3.9, 3.8};
+  const std::vector<double> sat1{0, 1, 0, 0, 0, 0};
+  const std::vector<double> sat2{0, 0, 1, 0, 0, 0};
+  const std::vector<double> limits{2.0, 3.9};
+  EXPECT_EQ(saturated_cycles({tau1, tau2}, {sat1, sat2}, limits), 4);
+  EXPECT_EQ(saturated_cycles({tau1, tau2}, {}, limits), 2);        // torques alone
+  EXPECT_EQ(saturated_cycles({tau1, tau2}, {sat1, sat2}, {}), 2);  // flags alone
+  EXPECT_EQ(saturated_cycles({}, {}, limits), 0);
+}
+
+TEST(Metrics, ForceRatioIsTheMeanOfFtOverFnInTheSteadyWindow) {
+  // Hybrid from 0.1 s: f_n = 2 N, f_t = −1 N (ratio −0.5) in the window
+  // [0.2, 0.5] s; outside it (and in "approach") other ratios that must not
+  // count; one cycle with f_n below the threshold is skipped.
+  const std::vector<double> t{0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+  const std::vector<std::string> phase{"approach", "hybrid", "hybrid", "hybrid", "hybrid", "hybrid", "done"};
+  const std::vector<double> fn{2.0, 2.0, 2.0, 0.1, 2.0, 4.0, 2.0};
+  const std::vector<double> ft{5.0, 5.0, -1.0, 5.0, -1.0, -2.0, 5.0};
+  EXPECT_DOUBLE_EQ(mean_force_ratio(t, phase, fn, ft, {0.2, 0.5}, 0.5), -0.5);
+  EXPECT_DOUBLE_EQ(mean_force_ratio(t, phase, fn, ft, {0.7, 0.8}, 0.5), 0.0);  // no samples
+}
+
+TEST(Metrics, ChamferWidthIsTheMeanDepthRemovedWhereMaterialWasRemoved) {
+  // 0.5 mm stock; the tool took 0.4 mm off two cells and 0.2 mm off one,
+  // left two untouched: (0.4 + 0.4 + 0.2) / 3 mm.
+  const std::vector<double> initial{5e-4, 5e-4, 5e-4, 5e-4, 5e-4};
+  const std::vector<double> final_h{5e-4, 1e-4, 1e-4, 3e-4, 5e-4};
+  EXPECT_NEAR(chamfer_width(initial, final_h), 1e-3 / 3.0, 1e-12);
+  EXPECT_DOUBLE_EQ(chamfer_width(initial, initial), 0.0);
+  EXPECT_DOUBLE_EQ(chamfer_width({}, {}), 0.0);
+}
+
+TEST(Metrics, TheCellKeysComeFromTheLogsAndAreInTheJson) {
+  // Hybrid 0.4-3.6 s at f_n = 2 N with f_t = 1 N; sat1 set in 3 cycles;
+  // a profile with 0.3 mm removed from 2 of 4 cells.
+  std::ofstream c(path_of("ctl_fb.csv"));
+  c << "k,t_s,phase,f_n_n,f_t_n,e_t_m,e_n_m,tau1_nm,tau2_nm,sat1,sat2\n";
+  std::ofstream t(path_of("truth_fb.csv"));
+  t << "t_s,contact_normal_force_n\n";
+  for (int k = 0; k < 1000; ++k) {
+    const double ts = k * 0.004;
+    const std::string phase = ts < 0.4 ? "approach" : ts <= 3.6 ? "hybrid" : "done";
+    c << k << "," << ts << "," << phase << ",2.0,1.0,0,0,0.5,1.0," << (k >= 10 && k < 13 ? 1 : 0) << ",0\n";
+    t << ts << ",2.0\n";
+  }
+  c.close();
+  t.close();
+  std::ofstream p(path_of("profile_fb.csv"));
+  p << "x_m,initial_height_m,final_height_m,target_height_m,worked,width_m\n"
+    << "0.0,5e-4,5e-4,0,0,0.01\n0.001,5e-4,2e-4,0,1,0.01\n0.002,5e-4,2e-4,0,1,0.01\n0.003,5e-4,5e-4,0,0,0.01\n";
+  p.close();
+  MeasureConfig cfg;
+  cfg.f_nd_n = 2.0;
+  cfg.torque_limit_nm = {2.0, 3.9};
+  const auto s = compute_summary(CsvTable::read(path_of("ctl_fb.csv")), CsvTable::read(path_of("truth_fb.csv")),
+                                 CsvTable::read(path_of("profile_fb.csv")), cfg);
+  EXPECT_EQ(s.saturated_cycles, 3);
+  EXPECT_DOUBLE_EQ(s.f_t_over_f_n, 0.5);
+  EXPECT_NEAR(s.chamfer_width_m, 3e-4, 1e-12);
+  const std::string json = s.to_json();
+  EXPECT_NE(json.find("\"saturated_cycles\": 3"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"f_t_over_f_n\": 0.5"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"chamfer_width_m\": 0.0003"), std::string::npos) << json;
+}
