@@ -20,7 +20,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 PHASE_COLOURS = {"free": "#ffffff", "transition": "#ffe0b3", "constrained": "#d6ecff",
-                 "leave": "#eeeeee", "done": "#eeeeee"}
+                 "leave": "#eeeeee", "done": "#eeeeee",
+                 # the five-bar law's phases (docs/fivebar_control.md)
+                 "approach": "#ffe0b3", "hybrid": "#d6ecff", "saturation_stop": "#ffb3b3"}
+CONSTRAINED = ("constrained", "hybrid")
 
 
 def load_csv(path):
@@ -66,6 +69,43 @@ def figure(name, title, out, draw):
     fig.savefig(path)
     plt.close(fig)
     return name
+
+
+def scenario_number(out, section, key):
+    """A number from DIR/scenario.toml (the run's copy), or None."""
+    path = os.path.join(out, "scenario.toml")
+    try:
+        import tomllib
+        with open(path, "rb") as f:
+            return float(tomllib.load(f)[section][key])
+    except Exception:  # no file, no key, or Python < 3.11
+        return None
+
+
+def fivebar_plots(out, summary, ctl, truth, plots):
+    """Uddin & Nasu's figures for a five-bar run (truth has lift_x_n, lift_y_n)."""
+    def position(ax):
+        shade_phases(ax, ctl)
+        for col, ref, c in (("x_m", "xd_m", "C0"), ("y_m", "yd_m", "C1")):
+            ax.plot(ctl["t_s"], 1e3 * ctl[col], lw=0.9, color=c, label=col[0])
+            ax.plot(ctl["t_s"], 1e3 * ctl[ref], lw=0.8, color=c, ls="--", label=f"{col[0]} desired")
+        ax.set_xlabel("t [s]"); ax.set_ylabel("end point [mm]"); ax.legend(fontsize=8)
+    plots.append(figure("position.png", "End-point position and path (cf. Uddin & Nasu Figs. 5, 9)", out,
+                        position))
+
+    def balancer(ax):
+        shade_phases(ax, ctl)
+        ax.plot(truth["t_s"], truth["lift_x_n"], lw=0.8, label="balancer force x")
+        ax.plot(truth["t_s"], truth["lift_y_n"], lw=0.8, label="balancer force y (lift)")
+        m_e = scenario_number(out, "robot", "end_mass_kg")
+        if m_e is not None:
+            ax.axhline(m_e * 9.81, color="k", ls="--", lw=0.8, label=f"grinder weight m_e g ({m_e:g} kg)")
+        lift = scenario_number(out, "controller", "lift_force_n")
+        if lift is not None:
+            ax.axhline(lift, color="C3", ls=":", lw=0.8, label=f"controller's F_b ({lift:g} N)")
+        ax.set_xlabel("t [s]"); ax.set_ylabel("force at the end point [N]"); ax.legend(fontsize=8)
+    plots.append(figure("balancer.png", "Spring balancer's force against gravity (cf. Uddin & Nasu Fig. 8)",
+                        out, balancer))
 
 
 def main():
@@ -119,21 +159,27 @@ def main():
         ax.set_xlabel("t [s]"); ax.set_ylabel("torque [N m]"); ax.legend(fontsize=8)
     plots.append(figure("torques.png", "Joint torques (dotted: motor limits)", out, torques))
 
+    fivebar = has(truth, "t_s", "lift_x_n", "lift_y_n")
+    if fivebar:
+        fivebar_plots(out, summary, ctl, truth, plots)
+
     def estimates(ax):
         shade_phases(ax, ctl)
         for name in ("p1_hat", "p2_hat", "p3_hat", "xi_hat"):
             ax.plot(ctl["t_s"], ctl[name], lw=0.9, label=name)
         ax.set_xlabel("t [s]"); ax.set_ylabel("estimate"); ax.legend(fontsize=8)
-    plots.append(figure("estimates.png", "Parameter estimates p_hat [kg m^2] and xi_hat", out, estimates))
+    if has(ctl, "p1_hat", "p2_hat", "p3_hat", "xi_hat"):  # the Pagilla law's estimates only
+        plots.append(figure("estimates.png", "Parameter estimates p_hat [kg m^2] and xi_hat", out, estimates))
 
     def profile(ax):
         ax.plot(1e3 * prof["x_m"], 1e3 * prof["initial_height_m"], label="before")
         ax.plot(1e3 * prof["x_m"], 1e3 * prof["final_height_m"], label="after")
         ax.set_xlabel("x along edge [mm]"); ax.set_ylabel("allowance height [mm]"); ax.legend(fontsize=8)
-    plots.append(figure("profile.png", "Burr / chamfer profile", out, profile))
+    if not fivebar or prof is not None:
+        plots.append(figure("profile.png", "Burr / chamfer profile", out, profile))
 
     def fft(ax):
-        mask = ctl["phase"] == "constrained"
+        mask = np.isin(ctl["phase"], CONSTRAINED)
         t = ctl["t_s"][mask]
         if len(t) < 16:
             raise ValueError("too short a constrained phase")
