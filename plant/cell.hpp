@@ -52,6 +52,10 @@ class Cell {
   Cell(const Cell&) = delete;
   Cell& operator=(const Cell&) = delete;
 
+  /// Engages or releases the joints' holding brakes (one per joint; a
+  /// robot without brakes ignores it). Cycle-safe.
+  void set_joint_brakes(std::span<const bool> engaged) noexcept { robot_->set_joint_brakes(engaged); }
+
   /// Latches the motor torque commands [N·m] (saturated by the drives).
   /// They act from the next advance on. Cycle-safe.
   void set_torque_commands(std::span<const double> tau_nm) noexcept;

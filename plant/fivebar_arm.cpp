@@ -318,4 +318,11 @@ double FivebarArm::closure_error_m() const noexcept {
   return worst;
 }
 
+void FivebarArm::set_joint_brakes(std::span<const bool> engaged) noexcept {
+  for (std::size_t j = 0; j < kJoints; ++j) {
+    const bool on = j < engaged.size() && engaged[j];
+    dJointSetHingeParam(hinge_[j], dParamFMax, on ? params_.brake_torque_nm : params_.coulomb_friction_nm[j]);
+  }
+}
+
 }  // namespace hil::plant

@@ -56,6 +56,9 @@ struct FivebarArmParams {
   double end_mass_kg = 0.35;     ///< the grinder at E (0.35 kg experiment, 0.13 kg chamfering)
   double gravity_m_s2 = 9.81;    ///< g along −W y
   SpringBalancerParams balancer;  ///< balancer.lift_force_n = F_b (12 N; 0 disables it)
+  /// Holding torque of an engaged motor brake [N·m] (set_joint_brakes; a
+  /// typical spring-applied brake holds several times the motor's rating).
+  double brake_torque_nm = 10.0;
 
   /// Link 4 with the end mass lumped in (CoM from A towards E). Cycle-safe.
   PlanarLinkMass link4_with_end() const noexcept;
@@ -135,6 +138,9 @@ class FivebarArm final : public RobotModel {
   /// Places all four links on the closed chain of (q1, q2) with their
   /// velocities, and the trolley at rest above E. Throws PlantError.
   void set_joint_state(std::span<const double> q_rad, std::span<const double> qd_rad_s) override;
+  /// An engaged brake holds its motor joint with up to brake_torque_nm
+  /// (the hinge's zero-velocity motor, as the Coulomb friction is modelled).
+  void set_joint_brakes(std::span<const bool> engaged) noexcept override;
 
   const FivebarArmParams& params() const noexcept { return params_; }
   Eigen::Matrix2d mass_matrix() const noexcept;                 ///< Eq. 6 at the current q

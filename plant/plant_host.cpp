@@ -1,5 +1,6 @@
 #include "plant/plant_host.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -26,6 +27,7 @@ cia402::DriveParameters drive_parameters(const PlantConfig& c, std::size_t j) {
 PlantHost::PlantHost(can::CanBus& bus, const PlantConfig& config)
     : bus_(bus), cell_(config), tau_nm_(cell_.joint_count(), 0.0) {
   for (std::size_t j = 0; j < cell_.joint_count(); ++j) {
+    brakes_.push_back(config.devices.list.drives[j].holding_brake);
     drives_.push_back(std::make_unique<cia402::Cia402Drive>(bus_, drive_parameters(config, j)));
     drives_[j]->set_cycle_callback([this, j](cia402::Cia402Drive& d, const canopen::SyncEvent&) {
       tau_nm_[j] = d.applied_torque_nm();
@@ -102,6 +104,11 @@ bool PlantHost::awaiting_sensor_request() const noexcept {
 
 void PlantHost::on_sync() {
   cell_.set_torque_commands(tau_nm_);  // the torques that apply from t_k (docs/design/cycle.md step 1)
+  // A drive with a holding brake keeps it engaged outside Operation enabled.
+  bool engaged[hil::cell::kMaxDrives] = {};
+  for (std::size_t j = 0; j < drives_.size() && j < hil::cell::kMaxDrives; ++j)
+    engaged[j] = brakes_[j] && drives_[j]->state() != cia402::PowerState::kOperationEnabled;
+  cell_.set_joint_brakes(std::span<const bool>(engaged, std::min(drives_.size(), hil::cell::kMaxDrives)));
   if (sensor_) sensor_requests_at_sync_ = sensor_->counters().requests;
   pending_ = true;
 }

@@ -123,6 +123,7 @@ class PlantHost {
   std::unique_ptr<cia401::AnalogInputModule> analog_;  // kCia401AnalogInput
   double volts_per_newton_ = 0.0;
   std::vector<double> tau_nm_;
+  std::vector<bool> brakes_;  // drive j has a holding brake (devices.list)
   PlantHostStats stats_;
 };
 

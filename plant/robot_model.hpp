@@ -71,6 +71,11 @@ class RobotModel {
   /// Places the arm at joint positions q_rad with velocities qd_rad_s
   /// (setup path). Throws PlantError for a wrong size or non-finite value.
   virtual void set_joint_state(std::span<const double> q_rad, std::span<const double> qd_rad_s) = 0;
+
+  /// Engages (true) or releases the motors' holding brakes, one per joint
+  /// (missing entries: released). A robot without brakes ignores it (the
+  /// default). Cycle-safe.
+  virtual void set_joint_brakes(std::span<const bool> engaged) noexcept { (void)engaged; }
 };
 
 }  // namespace hil::plant

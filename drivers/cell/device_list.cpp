@@ -59,6 +59,9 @@ void DriveSpec::validate(const std::string& what) const {
 
 void DeviceList::validate() const {
   if (drives.empty()) throw DeviceListError("devices.drive: a cell needs at least one drive");
+  if (drives.size() > kMaxDrives)
+    throw DeviceListError("devices.drive: " + std::to_string(drives.size()) + " drives, more than the " +
+                          std::to_string(kMaxDrives) + " a cell may have");
   std::map<int, std::string> users{{master_node_id, "devices.master_node_id"}};
   if (master_node_id < 1 || master_node_id > 127)
     throw DeviceListError("devices.master_node_id: " + std::to_string(master_node_id) + " is not a CANopen node ID (1..127)");

@@ -25,6 +25,9 @@ class DeviceListError : public hil::Error {
   explicit DeviceListError(const std::string& what) : hil::Error(Errc::kConfig, what) {}
 };
 
+/// Most drives a cell may have.
+inline constexpr std::size_t kMaxDrives = 8;
+
 /// A position sensor a drive reports in its TPDOs.
 enum class Encoder : std::uint8_t {
   kMotor,  ///< motor side: 0x6064 position actual value, 0x606C velocity
@@ -41,6 +44,10 @@ struct DriveSpec {
   double torque_limit_nm = 1.0;             ///< motor limit (0x6072 = limit / rated in ‰)
   double counts_per_rev = 1.0;              ///< encoder increments per revolution (0x608F)
   std::vector<Encoder> encoders{Encoder::kMotor};  ///< what the TPDOs report
+  /// The motor has a holding brake that the drive engages outside Operation
+  /// enabled (CiA 402 brake control): the joint is held until the drive is
+  /// enabled, instead of falling or rising freely. An emulator models it.
+  bool holding_brake = false;
 
   /// Throws DeviceListError naming `what` (e.g. "devices.drive[1]") and the bad value.
   void validate(const std::string& what) const;

@@ -23,8 +23,12 @@ DeviceList pagilla_devices() {
 // the paper's lab (its scaling is the controller's configuration).
 DeviceList fivebar_devices() {
   DeviceList d;
-  d.drives = {DriveSpec{1, "motor1", "CiA 402 drive", 2.0, 2.0, 102400.0, {Encoder::kMotor}},
-              DriveSpec{2, "motor2", "CiA 402 drive", 3.9, 3.9, 102400.0, {Encoder::kMotor}}};
+  // Holding brakes: the arm hangs on its balancer in the vertical plane; a
+  // drive walked to Operation enabled applies no torque before it (~14
+  // SYNCs), so without a brake the balancer's excess lift or gravity moves
+  // the arm away before the controller holds it (docs/fivebar_control.md).
+  d.drives = {DriveSpec{1, "motor1", "CiA 402 drive", 2.0, 2.0, 102400.0, {Encoder::kMotor}, true},
+              DriveSpec{2, "motor2", "CiA 402 drive", 3.9, 3.9, 102400.0, {Encoder::kMotor}, true}};
   d.sensor.kind = ForceSensorKind::kCia401AnalogInput;
   d.sensor.node_id = 3;
   return d;

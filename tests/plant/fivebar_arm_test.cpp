@@ -361,3 +361,30 @@ TEST(FivebarArmParams, RejectsANonParallelogramAndNegativeValues) {
 
 }  // namespace
 }  // namespace hil::plant
+
+namespace hil::plant {
+namespace {
+
+// The drives' holding brakes (engaged outside Operation enabled): with them
+// on, the unbalanced arm (no balancer) stays where it is under gravity; with
+// them off it falls.
+TEST(FivebarArm, EngagedBrakesHoldTheArmAgainstGravity) {
+  FivebarArmParams p;
+  p.balancer.lift_force_n = 0.0;
+  const std::array<double, 2> q0{1.96, 3.09}, qd0{0.0, 0.0};
+  auto drift_after_half_a_second = [&](bool braked) {
+    OdeWorld ode;
+    FivebarArm arm(ode.world(), p);
+    arm.set_joint_state(q0, qd0);
+    const bool engaged[2] = {braked, braked};
+    arm.set_joint_brakes(engaged);
+    const Eigen::Vector3d start = arm.tool_state().p_WT_W;
+    for (int i = 0; i < 5000; ++i) arm.step(1e-4);
+    return (arm.tool_state().p_WT_W - start).norm();
+  };
+  EXPECT_LT(drift_after_half_a_second(true), 1e-4);   // held (the brake's 10 N·m exceeds G(q))
+  EXPECT_GT(drift_after_half_a_second(false), 1e-2);  // falls freely
+}
+
+}  // namespace
+}  // namespace hil::plant
