@@ -8,6 +8,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "hil/runner/fivebar_tools_command.hpp"
 #include "hil/runner/run_command.hpp"
 #include "hil/runner/sweep_command.hpp"
 
@@ -62,6 +63,35 @@ int main(int argc, char** argv) {
                         "as `hil run --bus loopback` (no interfaces needed)")
       ->check(CLI::IsMember({"vcan", "loopback"}))->capture_default_str();
 
+  // Five-bar model figures (Uddin & Nasu Fig. 7 and Fig. 5): no bus.
+  hil::runner::FivebarToolOptions fb_tool;
+  hil::runner::LiftBandOptions lift;
+  bool no_plot = false;
+  auto* lift_cmd = app.add_subcommand("lift-band", "Five-bar: peak |torque| of each motor along the task path per "
+                                      "balancer lift F_b, from the controller's model (Uddin & Nasu Fig. 7); writes "
+                                      "DIR/lift_band.csv (+ .png), last line `lift band: A..B N`");
+  lift_cmd->add_option("scenario", fb_tool.scenario_path, "Five-bar scenario file (TOML)")
+      ->required()->check(CLI::ExistingFile);
+  lift_cmd->add_option("--out", fb_tool.out_dir, "Output folder (default out/<scenario file stem>)");
+  lift_cmd->add_option("--speed-m-s", lift.speed_m_s, "Cruise speed along the path [m/s] (default: the "
+                       "scenario's t_f, t_b; the paper's simulation: 0.01)");
+  lift_cmd->add_option("--lift-min-n", lift.lift_min_n, "First F_b [N]")->capture_default_str();
+  lift_cmd->add_option("--lift-max-n", lift.lift_max_n, "Last F_b [N]")->capture_default_str();
+  lift_cmd->add_option("--lift-step-n", lift.lift_step_n, "F_b step [N]")->capture_default_str();
+  lift_cmd->add_flag("--no-plot", no_plot, "Do not make the PNG");
+
+  hil::runner::WorkspaceOptions ws;
+  auto* ws_cmd = app.add_subcommand("workspace", "Five-bar: the Cartesian workspace over the (q1, q2) grid held "
+                                    "at F_b, and where forces along the wall normal can be held within the "
+                                    "torque limits (Uddin & Nasu Fig. 5); writes DIR/workspace.csv (+ .png)");
+  ws_cmd->add_option("scenario", fb_tool.scenario_path, "Five-bar scenario file (TOML)")
+      ->required()->check(CLI::ExistingFile);
+  ws_cmd->add_option("--out", fb_tool.out_dir, "Output folder (default out/<scenario file stem>)");
+  ws_cmd->add_option("--lift-n", ws.lift_n, "Balancer lift F_b [N]")->capture_default_str();
+  ws_cmd->add_option("--step-deg", ws.step_deg, "Grid step in q1 and q2 [deg]")->capture_default_str();
+  ws_cmd->add_option("--force-n", ws.forces_n, "Forces along the wall normal [N] (repeatable)");
+  ws_cmd->add_flag("--no-plot", no_plot, "Do not make the PNG");
+
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("hil"));
   spdlog::set_level(spdlog::level::from_str(log_level));
@@ -72,6 +102,10 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   const auto bin = self_dir();
+  fb_tool.source_dir = HIL_SOURCE_DIR;
+  fb_tool.plot = !no_plot;
+  if (*lift_cmd) return hil::runner::run_lift_band(fb_tool, lift);
+  if (*ws_cmd) return hil::runner::run_workspace(fb_tool, ws);
   if (*run_cmd) {
     run.report = !no_report;
     run.progress = !no_progress;
