@@ -41,3 +41,11 @@ add_executable(control_loop_tests control_loop_test.cpp control_loop_law_stop_te
 target_link_libraries(control_loop_tests PRIVATE hil_controller_lib hil::plant GTest::gtest_main spdlog::spdlog)
 target_compile_definitions(control_loop_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(control_loop_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
+
+# The five-bar's model figures (hil lift-band, hil workspace): no bus.
+add_executable(fivebar_tools_tests fivebar_model_tools_test.cpp)
+target_link_libraries(fivebar_tools_tests PRIVATE hil::runner hil::process GTest::gtest_main)
+target_compile_definitions(fivebar_tools_tests PRIVATE HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                                       HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(fivebar_tools_tests hil)
+gtest_discover_tests(fivebar_tools_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
