@@ -13,6 +13,7 @@
 #include "drivers/canopen/common.hpp"
 #include "drivers/canopen/nmt.hpp"
 #include "drivers/canopen/pdo_mapping.hpp"
+#include "drivers/cia401/analog_input_od.hpp"
 #include "drivers/cia402/drive_object_dictionary.hpp"
 #include "drivers/cia402/power_state_machine.hpp"
 #include "tools/can-decode/ati_dbc_text.hpp"
@@ -231,10 +232,83 @@ Message heartbeat_message(std::uint8_t node, std::string name, std::string tx, s
   return m;
 }
 
+std::string analog_node_name(std::uint8_t node) { return "AI_MODULE_" + std::to_string(node); }
+
+Message emcy_frame(std::uint8_t node, std::string tx, std::string comment) {
+  Message emcy;
+  emcy.id = cob::emcy(node);
+  emcy.name = "EMCY_Node" + std::to_string(node);
+  emcy.dlc = 8;
+  emcy.transmitter = std::move(tx);
+  emcy.comment = std::move(comment);
+  Signal code = bits("ErrorCode", 0, 16, "CONTROLLER", "Emergency error code (CiA 301 Table 21, CiA 402).");
+  for (std::uint16_t c : named_emcy_codes()) code.values.emplace_back(c, quote_free(emcy_code_name(c)));
+  emcy.signals.push_back(code);
+  emcy.signals.push_back(bits("ErrorRegister", 16, 8, "CONTROLLER",
+                              "Error register 0x1001: bit 0 generic, 1 current, 2 voltage, 3 temperature, "
+                              "4 communication, 5 device profile, 7 manufacturer."));
+  return emcy;
+}
+
+/// The frames of the CiA 401 analogue input module (drivers/cia401) at `node`:
+/// TPDO1 {0x6401:01..03}, EMCY, SDO response / request, heartbeat.
+void add_analog_input_messages(std::vector<Message>& out, std::uint8_t node) {
+  const std::string n = std::to_string(node);
+  const std::string mod = analog_node_name(node);
+  Message emcy = emcy_frame(node, mod,
+                            "Emergency of the CiA 401 analogue input module, node " + n + ": 0x3000 (voltage, "
+                            "generic; error register bit 2) when a channel reaches its limit 0x6424/0x6425, byte 3 "
+                            "(manufacturer byte 0) the mask of the channels over range (bit 0 = x); 0x0000 = error reset once all are "
+                            "back inside.");
+  emcy.signals.push_back(bits("ChannelsOverRange", 24, 8, "CONTROLLER",
+                              "Byte 3 = manufacturer byte 0 (for 0x3000): mask of the channels over range, bit 0 = x "
+                              "(0x6401:01), bit 1 = y, bit 2 = z."));
+  emcy.signals.push_back(bits("Manufacturer", 32, 32, "CONTROLLER", "Manufacturer-specific bytes 4..7."));
+  out.push_back(emcy);
+
+  Message t1;
+  t1.id = cob::tpdo(1, node);
+  t1.name = "TPDO1_Node" + n;
+  t1.transmitter = mod;
+  t1.comment = "TPDO1 of the CiA 401 analogue input module, node " + n + " (every SYNC, type 1): read analogue "
+               "input 16-bit 0x6401:01..03 = force sensor channels x, y, z, each the 12-bit A/D code "
+               "left-justified (value = code * 16, low 4 bits 0); the factor 1/16 gives the code "
+               "(-2048..2047). N per code is the controller's calibration (devices.sensor_n_per_count).";
+  const char* axis[] = {"X", "Y", "Z"};
+  unsigned offset = 0;
+  for (const auto& e : cia401::default_tpdo1_mapping()) {
+    if (e.index != cia401::obj::kReadAnalogInput16 || e.subindex < 1 || e.subindex > cia401::kChannelCount)
+      throw DecodeConfigError("cell DBC: the CiA 401 default TPDO1 holds object " +
+                              canopen::format_address(e.index, e.subindex) + ", which the generator does not know");
+    Signal s;
+    s.name = std::string("AnalogInput") + std::to_string(e.subindex) + "_" + axis[e.subindex - 1];
+    s.start = offset;
+    s.length = e.bits;
+    s.is_signed = true;
+    s.scale = 1.0 / 16.0;
+    s.unit = "code";
+    s.receiver = "CONTROLLER";
+    s.comment = "Read analogue input 16-bit " + canopen::format_address(e.index, e.subindex) + " (channel " +
+                axis[e.subindex - 1] + "), INTEGER16 left-justified: A/D code = value / 16.";
+    t1.signals.push_back(s);
+    offset += e.bits;
+  }
+  t1.dlc = static_cast<unsigned>(canopen::payload_bytes(cia401::default_tpdo1_mapping()));
+  out.push_back(t1);
+  out.push_back(sdo_message(cob::sdo_tx(node), "SDO_Response_Node" + n, mod, "CONTROLLER", SdoDirection::kResponse,
+                            node));
+  out.push_back(sdo_message(cob::sdo_rx(node), "SDO_Request_Node" + n, "CONTROLLER", mod, SdoDirection::kRequest,
+                            node));
+  out.push_back(heartbeat_message(node, "Heartbeat_Node" + n, mod,
+                                  "Heartbeat (and boot-up) of the CiA 401 analogue input module, node " + n +
+                                      " (0x1017 ms, set by the master)."));
+}
+
 std::vector<Message> canopen_messages(const CellBus& bus) {
   std::vector<Message> out;
   std::string all_drives;
   for (const auto& d : bus.drives) all_drives += (all_drives.empty() ? "" : ",") + ("DRIVE_" + std::to_string(d.node_id));
+  if (bus.cia401_node) all_drives += "," + analog_node_name(*bus.cia401_node);
 
   Message nmt;
   nmt.id = cob::kNmt;
@@ -264,19 +338,10 @@ std::vector<Message> canopen_messages(const CellBus& bus) {
   for (const auto& d : bus.drives) {
     const std::string n = std::to_string(d.node_id);
     const std::string drv = "DRIVE_" + n;
-    Message emcy;
-    emcy.id = cob::emcy(d.node_id);
-    emcy.name = "EMCY_Node" + n;
-    emcy.dlc = 8;
-    emcy.transmitter = drv;
-    emcy.comment = "Emergency of drive node " + n + ": error code, error register 0x1001, 5 manufacturer bytes "
-                   "(for 0x8100 byte 0 is 1 = SYNC loss, 2 = NMT left operational). Code 0 = error reset.";
-    Signal code = bits("ErrorCode", 0, 16, "CONTROLLER", "Emergency error code (CiA 301 Table 21, CiA 402).");
-    for (std::uint16_t c : named_emcy_codes()) code.values.emplace_back(c, quote_free(emcy_code_name(c)));
-    emcy.signals.push_back(code);
-    emcy.signals.push_back(bits("ErrorRegister", 16, 8, "CONTROLLER",
-                                "Error register 0x1001: bit 0 generic, 1 current, 2 voltage, 3 temperature, "
-                                "4 communication, 5 device profile, 7 manufacturer."));
+    Message emcy = emcy_frame(d.node_id, drv,
+                              "Emergency of drive node " + n + ": error code, error register 0x1001, 5 manufacturer "
+                              "bytes (for 0x8100 byte 0 is 1 = SYNC loss, 2 = NMT left operational). Code 0 = error "
+                              "reset.");
     emcy.signals.push_back(bits("Manufacturer", 24, 40, "CONTROLLER", "Manufacturer-specific bytes 3..7."));
     out.push_back(emcy);
 
@@ -300,6 +365,7 @@ std::vector<Message> canopen_messages(const CellBus& bus) {
     out.push_back(heartbeat_message(d.node_id, "Heartbeat_Node" + n, drv,
                                     "Heartbeat (and boot-up) of drive node " + n + " (0x1017 ms)."));
   }
+  if (bus.cia401_node) add_analog_input_messages(out, *bus.cia401_node);
   out.push_back(heartbeat_message(bus.master_node_id, "Heartbeat_Master", "CONTROLLER",
                                   "Heartbeat of the CANopen master (node " + hex(bus.master_node_id, 2) +
                                   "); the drives fault when it stops (0x1016)."));
@@ -434,7 +500,9 @@ std::string generate_cell_dbc(const CellBus& bus, std::string_view ati_dbc) {
 
   std::vector<std::string> nodes{"CONTROLLER"};
   for (const auto& d : bus.drives) nodes.push_back("DRIVE_" + std::to_string(d.node_id));
-  nodes.push_back("FT_SENSOR");
+  if (bus.cia401_node) nodes.push_back(analog_node_name(*bus.cia401_node));
+  const bool ft_sensor = !ati_dbc.empty();
+  if (ft_sensor) nodes.push_back("FT_SENSOR");
   for (const auto& n : ati.nodes)
     if (std::find(nodes.begin(), nodes.end(), n) == nodes.end()) nodes.push_back(n);
 
@@ -463,12 +531,19 @@ std::string generate_cell_dbc(const CellBus& bus, std::string_view ati_dbc) {
   out += "\n";
 
   std::string network =
-      "Cell bus of the hil surface-finishing stack (generated by can-decode --dbc from the code's constants; "
-      "tools/cell.dbc). CANopen CiA 301/402 CST drives on nodes";
+      std::string("Cell bus of the hil surface-finishing stack (generated by can-decode --dbc from the code's "
+                  "constants; ") +
+      (bus.cia401_node ? "tools/fivebar.dbc, docs/bus.md" : "tools/cell.dbc") +
+      "). CANopen CiA 301/402 CST drives on nodes";
   for (const auto& d : bus.drives) network += " " + std::to_string(d.node_id) + " (" + num(d.rated_torque_nm) + " N.m)";
-  network += ", " + std::to_string(bus.counts_per_rev) + " increments/rev; master node " + hex(bus.master_node_id, 2) +
-             "; ATI F/T sensor at base " + hex(bus.sensor_base, 2) + " (IDs " + hex(bus.sensor_base << 4u, 3) +
-             ".." + hex((bus.sensor_base << 4u) | 0xFu, 3) + ").";
+  network += ", " + std::to_string(bus.counts_per_rev) + " increments/rev; master node " + hex(bus.master_node_id, 2);
+  if (bus.cia401_node)
+    network += "; CiA 401 analogue input module (force sensor, 3 x 12-bit A/D codes left-justified in INTEGER16) "
+               "on node " + std::to_string(*bus.cia401_node);
+  if (ft_sensor)
+    network += "; ATI F/T sensor at base " + hex(bus.sensor_base, 2) + " (IDs " + hex(bus.sensor_base << 4u, 3) +
+               ".." + hex((bus.sensor_base << 4u) | 0xFu, 3) + ")";
+  network += ".";
   if (bus.sensor_base == 0x01 && !ati.network_comment.empty()) network += " Sensor: " + ati.network_comment;
   out += "CM_ \"" + quote_free(network) + "\";\n";
   for (const auto& m : messages) {

@@ -9,8 +9,12 @@
 //                                 and EMCY codes (code_names.hpp)
 //   sensor frames                 drivers/ati/ft_sensor.dbc (the ATI helper's file),
 //                                 merged and moved to the cell's base
+//   CiA 401 module (if cia401_node) hil::cia401 default TPDO1 {0x6401:01..03}, 1/16 per A/D code
 // tools/cell.dbc is this text for the default CellBus; a unit test checks the
 // committed file is identical (regenerate: `can-decode --dbc > tools/cell.dbc`).
+// tools/fivebar.dbc: the five-bar cell (drives 1, 2; CiA 401 module at node 3;
+// no ATI sensor), `can-decode --dbc --no-ati --cia401-node 3 --nodes 1,2
+// --rated-torque-nm 2.0,3.9 --counts-per-rev 102400 > tools/fivebar.dbc`.
 #pragma once
 
 #include <string>
@@ -27,7 +31,8 @@ std::string_view embedded_ati_dbc() noexcept;
 /// The cell DBC for `bus`, with the sensor messages of `ati_dbc` (a DBC for
 /// base 0x01, IDs 0x010..0x01F) moved to bus.sensor_base. Throws
 /// DecodeConfigError if `bus` does not validate or `ati_dbc` holds a message
-/// outside 0x010..0x01F. Setup path.
+/// outside 0x010..0x01F. An empty `ati_dbc` gives a DBC without the
+/// sensor (no FT_SENSOR node, no sensor messages). Setup path.
 std::string generate_cell_dbc(const CellBus& bus, std::string_view ati_dbc);
 
 }  // namespace hil::tools

@@ -26,7 +26,9 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  candump vcan0 | can-decode\n"
       "  can-decode out/run1/bus.log --bus-load --period-s 0.004\n"
-      "  can-decode --dbc > tools/cell.dbc"};
+      "  can-decode --dbc > tools/cell.dbc\n"
+      "  can-decode --dbc --no-ati --cia401-node 3 --nodes 1,2 --rated-torque-nm 2.0,3.9 --counts-per-rev 102400 "
+      "> tools/fivebar.dbc"};
   std::string input = "-";
   std::string base_text = "0x01";
   std::string nodes_text = "1,2";
@@ -68,6 +70,10 @@ int main(int argc, char** argv) {
   app.add_flag("--dbc", dbc,
                "print the cell's DBC file (generated from the code's constants and --nodes/--rated-torque-nm/"
                "--counts-per-rev/--base) and exit; tools/cell.dbc is the default output");
+  bool no_ati = false;
+  app.add_flag("--no-ati", no_ati,
+               "with --dbc: leave out the ATI F/T sensor's messages (a cell without it, e.g. the five-bar: "
+               "`--dbc --no-ati --cia401-node 3 --rated-torque-nm 2.0,3.9 --counts-per-rev 102400`)");
   app.add_flag("-q,--quiet", quiet, "with --bus-load: print only the bus-load summary, not every frame");
   CLI11_PARSE(app, argc, argv);
 
@@ -79,8 +85,8 @@ int main(int argc, char** argv) {
       bus.validate();
     }
     if (dbc) {
-      const auto ati = hil::tools::embedded_ati_dbc();
-      if (ati.empty())
+      const auto ati = no_ati ? std::string_view{} : hil::tools::embedded_ati_dbc();
+      if (ati.empty() && !no_ati)
         std::cerr << "can-decode: warning: drivers/ati/ft_sensor.dbc was missing at build time; the DBC has no "
                      "sensor messages\n";
       std::cout << hil::tools::generate_cell_dbc(bus, ati);
