@@ -9,6 +9,7 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <span>
 #include <sstream>
 #include <string>
 
@@ -17,6 +18,8 @@
 #include "drivers/ati/protocol.hpp"
 #include "drivers/canopen/common.hpp"
 #include "drivers/canopen/pdo_mapping.hpp"
+#include "drivers/cia401/adc_model.hpp"
+#include "drivers/cia401/analog_input_od.hpp"
 #include "drivers/cia402/drive_object_dictionary.hpp"
 
 namespace {
@@ -79,6 +82,28 @@ std::map<std::uint32_t, DbcMessage> parse_dbc(const std::string& text) {
 
 const std::string kCommitted = HIL_SOURCE_DIR "/tools/cell.dbc";
 const std::string kAtiDbc = HIL_SOURCE_DIR "/drivers/ati/ft_sensor.dbc";
+const std::string kFivebar = HIL_SOURCE_DIR "/tools/fivebar.dbc";
+
+/// The five-bar cell's bus (drivers/cell/robot_devices.cpp: drives 1 and 2
+/// rated 2.0 / 3.9 N·m, 102400 counts/rev, the CiA 401 module at node 3).
+hil::tools::CellBus fivebar_bus() {
+  hil::tools::CellBus bus = hil::tools::make_cell_bus("1,2", "2.0,3.9", 102400, 0x01);
+  bus.cia401_node = 3;
+  return bus;
+}
+
+/// Physical value of an Intel-order signal in `payload`, as a DBC reader
+/// computes it: raw bits [start, start + length), sign-extended, times scale.
+double decode_signal(const DbcSignal& s, std::span<const std::uint8_t> payload) {
+  std::uint64_t raw = 0;
+  for (unsigned b = 0; b < s.length; ++b) {
+    const unsigned bit = s.start + b;
+    if ((payload[bit / 8] >> (bit % 8)) & 1u) raw |= std::uint64_t{1} << b;
+  }
+  auto v = static_cast<std::int64_t>(raw);
+  if (s.is_signed && ((raw >> (s.length - 1)) & 1u)) v -= std::int64_t{1} << s.length;
+  return static_cast<double>(v) * s.scale;
+}
 
 TEST(CellDbc, CommittedFileEqualsGeneratedText) {
   const std::string committed = read_file(kCommitted);
@@ -213,6 +238,92 @@ TEST(CellDbc, CollidingBaseOrForeignAtiIdIsRefused) {
   EXPECT_THROW(hil::tools::generate_cell_dbc(bus, read_file(kAtiDbc)), hil::tools::DecodeConfigError);
   EXPECT_THROW(hil::tools::generate_cell_dbc(hil::tools::CellBus{}, "BO_ 512 Foo: 8 FT_SENSOR\n"),
                hil::tools::DecodeConfigError);
+}
+
+TEST(FivebarDbc, CommittedFileEqualsGeneratedText) {
+  const std::string committed = read_file(kFivebar);
+  ASSERT_FALSE(committed.empty()) << kFivebar << " is missing";
+  const std::string generated = hil::tools::generate_cell_dbc(fivebar_bus(), "");
+  if (committed != generated) std::ofstream("fivebar.dbc.generated") << generated;
+  EXPECT_TRUE(committed == generated)
+      << "tools/fivebar.dbc is out of date (written: fivebar.dbc.generated in the test directory); regenerate with "
+         "`build/bin/can-decode --dbc --no-ati --cia401-node 3 --nodes 1,2 --rated-torque-nm 2.0,3.9 "
+         "--counts-per-rev 102400 > tools/fivebar.dbc`";
+}
+
+TEST(FivebarDbc, TheCia401ModuleHasItsFramesAndNoAtiSensor) {
+  const auto db = parse_dbc(read_file(kFivebar));
+  // docs/bus.md, CiA 401 section: 0x183 TPDO1 6 B, 0x083 EMCY 8 B, 0x583 / 0x603 SDO 8 B, 0x703 heartbeat 1 B.
+  const std::map<std::uint32_t, std::pair<std::string, unsigned>> module{
+      {0x183, {"TPDO1_Node3", 6}},         {0x083, {"EMCY_Node3", 8}},       {0x583, {"SDO_Response_Node3", 8}},
+      {0x603, {"SDO_Request_Node3", 8}},   {0x703, {"Heartbeat_Node3", 1}}};
+  ASSERT_EQ(cob::tpdo(1, 3), 0x183u);
+  ASSERT_EQ(cob::emcy(3), 0x083u);
+  for (const auto& [id, m] : module) {
+    ASSERT_TRUE(db.count(id)) << "no message for ID 0x" << std::hex << id;
+    EXPECT_EQ(db.at(id).name, m.first);
+    EXPECT_EQ(db.at(id).dlc, m.second) << m.first;
+  }
+  EXPECT_EQ(hil::canopen::payload_bytes(hil::cia401::default_tpdo1_mapping()), 6u);
+  // The module has no RPDO1 / TPDO2 (TPDO1 only) and the cell no ATI sensor.
+  EXPECT_EQ(db.count(cob::rpdo(1, 3)), 0u);
+  EXPECT_EQ(db.count(cob::tpdo(2, 3)), 0u);
+  for (std::uint32_t id = 0x010; id <= 0x01F; ++id) EXPECT_EQ(db.count(id), 0u) << id;
+  EXPECT_EQ(db.size(), 17u + 5u);  // the two drives' 17 CANopen frames + the module's 5
+  EXPECT_EQ(read_file(kFivebar).find("FT_SENSOR"), std::string::npos);
+
+  // TPDO1: three INTEGER16, little-endian, signed, at 0/16/32, 1/16 per A/D code.
+  const auto& t1 = db.at(0x183);
+  ASSERT_EQ(t1.signals.size(), 3u);
+  unsigned start = 0;
+  for (const char* name : {"AnalogInput1_X", "AnalogInput2_Y", "AnalogInput3_Z"}) {
+    ASSERT_TRUE(t1.signals.count(name)) << name;
+    const auto& s = t1.signals.at(name);
+    EXPECT_EQ(s.start, start) << name;
+    EXPECT_EQ(s.length, 16u) << name;
+    EXPECT_TRUE(s.intel) << name;
+    EXPECT_TRUE(s.is_signed) << name;
+    EXPECT_EQ(s.scale, 1.0 / (1 << hil::cia401::kLeftJustifyShift)) << name;
+    EXPECT_EQ(s.unit, "code") << name;
+    start += 16;
+  }
+  const auto& emcy = db.at(0x083);
+  EXPECT_EQ(emcy.signals.at("ChannelsOverRange").start, 24u);  // manufacturer byte 0: channel mask
+  EXPECT_EQ(emcy.signals.at("ErrorCode").length, 16u);
+  // The drives' scaling of the five-bar (2π / 102400 rad, 2.0 / 3.9 mN·m per ‰).
+  EXPECT_NEAR(db.at(cob::tpdo(1, 1)).signals.at("PositionActual").scale, 2.0 * std::numbers::pi / 102400.0, 1e-18);
+  EXPECT_NEAR(db.at(cob::rpdo(1, 1)).signals.at("TargetTorque").scale, 0.002, 1e-15);
+  EXPECT_NEAR(db.at(cob::rpdo(1, 2)).signals.at("TargetTorque").scale, 0.0039, 1e-15);
+  EXPECT_NE(read_file(kFivebar).find("VAL_ 131 ErrorCode"), std::string::npos);
+  EXPECT_NE(read_file(kFivebar).find("12288 \""), std::string::npos);  // 0x3000 named
+}
+
+// A TPDO1 frame as the module encodes it (PdoPayload with the module's own
+// mapping, codes left-justified by hil::cia401), decoded through the DBC's
+// signal layout gives the A/D codes back (cantools is not importable here, so
+// this is the DBC reader of this test).
+TEST(FivebarDbc, AModuleTpdo1FrameDecodesToTheAdCodes) {
+  const auto db = parse_dbc(read_file(kFivebar));
+  const auto& t1 = db.at(cob::tpdo(1, 3));
+  const std::int16_t codes[3] = {522, -2048, 2047};
+  hil::canopen::PdoPayload p(hil::cia401::default_tpdo1_mapping());
+  for (std::uint8_t k = 0; k < 3; ++k)
+    p.set(hil::cia401::obj::kReadAnalogInput16, static_cast<std::uint8_t>(k + 1),
+          hil::cia401::object_value_from_code(codes[k]));
+  ASSERT_EQ(p.size_bytes(), t1.dlc);
+  // 522 · 16 = 8352 = 0x20A0 (little-endian A0 20); -2048 · 16 = 0x8000; 2047 · 16 = 0x7FF0.
+  const std::uint8_t expected[6] = {0xA0, 0x20, 0x00, 0x80, 0xF0, 0x7F};
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(p.bytes()[i], expected[i]) << "byte " << i;
+  EXPECT_EQ(decode_signal(t1.signals.at("AnalogInput1_X"), p.bytes()), 522.0);
+  EXPECT_EQ(decode_signal(t1.signals.at("AnalogInput2_Y"), p.bytes()), -2048.0);
+  EXPECT_EQ(decode_signal(t1.signals.at("AnalogInput3_Z"), p.bytes()), 2047.0);
+}
+
+TEST(CellDbc, TheDefaultLayoutHasNoCia401Module) {
+  const auto db = parse_dbc(read_file(kCommitted));
+  EXPECT_EQ(db.count(0x183), 0u);
+  EXPECT_EQ(db.count(0x703), 0u);
+  EXPECT_EQ(read_file(kCommitted).find("AI_MODULE"), std::string::npos);
 }
 
 }  // namespace
