@@ -1,9 +1,16 @@
 // Google Benchmark: one control cycle of SurfaceFinishingController::step
 // (trajectory sample + inverse kinematics + supervisor + active law), per
 // phase, plus the individual laws. Not a test: no assertions on speed.
+// BM_FivebarLawStep: one cycle of the five-bar cell's law (FivebarLaw::step,
+// Uddin & Nasu Eq. 13: blend trajectory, kinematics, dynamics M, H, G, F_f,
+// the force loop) in its hybrid phase with the default configuration
+// (hil/scenarios/fivebar_simulation.toml's task).
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
+#include "control/fivebar_law.hpp"
 #include "control/surface_finishing_controller.hpp"
 
 namespace hil::control {
@@ -95,6 +102,38 @@ void BM_ConstrainedMotionLaw(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ConstrainedMotionLaw);
+
+void BM_FivebarLawStep(benchmark::State& state) {
+  FivebarLaw law{FivebarLawConfig{}};
+  const FivebarLawConfig& cfg = law.config();
+  const double t = cfg.approach_s + 0.5 * cfg.t_f_s;  // mid-path, hybrid phase
+  Vector2 q;
+  if (!law.dynamics().kinematics().inverse(cfg.path_start_m + 0.5 * (cfg.path_end_m - cfg.path_start_m), q)) {
+    state.SkipWithError("mid-path point not reachable");
+    return;
+  }
+  CellMeasurement m;
+  m.t_s = t;
+  m.period_s = 0.004;
+  m.joints = 2;
+  m.q_rad[0] = q[0];
+  m.q_rad[1] = q[1];
+  m.qdot_rad_s[0] = 0.01;
+  m.qdot_rad_s[1] = -0.01;
+  // The wall pushes back with f_d along n: f_W = f_d n, in S (x at q2 + π + δ).
+  const double a = q[1] + 3.14159265358979323846 + cfg.sensor_mount_angle_rad;
+  const Vector2 f_W = cfg.f_d_n * law.normal();
+  m.force_S_n = Vector3(std::cos(a) * f_W.x() + std::sin(a) * f_W.y(), -std::sin(a) * f_W.x() + std::cos(a) * f_W.y(),
+                        0.0);
+  CellCommand c;
+  for (auto _ : state) {
+    c = law.step(m);
+    benchmark::DoNotOptimize(c);
+  }
+  if (c.status != LawStatus::kOk) state.SkipWithError("the law left its normal operation (saturation stop?)");
+  state.SetLabel(c.phase);
+}
+BENCHMARK(BM_FivebarLawStep);
 
 }  // namespace
 }  // namespace hil::control

@@ -22,6 +22,7 @@ gtest_discover_tests(plant_unit_tests DISCOVERY_MODE PRE_TEST)
 
 add_executable(bench_plant_contact bench_plant_contact.cpp)
 target_link_libraries(bench_plant_contact PRIVATE hil::plant benchmark::benchmark)
+target_compile_definitions(bench_plant_contact PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # End to end over kernel SocketCAN (tools/vcan-vm): the plant program and a
 # scripted master on $HIL_VCAN (default vcan0).
