@@ -7,36 +7,14 @@
 
 #include <Eigen/LU>
 
+#include "plant/planar_body.hpp"
 #include "plant/plant_error.hpp"
 
 namespace hil::plant {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-double wrap_pi(double a) noexcept {
-  while (a > kPi) a -= 2.0 * kPi;
-  while (a <= -kPi) a += 2.0 * kPi;
-  return a;
-}
-
-void require(bool ok, const std::string& what) {
-  if (!ok) throw PlantError("robot: " + what);
-}
-
-// Diagonal inertia with Izz = I (the only axis that moves); Ixx = Iyy = I
-// keeps the tensor valid and removes any gyroscopic coupling.
-void set_planar_mass(dBodyID body, double m, double I) {
-  dMass mass;
-  dMassSetZero(&mass);
-  dMassSetParameters(&mass, m, 0.0, 0.0, 0.0, I, I, I, 0.0, 0.0, 0.0);
-  dBodySetMass(body, &mass);
-}
-
-double body_angle(dBodyID b) noexcept {
-  const dReal* R = dBodyGetRotation(b);  // row-major 3x4
-  return std::atan2(R[4], R[0]);         // angle of the body x axis in W
-}
+// Shared planar-body helpers: plant/planar_body.hpp.
+void require(bool ok, const std::string& what) { require_robot(ok, what); }
 
 }  // namespace
 
