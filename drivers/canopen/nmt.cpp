@@ -118,4 +118,18 @@ std::error_code NmtMaster::try_send(NmtCommand command, std::uint8_t node) noexc
   return send_counters_.record(bus_.try_send(frame));
 }
 
+bool receive_boot_up(can::CanBus& bus, NodeId node, std::chrono::milliseconds timeout,
+                     const std::function<void(const can::ReceivedFrame&)>& other_frames) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const std::uint32_t boot_id = cob::heartbeat(node);
+  for (auto now = std::chrono::steady_clock::now(); now < deadline; now = std::chrono::steady_clock::now()) {
+    const auto rf = bus.receive_frame(std::chrono::duration_cast<std::chrono::microseconds>(deadline - now));
+    if (!rf) continue;
+    const can::CanFrame& f = rf->frame;
+    if (f.id == boot_id && !f.rtr && f.length == 1 && f.data[0] == 0x00) return true;
+    if (other_frames) other_frames(*rf);
+  }
+  return false;
+}
+
 }  // namespace hil::canopen

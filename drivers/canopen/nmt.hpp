@@ -3,6 +3,7 @@
 // machine with its boot-up message, and the master's command sender.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -116,5 +117,12 @@ class NmtMaster {
 
 /// The NMT command frame [cs, node].
 can::CanFrame make_nmt_frame(NmtCommand command, std::uint8_t node);
+
+/// Receives from `bus` until the boot-up message of `node` (0x700 + node,
+/// one byte 0x00) arrives or `timeout` passes; every other frame goes to
+/// `other_frames` (may be empty). True if the boot-up came. Setup path
+/// (blocks); throws what the bus throws.
+bool receive_boot_up(can::CanBus& bus, NodeId node, std::chrono::milliseconds timeout,
+                     const std::function<void(const can::ReceivedFrame&)>& other_frames);
 
 }  // namespace hil::canopen

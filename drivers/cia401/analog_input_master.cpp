@@ -83,24 +83,12 @@ AnalogInputMaster::AnalogInputMaster(can::CanBus& bus, AnalogInputMasterConfig c
     : bus_(bus), config_((config.validate(), config)), tpdo1_(default_tpdo1_mapping()) {}
 
 void AnalogInputMaster::wait_for_boot_up(const FrameSink& sink) {
-  const auto deadline = std::chrono::steady_clock::now() + config_.boot_timeout;
-  const std::uint32_t boot_id = canopen::cob::heartbeat(config_.node_id);
-  while (true) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now >= deadline) {
-      throw AnalogInputError(config_.node_id,
-                             "no boot-up message (" + hex(boot_id, 3) + " [00]) within " +
-                                 std::to_string(config_.boot_timeout.count()) +
-                                 " ms; is the module on the bus with this node ID?",
-                             Errc::kTimeout);
-    }
-    const auto rf = bus_.receive_frame(
-        std::chrono::duration_cast<std::chrono::microseconds>(deadline - now));
-    if (!rf) continue;
-    const can::CanFrame& f = rf->frame;
-    if (f.id == boot_id && !f.rtr && f.length == 1 && f.data[0] == 0x00) return;
-    if (sink) sink(*rf);
-  }
+  if (canopen::receive_boot_up(bus_, config_.node_id, config_.boot_timeout, sink)) return;
+  throw AnalogInputError(config_.node_id,
+                         "no boot-up message (" + hex(canopen::cob::heartbeat(config_.node_id), 3) + " [00]) within " +
+                             std::to_string(config_.boot_timeout.count()) +
+                             " ms; is the module on the bus with this node ID?",
+                         Errc::kTimeout);
 }
 
 void AnalogInputMaster::configure(const FrameSink& other_frames) {

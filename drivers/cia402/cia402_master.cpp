@@ -82,23 +82,11 @@ Cia402Master::Cia402Master(can::CanBus& bus, DriveMasterConfig config)
 // ------------------------------------------------------------------ setup
 
 void Cia402Master::wait_for_boot_up(const FrameSink& sink) {
-  const auto deadline = std::chrono::steady_clock::now() + config_.boot_timeout;
-  const std::uint32_t boot_id = canopen::cob::heartbeat(config_.node_id);
-  while (true) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now >= deadline) {
-      throw DriveError(config_.node_id, std::nullopt,
-                       "no boot-up message (" + hex(boot_id, 3) + " [00]) within " +
-                           std::to_string(config_.boot_timeout.count()) +
-                           " ms; is the drive on the bus with this node ID and bit rate?");
-    }
-    const auto rf = bus_.receive_frame(
-        std::chrono::duration_cast<std::chrono::microseconds>(deadline - now));
-    if (!rf) continue;
-    const can::CanFrame& f = rf->frame;
-    if (f.id == boot_id && !f.rtr && f.length == 1 && f.data[0] == 0x00) return;
-    if (sink) sink(*rf);
-  }
+  if (canopen::receive_boot_up(bus_, config_.node_id, config_.boot_timeout, sink)) return;
+  throw DriveError(config_.node_id, std::nullopt,
+                   "no boot-up message (" + hex(canopen::cob::heartbeat(config_.node_id), 3) + " [00]) within " +
+                       std::to_string(config_.boot_timeout.count()) +
+                       " ms; is the drive on the bus with this node ID and bit rate?");
 }
 
 void Cia402Master::configure(const FrameSink& other_frames) {
