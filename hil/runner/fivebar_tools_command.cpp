@@ -37,10 +37,11 @@ void plot(const FivebarToolOptions& o, const std::string& kind, const fs::path& 
   if (!o.plot) return;
   const auto script = fs::path(o.source_dir) / "tools" / "plot_fivebar.py";
   try {
-    const auto r = hil::process::run({"python3", script.string(), kind, csv.string(), png.string()},
+    // The system Python, whose matplotlib tools/install-deps installs (as for tools/report.py).
+    const auto r = hil::process::run({"/usr/bin/python3", script.string(), kind, csv.string(), png.string()},
                                      std::chrono::seconds(120));
     if (r.status == 3)
-      spdlog::warn("no PNG: matplotlib is not installed (python3 -m pip install matplotlib); {} is written",
+      spdlog::warn("no PNG: /usr/bin/python3 has no matplotlib (tools/install-deps installs python3-matplotlib); {} is written",
                    csv.string());
     else if (r.status != 0 || r.timed_out)
       spdlog::warn("no PNG: {} failed ({}): {}", script.string(), r.timed_out ? "timed out" : "exit status",
