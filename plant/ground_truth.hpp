@@ -12,12 +12,13 @@
 #include <memory>
 #include <string>
 
+#include "drivers/cell/device_list.hpp"
 #include "drivers/rt/csv_file_writer.hpp"
 
 namespace hil::plant {
 
 /// Most joints a truth row holds.
-inline constexpr std::size_t kMaxTruthJoints = 6;
+inline constexpr std::size_t kMaxTruthJoints = hil::cell::kMaxDrives;
 
 struct TruthSample {
   double t_s = 0.0;

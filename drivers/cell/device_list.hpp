@@ -25,8 +25,10 @@ class DeviceListError : public hil::Error {
   explicit DeviceListError(const std::string& what) : hil::Error(Errc::kConfig, what) {}
 };
 
-/// Most drives a cell may have.
-inline constexpr std::size_t kMaxDrives = 8;
+/// Most drives a cell may have: the joints of the cycle's fixed-size arrays
+/// (control::kMaxJoints, the truth rows; static_asserts in hil/controller
+/// and plant/ tie them to this one number).
+inline constexpr std::size_t kMaxDrives = 6;
 
 /// A position sensor a drive reports in its TPDOs.
 enum class Encoder : std::uint8_t {

@@ -6,16 +6,15 @@ namespace hil::controller {
 
 using Kind = HardwareFault::Kind;
 
+// DeviceList::validate refuses more drives than the cycle's arrays hold.
+static_assert(hil::cell::kMaxDrives <= hil::control::kMaxJoints);
+
 CellHardware::CellHardware(can::CanBus& bus, CellHardwareConfig config)
     : bus_(bus), config_(std::move(config)), commands_(config_.devices.drives.size()) {
   config_.devices.validate();
   if (config_.drives.size() != config_.devices.drives.size())
     throw hil::cell::DeviceListError("internal: " + std::to_string(config_.drives.size()) + " drive master configurations for " +
                                      std::to_string(config_.devices.drives.size()) + " drives");
-  if (config_.devices.drives.size() > hil::control::kMaxJoints)
-    throw hil::cell::DeviceListError("devices.drive: " + std::to_string(config_.devices.drives.size()) +
-                                     " drives, more than the " + std::to_string(hil::control::kMaxJoints) +
-                                     " joints a cell may have");
   sensor_ = make_force_sensor_port(bus_, config_.devices.sensor, config_.sensor);
   group_ = std::make_unique<hil::cia402::Cia402Group>(bus_, config_.drives, config_.group);
   group_->set_frame_sink([this](const can::ReceivedFrame& f) { sensor_->handle(f.frame); });

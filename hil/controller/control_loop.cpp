@@ -43,10 +43,7 @@ ControlLoop::ControlLoop(can::CanBus& bus, const ControllerProgramConfig& cfg, s
     : cfg_(cfg), interface_(std::move(interface_name)), law_(std::move(law)) {
   if (!law_) throw ControllerConfigError("internal: ControlLoop without a law");
   hardware_ = std::make_unique<CellHardware>(bus, hardware_config(cfg));
-  if (law_->joint_count() != hardware_->joint_count())
-    throw ControllerConfigError("devices.drive: the " + cfg.robot_model + " law commands " +
-                             std::to_string(law_->joint_count()) + " joints but the device list has " +
-                             std::to_string(hardware_->joint_count()) + " drives");
+  require_law_fits_devices(*law_, cfg);
 }
 
 ControlLoop::~ControlLoop() = default;
@@ -64,9 +61,9 @@ void ControlLoop::fail(LoopResult& result, const HardwareFault& cause, std::stri
   result.fault = std::move(what);
 }
 
-// Lockstep: zero-torque cycles (drives only) up to SYNC
-// pacing.lockstep_start_sync, so every run of a scenario starts its task at
-// the same plant time whatever the bring-up took.
+// Lockstep: cycles (drives only) holding the arm (CellLaw::hold; zero
+// torque for Pagilla) up to SYNC pacing.lockstep_start_sync, so every run of
+// a scenario starts its task at the same plant time whatever the bring-up took.
 bool ControlLoop::pad_to_task_start(const std::atomic<bool>& stop, LoopResult& result) {
   const auto first_task_sync = static_cast<std::uint64_t>(cfg_.pacing.lockstep_start_sync);
   if (hardware_->sync_count() + 1 > first_task_sync)

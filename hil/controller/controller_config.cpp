@@ -111,11 +111,11 @@ ControllerProgramConfig from_table(const toml::table& root, const std::string& s
   } catch (const std::exception& e) {
     throw ControllerConfigError(source + ": " + e.what());
   }
-  if (law->joint_count() != cfg.devices.list.drives.size())
-    throw ControllerConfigError(source + ": devices.drive: the " + cfg.robot_model + " law commands " +
-                             std::to_string(law->joint_count()) + " joints but the device list has " +
-                             std::to_string(cfg.devices.list.drives.size()) +
-                             " drives; give one [[devices.drive]] per joint");
+  try {
+    require_law_fits_devices(*law, cfg);
+  } catch (const ControllerConfigError& e) {
+    throw ControllerConfigError(source + ": " + e.what());
+  }
   return cfg;
 }
 
@@ -127,6 +127,14 @@ ControllerProgramConfig parse_controller_config(const std::string& text, const s
 
 ControllerProgramConfig load_controller_config(const std::string& path) {
   return from_table(hil::config::load_toml<ControllerConfigError>(path), path);
+}
+
+void require_law_fits_devices(const hil::control::CellLaw& law, const ControllerProgramConfig& cfg) {
+  if (law.joint_count() == cfg.devices.list.drives.size()) return;
+  throw ControllerConfigError("devices.drive: the " + cfg.robot_model + " law commands " +
+                              std::to_string(law.joint_count()) + " joints but the device list has " +
+                              std::to_string(cfg.devices.list.drives.size()) +
+                              " drives; give one [[devices.drive]] per joint");
 }
 
 std::unique_ptr<hil::control::CellLaw> make_law(const ControllerProgramConfig& cfg) {

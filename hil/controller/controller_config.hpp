@@ -99,4 +99,8 @@ ControllerProgramConfig parse_controller_config(const std::string& toml_text, co
 /// ControllerConfigError for a cell without a law.
 std::unique_ptr<hil::control::CellLaw> make_law(const ControllerProgramConfig& cfg);
 
+/// Throws ControllerConfigError unless `law` commands as many joints as
+/// the device list has drives. Setup path.
+void require_law_fits_devices(const hil::control::CellLaw& law, const ControllerProgramConfig& cfg);
+
 }  // namespace hil::controller
