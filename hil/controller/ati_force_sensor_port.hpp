@@ -19,6 +19,7 @@ class AtiForceSensorPort final : public ForceSensorPort {
   void missing() noexcept override { master_.missing(); }
   void tare(int n_samples) noexcept override { master_.tare_average(n_samples); }
   std::string describe() const override;
+  bool answers_every_sync() const noexcept override { return master_.config().streaming; }
   std::string describe_last_sample() const override { return last_.describe(); }
 
   const ati::FtSensorMaster& master() const noexcept { return master_; }

@@ -52,8 +52,11 @@ HardwareResult CellHardware::check_drives() const noexcept {
 }
 
 HardwareResult CellHardware::read(std::chrono::steady_clock::time_point deadline, hil::control::CellMeasurement& m,
-                                  bool with_sensor) noexcept {
+                                  bool use_sensor) noexcept {
   if (!active_) return {HardwareStatus::kError, {Kind::kNotActive}};
+  // A sensor that answers every SYNC is waited for even when the cycle does
+  // not use it, or its sample would arrive in the next cycle.
+  const bool with_sensor = use_sensor || sensor_->answers_every_sync();
   if (!group_->send_sync()) return {HardwareStatus::kError, {Kind::kSyncSendFailed}};
   if (with_sensor && !sensor_->request()) return {HardwareStatus::kError, {Kind::kSensorSendFailed}};
   std::optional<ForceSample> sample;
@@ -69,20 +72,22 @@ HardwareResult CellHardware::read(std::chrono::steady_clock::time_point deadline
     m.qdot_rad_s[j] = group_->state(j).velocity_rad_s;
   }
   HardwareResult r;
+  if (with_sensor && !sample) sensor_->missing();
+  // A cycle that does not use the sensor is judged by the drives alone.
+  const bool drives_late = !st.complete && st.missing_mask != 0;
   // st.complete also waits for the sensor: a cycle whose drives all
   // answered is missing the sensor's reply.
-  if (!st.complete || (with_sensor && !sample)) {
+  if (drives_late || (use_sensor && !sample)) {
     r.status = HardwareStatus::kLate;
-    if (!st.complete && st.missing_mask != 0) {
+    if (drives_late) {
       r.fault.kind = Kind::kDriveFeedbackLate;
       r.fault.missing_mask = st.missing_mask;
     } else {
       r.fault.kind = Kind::kSensorReplyLate;
     }
-    if (with_sensor && !sample) sensor_->missing();
   }
   if (st.any_fault) return check_drives();
-  if (with_sensor && sample) {
+  if (use_sensor && sample) {
     if (!sample->usable) return {HardwareStatus::kError, {Kind::kSensorFault, 0, 0, sample->status_word, 0}};
     last_sample_ = *sample;
   }

@@ -92,12 +92,13 @@ class CellHardware {
   std::string sensor_identity() const { return sensor_->identity(); }
 
   /// One cycle's input: sends SYNC k (and the sensor's request unless
-  /// `with_sensor` is false), then receives until every drive's TPDOs and
-  /// the sensor's sample of k arrived or `deadline` passes. Fills m.q_rad,
+  /// `use_sensor` is false and the sensor only answers requests), then
+  /// receives until every drive's TPDOs and the sensor's sample of k (if
+  /// requested or sent on every SYNC) arrived or `deadline` passes. Fills m.q_rad,
   /// m.qdot_rad_s, m.joints and the wrench; a late device's previous values
   /// are held (kLate). Cycle-safe, noexcept.
   HardwareResult read(std::chrono::steady_clock::time_point deadline, hil::control::CellMeasurement& m,
-                      bool with_sensor = true) noexcept;
+                      bool use_sensor = true) noexcept;
   /// One cycle's output: the motor torques [N·m] of joints [0, joint_count())
   /// as RPDOs (applied by the drives at the next SYNC). Cycle-safe, noexcept.
   HardwareResult write(std::span<const double> torque_nm) noexcept;

@@ -46,6 +46,7 @@ class Cia401ForceSensorPort final : public ForceSensorPort {
   void missing() noexcept override;
   void tare(int n_samples) noexcept override;
   std::string describe() const override;
+  bool answers_every_sync() const noexcept override { return true; }  // TPDO1, transmission type 1
   std::string describe_last_sample() const override;
 
   const hil::cia401::AnalogInputMaster& master() const noexcept { return master_; }

@@ -48,6 +48,11 @@ class ForceSensorPort {
   virtual void tare(int n_samples) noexcept = 0;
   /// "F/T sensor reply (base 0x01)"-style name of what answers, for messages.
   virtual std::string describe() const = 0;
+  /// True if the sensor sends its sample on every SYNC, requested or not (a
+  /// CiA 401 module's synchronous TPDO, the ATI's streaming mode): the
+  /// hardware then waits for it even in cycles that do not use it, so a
+  /// sample never arrives one cycle late into the next. Cycle-safe.
+  virtual bool answers_every_sync() const noexcept = 0;
   /// The last polled sample's status in words (for a fault message).
   virtual std::string describe_last_sample() const = 0;
 };
