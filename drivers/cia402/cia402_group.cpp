@@ -72,8 +72,8 @@ void Cia402Group::sleep_until_next(clock_type::time_point& next) {
   std::this_thread::sleep_until(next);
 }
 
-void Cia402Group::enable_all() {
-  std::vector<DriveCommand> zero(drives_.size());
+void Cia402Group::enable_all(const WalkTorque& walk_torque) {
+  std::vector<DriveCommand> commands(drives_.size());
   auto next = clock_type::now();
   unsigned settled = 0;
   while (true) {
@@ -83,24 +83,26 @@ void Cia402Group::enable_all() {
                          : config_.cycle_period_us * config_.enable_tpdo_deadline_fraction;
     const auto deadline =
         clock_type::now() + std::chrono::microseconds(static_cast<std::int64_t>(budget_us));
-    wait_for_cycle(deadline);
+    const CycleStatus st = wait_for_cycle(deadline);
     bool all_enabled = true;
     for (auto& d : drives_) {
       const EnableStatus s = d->enable_step(clock_.now_us());
       if (s == EnableStatus::kTimedOut) throw d->stuck_error(clock_.now_us());
       if (s != EnableStatus::kEnabled) all_enabled = false;
     }
-    send_commands(zero);
+    // A cycle with a drive's TPDOs missing keeps the last torques.
+    if (walk_torque && st.complete) walk_torque(*this, commands);
+    send_commands(commands);
     if (all_enabled && ++settled > config_.settle_cycles) return;
     if (!config_.lockstep) sleep_until_next(next);
   }
 }
 
-void Cia402Group::bring_up() {
+void Cia402Group::bring_up(const WalkTorque& walk_torque) {
   start_heartbeat();
   configure_all();
   start_all();
-  enable_all();
+  enable_all(walk_torque);
 }
 
 // ----------------------------------------------------------------- cyclic

@@ -47,8 +47,9 @@ struct GroupConfig {
   std::uint16_t drive_heartbeat_timeout_ms = 150;
   /// Deadline for a cycle's TPDOs during the enable walk, fraction of the period.
   double enable_tpdo_deadline_fraction = 0.8;
-  /// Cycles with zero torque and "enable operation" after all drives report
-  /// Operation enabled, before bring_up() returns (lets the drives settle).
+  /// Cycles with "enable operation" (and the walk's torque, see
+  /// WalkTorque) after all drives report Operation enabled, before
+  /// bring_up() returns (lets the drives settle).
   unsigned settle_cycles = 2;
   /// Lockstep pacing (as the controller's): during the enable walk the next
   /// SYNC follows as soon as the cycle's TPDOs arrived (or after
@@ -70,6 +71,13 @@ class Cia402Group {
  public:
   /// Frames that are not the drives' (e.g. the F/T sensor's replies).
   using FrameSink = std::function<void(const can::ReceivedFrame&)>;
+  /// The torques [N·m] sent with each cycle of the enable walk, once every
+  /// drive's synchronous TPDOs of that cycle arrived: `commands[i]` for
+  /// drive i, from the drives' states (state(i)). A drive applies it from
+  /// the SYNC at which it enters Operation enabled (its brake opens then),
+  /// so an arm under gravity is held from its first powered period.
+  /// Empty: zero torque. Called in the walk's thread; must not throw.
+  using WalkTorque = std::function<void(const Cia402Group&, std::span<DriveCommand> commands)>;
 
   /// Throws DriveError for an invalid drive configuration, duplicate node
   /// IDs, or a drive node equal to the master's. Each drive's
@@ -85,8 +93,8 @@ class Cia402Group {
   // ---- setup (blocking; throws DriveError / canopen::SdoAbort / can::CanBusError) ----
 
   /// start_heartbeat(), configure every drive, NMT start, read the
-  /// statuswords, enable_all(). Not for the cycle.
-  void bring_up();
+  /// statuswords, enable_all(walk_torque). Not for the cycle.
+  void bring_up(const WalkTorque& walk_torque = {});
   /// Starts the background master heartbeat (idempotent).
   void start_heartbeat();
   void stop_heartbeat();
@@ -94,10 +102,12 @@ class Cia402Group {
   void configure_all();
   /// NMT start each drive and read its statusword over SDO.
   void start_all();
-  /// Runs SYNC cycles (zero torque) at cycle_period_us while each drive
-  /// walks to Operation enabled. Throws the DriveError naming the first
-  /// drive that stayed in one state longer than its step_timeout.
-  void enable_all();
+  /// Runs SYNC cycles at cycle_period_us (lockstep: as the TPDOs arrive)
+  /// while each drive walks to Operation enabled, sending `walk_torque`'s
+  /// torques (zero if it is empty or until a cycle's TPDOs all arrived; a
+  /// cycle with some missing keeps the last torques). Throws the DriveError naming the first drive that stayed in
+  /// one state longer than its step_timeout.
+  void enable_all(const WalkTorque& walk_torque = {});
 
   // ---- cyclic (never throw) ----
 

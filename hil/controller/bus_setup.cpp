@@ -19,8 +19,12 @@ CellHardwareConfig hardware_config(const ControllerProgramConfig& cfg) {
     hil::cia402::DriveMasterConfig d;
     d.node_id = drive.node_id;
     d.cycle_period_us = T_us;
-    if (!cfg.pacing.realtime) d.sync_timeout_factor = lockstep_factor;
-    else if (cfg.pacing.drive_sync_timeout_periods > 0)
+    if (!cfg.pacing.realtime) {
+      d.sync_timeout_factor = lockstep_factor;
+      // The statusword with every SYNC, so the enable walk sees each SYNC's
+      // state whatever the threads' timing: the walk, and the run, repeat.
+      d.tpdo2_transmission_type = 1;
+    } else if (cfg.pacing.drive_sync_timeout_periods > 0)
       d.sync_timeout_factor = static_cast<std::uint8_t>(cfg.pacing.drive_sync_timeout_periods);
     d.drive_heartbeat_ms = cfg.devices.drive_heartbeat_ms;
     d.master_node_id = cfg.devices.list.master_node_id;

@@ -1,5 +1,7 @@
 #include "hil/controller/cell_hardware.hpp"
 
+#include <array>
+
 #include <spdlog/fmt/fmt.h>
 
 namespace hil::controller {
@@ -24,11 +26,25 @@ CellHardware::~CellHardware() {
   if (group_) group_->stop_heartbeat();
 }
 
-void CellHardware::activate() {
+void CellHardware::activate(const HoldTorque& hold) {
+  hil::cia402::Cia402Group::WalkTorque walk_torque;
+  if (hold) {
+    walk_torque = [&hold](const hil::cia402::Cia402Group& group, std::span<hil::cia402::DriveCommand> commands) {
+      hil::control::CellMeasurement m;
+      m.joints = group.size();
+      for (std::size_t j = 0; j < m.joints; ++j) {
+        m.q_rad[j] = group.state(j).position_rad;
+        m.qdot_rad_s[j] = group.state(j).velocity_rad_s;
+      }
+      std::array<double, hil::control::kMaxJoints> torque_nm{};
+      hold(m, std::span(torque_nm.data(), m.joints));
+      for (std::size_t j = 0; j < commands.size(); ++j) commands[j].torque_nm = torque_nm[j];
+    };
+  }
   try {
     group_->start_heartbeat();
     sensor_->start();
-    group_->bring_up();
+    group_->bring_up(walk_torque);
   } catch (...) {
     group_->shutdown();
     group_->stop_heartbeat();

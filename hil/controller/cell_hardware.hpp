@@ -19,6 +19,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -83,11 +84,17 @@ class CellHardware {
   CellHardware(const CellHardware&) = delete;
   CellHardware& operator=(const CellHardware&) = delete;
 
+  /// Torques [N·m] for the joints from the drives' measurement (positions,
+  /// velocities; no force), e.g. CellLaw::hold. Must not throw.
+  using HoldTorque = std::function<void(const hil::control::CellMeasurement&, std::span<double> torque_nm)>;
+
   /// activate: master heartbeat, sensor start-up, every drive configured and
-  /// walked to Operation enabled. Blocking, not for the cycle. Throws the
-  /// driver's error naming the device and step, after disabling whatever
-  /// was enabled.
-  void activate();
+  /// walked to Operation enabled. Each cycle of the walk sends `hold`'s
+  /// torques (zero if empty), so a drive holds the arm from the SYNC at
+  /// which it is enabled and its brake opens. Blocking, not for the cycle.
+  /// Throws the driver's error naming the device and step, after disabling
+  /// whatever was enabled.
+  void activate(const HoldTorque& hold = {});
   /// The sensor's identity after activate() (for the log).
   std::string sensor_identity() const { return sensor_->identity(); }
 

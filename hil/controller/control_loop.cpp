@@ -48,7 +48,13 @@ ControlLoop::ControlLoop(can::CanBus& bus, const ControllerProgramConfig& cfg, s
 
 ControlLoop::~ControlLoop() = default;
 
-void ControlLoop::bring_up() { hardware_->activate(); }
+// The law holds the arm from the drives' first powered SYNC (its brakes
+// open then): no cycle of the walk leaves an arm under gravity unheld.
+void ControlLoop::bring_up() {
+  hardware_->activate([this](const hil::control::CellMeasurement& m, std::span<double> torque_nm) {
+    law_->hold(m, torque_nm);
+  });
+}
 
 CycleLogLayout ControlLoop::log_layout() const {
   const auto signals = law_->signals();
@@ -141,13 +147,15 @@ bool ControlLoop::run_cycle(long k, CycleState& s, LoopResult& result, CycleLog*
       return false;
     }
   }
-  const hil::control::CellCommand cmd = law_->step(s.m);
+  // While the sensor is tared the arm is held still (CellLaw::hold) and the
+  // law does not step: its state (integrals, saturation count) starts with
+  // the task. The tare rows log zero signals.
+  hil::control::CellCommand cmd;
+  if (tare) law_->hold(s.m, std::span(s.hold_torque_nm.data(), hardware_->joint_count()));
+  else cmd = law_->step(s.m);
   // The law stopped the task (sustained saturation): zero torque, then the
   // run ends as a fault after this cycle's row.
   const bool law_stop = cmd.status == hil::control::LawStatus::kSaturationStop;
-  // While the sensor is tared the arm is held still (CellLaw::hold); after a
-  // law's stop, zero torque.
-  if (tare) law_->hold(s.m, std::span(s.hold_torque_nm.data(), hardware_->joint_count()));
   const auto& torque_nm = law_stop ? s.zero_torque_nm : tare ? s.hold_torque_nm : cmd.torque_nm;
   const HardwareResult written = hardware_->write(std::span(torque_nm.data(), hardware_->joint_count()));
   if (written.status == HardwareStatus::kError) {
