@@ -16,7 +16,7 @@ constexpr LawSignal kSignals[] = {
     {"xd_m", 9},       {"yd_m", 9},         {"x_m", 9},          {"y_m", 9},          {"e_t_m", 9},
     {"e_n_m", 9}, {"f_n_n", 6},        {"f_t_n", 6},        {"e_fn_n", 6},       {"int_e_fn_ns", 6},
     {"f_c_n", 6},      {"tau1_demand_nm", 6}, {"tau2_demand_nm", 6}, {"sat1", 1},     {"sat2", 1},
-    {"sat_cycles", 6},
+    {"sat_cycles", 6}, {"in_contact", 1},
 };
 static_assert(std::size(kSignals) <= kMaxLawSignals);
 
@@ -60,6 +60,8 @@ void FivebarLawConfig::validate() const {
                                                    {"k_vn_1_s", k_vn_1_s}, {"k_fp", k_fp},
                                                    {"k_f_1_s", k_f_1_s},   {"force_integral_limit_n", force_integral_limit_n},
                                                    {"approach_s", approach_s}, {"hold_s", hold_s},
+                                                   {"approach_speed_m_s", approach_speed_m_s},
+                                                   {"contact_force_n", contact_force_n},
                                                    {"start_tolerance_m", start_tolerance_m},
                                                    {"start_speed_limit_m_s", start_speed_limit_m_s}};
   for (const auto& [nm, v] : gains) require(std::isfinite(v) && v >= 0.0, std::string(nm) + " = " + num(v) + " must be >= 0");
@@ -101,6 +103,8 @@ void FivebarLaw::reset() noexcept {
   stopped_ = false;
   last_phase_ = Phase::kApproach;
   holding_ = false;
+  in_contact_ = false;
+  approach_started_ = false;
 }
 
 FivebarLaw::Phase FivebarLaw::phase_at(double t_s) const noexcept {
@@ -129,7 +133,7 @@ CellCommand FivebarLaw::stop_command(double t_s, Phase from, const Vector2& tau)
     c.event = e;
   }
   last_phase_ = Phase::kSaturationStop;
-  c.signals[std::size(kSignals) - 1] = saturated_cycles_;
+  c.signals[std::size(kSignals) - 2] = saturated_cycles_;
   return c;
 }
 
@@ -155,11 +159,25 @@ CellCommand FivebarLaw::step(const CellMeasurement& m) noexcept {
   const Eigen::Rotation2D<double> R_WS(q[1] + kPi + config_.sensor_mount_angle_rad);
   const Vector2 f_W = R_WS * Vector2(m.force_S_n.head<2>());
   const double f_n = n_.dot(f_W), f_t = t_.dot(f_W), e_f = config_.f_d_n - f_n;
+  // Guarded approach (not in the paper): before contact, the normal
+  // direction moves toward the surface at approach_speed_m_s, no force.
+  // The normal reference starts where the tool is and ramps into the
+  // surface (K_p, K_v as along t), so static friction cannot stall it.
+  if (phase != Phase::kApproach || f_n >= config_.contact_force_n || config_.approach_speed_m_s <= 0.0) in_contact_ = true;
+  if (!approach_started_) {
+    approach_started_ = true;
+    approach_n0_m_ = n_.dot(x);
+    approach_t0_s_ = m.t_s;
+  }
   // Eq. 13, position part (along t) and normal damping.
   const double a_t = t_.dot(r.a_m_s2 + config_.k_v_1_s * (r.v_m_s - xd) + config_.k_p_1_s2 * (r.p_m - x));
-  const Vector2 a = t_ * a_t - n_ * (config_.k_vn_1_s * n_.dot(xd));
+  const double a_n =
+      in_contact_ ? -config_.k_vn_1_s * n_.dot(xd)
+                  : config_.k_p_1_s2 * (approach_n0_m_ - config_.approach_speed_m_s * (m.t_s - approach_t0_s_) - n_.dot(x)) +
+                        config_.k_v_1_s * (-config_.approach_speed_m_s - n_.dot(xd));
+  const Vector2 a = t_ * a_t + n_ * a_n;
   // Eq. 13, force part: feed-forward f_d, proportional and integral error.
-  const double f_c = config_.f_d_n + config_.k_fp * e_f + config_.k_f_1_s * integral_ns_;
+  const double f_c = in_contact_ ? config_.f_d_n + config_.k_fp * e_f + config_.k_f_1_s * integral_ns_ : 0.0;
   const Vector2 tau_d = dyn_.mass_matrix(q) * J.lu().solve(a - kin.jacobian_dot(q, qd) * qd) + dyn_.coriolis(q, qd) +
                         dyn_.gravity(q) + dyn_.friction(qd) - dyn_.balancer_torque(q, config_.lift_n) +
                         J.transpose() * (-n_ * f_c);
@@ -171,7 +189,7 @@ CellCommand FivebarLaw::step(const CellMeasurement& m) noexcept {
   }
   saturated_cycles_ = (sat[0] || sat[1]) ? saturated_cycles_ + 1 : 0;
   if (saturated_cycles_ >= config_.saturation_stop_cycles) return stop_command(m.t_s, phase, tau_d);
-  if (!(sat[0] || sat[1])) {  // anti-windup: integrate only while the torque is delivered
+  if (in_contact_ && !(sat[0] || sat[1])) {  // anti-windup: integrate only while the torque is delivered
     const double lim = config_.k_f_1_s > 0.0 ? config_.force_integral_limit_n / config_.k_f_1_s : 0.0;
     integral_ns_ = std::clamp(integral_ns_ + e_f * m.period_s, -lim, lim);
   }
@@ -187,7 +205,7 @@ CellCommand FivebarLaw::step(const CellMeasurement& m) noexcept {
   }
   const double v[] = {r.p_m[0], r.p_m[1], x[0], x[1], t_.dot(r.p_m - x), n_.dot(x - r.p_m), f_n, f_t, e_f,
                       integral_ns_, f_c, tau_d[0], tau_d[1], sat[0] ? 1.0 : 0.0, sat[1] ? 1.0 : 0.0,
-                      static_cast<double>(saturated_cycles_)};
+                      static_cast<double>(saturated_cycles_), in_contact_ ? 1.0 : 0.0};
   static_assert(std::size(v) == std::size(kSignals));
   for (std::size_t i = 0; i < std::size(v); ++i) c.signals[i] = v[i];
   return c;

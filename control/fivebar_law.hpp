@@ -17,13 +17,16 @@
 // from its pivot A (the joint with link 1) to E, at angle q2 + π in W (Eq.
 // 1–2: E − A = −l4 (cos q2, sin q2)), turned by the mount angle δ:
 //   f_W = R(q2 + π + δ) (f_S,x, f_S,y);  f_S,z (out of the plane) is ignored.
-// Phases: "approach" (t < approach_s: the path's first point held, force
-// loop on; the experiment starts in contact at rest), "hybrid" (the blend
+// Phases: "approach" (t < approach_s: the path's first point held along t;
+// along n a guarded move toward the surface at approach_speed_m_s until
+// f_n reaches contact_force_n, then the force loop; the experiment starts
+// in contact at rest), "hybrid" (the blend
 // trajectory, t_f), "done" (the end point held), "saturation_stop"
 // (latched, zero torque, LawStatus::kSaturationStop).
 // Signals: x_d, y_d, x, y, e_path (tᵀ(x_d − x)), e_normal (nᵀ(x − x_d)),
 // f_n, f_t (tᵀ f_W), e_f, ∫e_f dt, f_c, the demanded (unclamped) τ1, τ2,
-// saturated flags per motor, the consecutive saturated cycle count.
+// saturated flags per motor, the consecutive saturated cycle count, the
+// contact flag of the guarded approach.
 
 #include <array>
 
@@ -55,6 +58,10 @@ struct FivebarLawConfig {
   double force_integral_limit_n = 5.0;  ///< |k_f ∫e_f| bound [N] (anti-windup)
   // Phases and safety.
   double approach_s = 1.0;  ///< hold at the first point before the motion [s]
+  /// Guarded approach: speed toward the surface before contact [m/s] (0:
+  /// force loop from the first cycle, as printed) ...
+  double approach_speed_m_s = 0.002;
+  double contact_force_n = 0.5;  ///< ... until f_n reaches this [N] (latched; always in hybrid)
   double hold_s = 0.5;      ///< hold at the end point after the motion [s]
   Vector2 torque_limit_nm = Vector2(2.0, 3.9);  ///< motor limits (Table 2)
   int saturation_stop_cycles = 250;             ///< consecutive saturated cycles that stop the task
@@ -111,6 +118,10 @@ class FivebarLaw final : public CellLaw {
   Phase last_phase_ = Phase::kApproach;
   Vector2 hold_x_m_ = Vector2::Zero();  ///< the end point hold() keeps (latched at its first call)
   bool holding_ = false;
+  bool in_contact_ = false;  ///< the guarded approach found the surface (latched)
+  bool approach_started_ = false;
+  double approach_n0_m_ = 0.0;  ///< nᵀx at the approach's first cycle [m]
+  double approach_t0_s_ = 0.0;  ///< its task time [s]
 };
 
 }  // namespace hil::control

@@ -102,6 +102,33 @@ TEST(FivebarLaw, SimulationCaseHoldsFiveNewtonsAndThePathWithinTheMotorLimits) {
   EXPECT_EQ(events[1].rfind("hybrid -> done", 0), 0u) << events[1];
 }
 
+// The guarded approach: 0.5 mm clear of the wall, the tool moves in at
+// approach_speed_m_s with no force command, touches, then the force loop
+// takes over (no contact before the gap is closed, contact well inside
+// approach_s, and the measured force never beyond 3 f_d).
+TEST(FivebarLaw, TheGuardedApproachClosesAGapSlowlyThenHoldsTheForce) {
+  FivebarLawConfig cfg;
+  FivebarLaw law(cfg);
+  FivebarSim sim = start_sim(law, 12.3, FivebarWall{});
+  Vector2 q_clear;
+  ASSERT_TRUE(sim.dynamics().kinematics().inverse(cfg.path_start_m + Vector2(-5e-4, 0.0), q_clear));
+  sim.q = q_clear;
+  const LawRun r = run(law, sim);
+  const int fn = signal_index(law, "f_n_n"), fc = signal_index(law, "f_c_n"), ic = signal_index(law, "in_contact");
+  double t_contact = -1.0, peak = 0.0;
+  for (std::size_t k = 0; k < r.cmds.size(); ++k) {
+    const CellCommand& c = r.cmds[k];
+    peak = std::max(peak, c.signals[fn]);
+    if (t_contact < 0.0 && c.signals[ic] > 0.5) t_contact = r.t[k];
+    if (t_contact < 0.0) EXPECT_EQ(c.signals[fc], 0.0) << "no force command before contact, t = " << r.t[k];
+  }
+  // 0.5 mm at 2 mm/s: about 0.25 s plus the reference's lag.
+  EXPECT_GT(t_contact, 0.15);
+  EXPECT_LT(t_contact, 0.6);
+  EXPECT_LT(peak, 3.0 * cfg.f_d_n);
+  EXPECT_NEAR(r.cmds.back().signals[fn], cfg.f_d_n, 0.05);
+}
+
 FivebarLawConfig experiment_config(double lift_n) {
   FivebarLawConfig cfg;
   cfg.path_start_m = Vector2(0.28, 0.22);
@@ -157,6 +184,7 @@ TEST(FivebarLaw, WithoutTheBalancerTheArmCannotHoldItselfAndTheTaskStops) {
 
 TEST(FivebarLaw, TheFirstCycleIsEquation13ComputedByHand) {
   FivebarLawConfig cfg;
+  cfg.approach_speed_m_s = 0.0;  // the force loop from the first cycle, as printed
   FivebarLaw law(cfg);
   const FivebarDynamics dyn(cfg.model);
   Vector2 q;
