@@ -310,3 +310,73 @@ TEST(ControllerRealtime, RunsTheTaskAt4msAndReportsOverruns) {
   const double last_wall_s = std::stod(last.substr(last.rfind(',') + 1));
   EXPECT_GE(last_wall_s, 1524 * 0.004) << last;
 }
+
+// ---- The five-bar cell (Uddin & Nasu) over vcan: two CiA 402 drives and the
+// CiA 401 analogue input module of the plant process, the controller process.
+
+const std::string kFivebarSim = kSrc + "/hil/scenarios/fivebar_simulation.toml";
+
+// Lockstep over vcan equals the in-process run row by row (truth and the
+// controller's log), and meets the issue's figures: f_n within 0.2 N RMS of
+// 5 N, the path error along the wall below 1 mm, both motors inside their
+// limits with no saturated cycle.
+TEST(FivebarRun, LockstepOverVcanMeetsTheTargetsAndEqualsTheLoopbackRun) {
+  const auto vcan = out_dir("fivebar_vcan"), loop = out_dir("fivebar_loopback");
+  const auto rv = run(hil_run(kFivebarSim, "vcan1", vcan));
+  ASSERT_EQ(rv.status, 0) << rv.output;
+  const auto rl = run(hil_run(kFivebarSim, "vcan1", loop, {"--bus", "loopback"}));
+  ASSERT_EQ(rl.status, 0) << rl.output;
+  const auto jv = read_file(vcan / "summary.json");
+  EXPECT_NEAR(number(jv, "force_mean_n"), 5.0, 0.05) << jv;
+  EXPECT_LT(number(jv, "force_rms_error_n"), 0.2) << jv;
+  EXPECT_LT(number(jv, "tangential_rms_error_m"), 1e-3) << jv;
+  EXPECT_EQ(number(jv, "saturated_cycles"), 0) << jv;
+  EXPECT_EQ(number(jv, "cycles"), 2900) << jv;
+  EXPECT_EQ(physics_only(jv), physics_only(read_file(loop / "summary.json")));
+  EXPECT_TRUE(read_file(vcan / "truth.csv") == read_file(loop / "truth.csv")) << "truth.csv differs";
+  const std::vector<std::string> timing = {"compute_us", "cycle_us", "overrun", "wall_s"};
+  EXPECT_TRUE(rows_without(vcan / "controller.csv", timing) == rows_without(loop / "controller.csv", timing));
+  // The CiA 401 module's TPDO1 (0x183) is on the bus with the drives' PDOs.
+  EXPECT_NE(read_file(vcan / "bus.log").find(" vcan1 183#"), std::string::npos);
+  std::printf("five-bar lockstep: vcan %.2f s wall, loopback %.2f s wall for %.2f s simulated\n",
+              number(jv, "wall_s"), number(read_file(loop / "summary.json"), "wall_s"), number(jv, "sim_s"));
+}
+
+// Without the balancer motor 1 cannot give the force near the path's end:
+// the law's saturation stop ends the run (exit non-zero, the stop named, the
+// drives disabled by the controller).
+TEST(FivebarRun, WithoutTheBalancerTheSaturationStopEndsTheRun) {
+  const auto out = out_dir("fivebar_no_balancer");
+  const auto r = run(hil_run(kSrc + "/hil/scenarios/fivebar_no_balancer.toml", "vcan2", out));
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("sustained torque saturation"), std::string::npos) << r.output;
+  const std::string log = read_file(out / "controller.log");
+  EXPECT_NE(log.find("saturation_stop"), std::string::npos) << log;
+  EXPECT_NE(log.find("drives disabled"), std::string::npos) << log;
+  EXPECT_EQ(log.find("over range"), std::string::npos) << log;
+}
+
+// Realtime pacing (SYNC every 4 ms on the monotonic clock) against the plant
+// process: the task runs to its end and the force is held; overruns are a
+// measurement of the (TCG) machine, printed, not asserted. As in
+// tests/hil/realtime_plant.toml (which says why): plant step 1 ms with the
+// sensor sampled at 1 kHz (under TCG the 0.1 ms step takes ~5x the period;
+// in process this step changes f_n by < 0.01 N), late feedback held up to
+// 100 cycles, the drives' SYNC supervision 25 periods.
+TEST(FivebarRun, RealtimeOverVcanHoldsTheForce) {
+  const auto out = out_dir("fivebar_realtime");
+  const auto r = run(hil_run(kFivebarSim, "vcan3", out,
+                             {"--pacing", "realtime", "--set", "plant.step_s=1e-3", "--set",
+                              "devices.sensor_sample_period_s=1e-3", "--set", "pacing.deadline_fraction=1.0", "--set",
+                              "pacing.max_late_cycles=100", "--set", "pacing.drive_sync_timeout_periods=25", "--set",
+                              "devices.drive_heartbeat_timeout_ms=1000"}));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string json = read_file(out / "summary.json");
+  EXPECT_EQ(number(json, "cycles"), 2900) << json;
+  EXPECT_NEAR(number(json, "force_mean_n"), 5.0, 0.3) << json;
+  EXPECT_LT(number(json, "force_rms_error_n"), 0.5) << json;
+  EXPECT_LT(number(json, "tangential_rms_error_m"), 1e-3) << json;
+  std::printf("five-bar realtime 4 ms: %.0f overruns of 2900 cycles, f_n %.3f N (RMS error %.3f N), %.0f saturated\n",
+              number(json, "overruns"), number(json, "force_mean_n"), number(json, "force_rms_error_n"),
+              number(json, "saturated_cycles"));
+}
