@@ -135,8 +135,9 @@ void Cell::sub_step(double h) noexcept {
   // Process: the tool tip sits back by its own deflection f_n / k_tool.
   const double f_n_prev = std::max(f_contact_W_.dot(n_W_), 0.0);
   const double x_tool = x - f_n_prev / kt_;
-  depth_of_cut_ = profile_.depth_of_cut(s, x_tool, r);
-  const ProcessForce pf = process_force(config_.process.params, depth_of_cut_, ts.v_WT_W.dot(t_W_), f_n_prev);
+  const double v_t = ts.v_WT_W.dot(t_W_);  // feed velocity along t (−0.01 m/s for the five-bar's wall)
+  depth_of_cut_ = profile_.depth_of_cut(s, x_tool, r, v_t);
+  const ProcessForce pf = process_force(config_.process.params, depth_of_cut_, v_t, f_n_prev);
   f_process_W_ = pf.world(n_W_, t_W_);
   if (f_process_W_.squaredNorm() > 0.0) robot_->add_tool_force(f_process_W_, p_contact);
   profile_.cut(s, x_tool, r, depth_of_cut_ > 0.0 || sc.active);

@@ -35,8 +35,8 @@ double MaterialProfile::height_at(double s) const noexcept {
   return (1.0 - f) * h_[i] + f * h_[i + 1];
 }
 
-double MaterialProfile::depth_of_cut(double s, double x, double r) const noexcept {
-  const double h = height_at(s + r);
+double MaterialProfile::depth_of_cut(double s, double x, double r, double v_t) const noexcept {
+  const double h = height_at(v_t >= 0.0 ? s + r : s - r);  // the leading edge, still uncut
   return std::clamp(x + h, 0.0, h);
 }
 

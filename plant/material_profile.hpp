@@ -7,8 +7,9 @@
 // removed geometrically (a disc of radius r centred at depth x_c below... see
 // cut()); the finished profile is what is left. Depth of cut for the process
 // models: the stock the tool's deepest point is below, read at the tool's
-// leading edge s + r (feed along +t), where the material is still uncut:
-//   δ = clamp(x + h(s + r), 0, h(s + r))
+// leading edge in the direction of the feed velocity v_t along t, where the
+// material is still uncut: s_l = s + r for v_t >= 0, s − r for v_t < 0,
+//   δ = clamp(x + h(s_l), 0, h(s_l))
 // with x the tool's penetration of the base surface (negative in free space).
 #pragma once
 
@@ -30,8 +31,10 @@ class MaterialProfile {
   double height_at(double s_m) const noexcept;
 
   /// Depth of cut [m] for a tool of radius r_m with centre at edge position
-  /// s_m and base penetration x_m (see header). Cycle-safe.
-  double depth_of_cut(double s_m, double x_m, double r_m) const noexcept;
+  /// s_m and base penetration x_m moving with feed velocity v_t [m/s] along
+  /// t: the stock at the leading edge s + r (v_t >= 0) or s − r (v_t < 0),
+  /// see the header. Cycle-safe.
+  double depth_of_cut(double s_m, double x_m, double r_m, double feed_velocity_m_s) const noexcept;
 
   /// Removes the stock above the tool's circular envelope (centre s_m,
   /// penetration x_m, radius r_m): each cell centre s_i with |s_i − s| < r

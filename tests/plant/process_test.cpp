@@ -68,9 +68,25 @@ TEST(MaterialProfile, APassLeavesTheProfileTheToolSwept) {
   for (std::size_t i = 0; i < m.size(); ++i) area += (m.initial_heights_m()[i] - m.heights_m()[i]) * 0.0005;
   EXPECT_NEAR(m.removed_area_m2(), area, 1e-15);
   const MaterialProfile fresh(0.0, 0.0005, std::vector<double>(200, 0.001));
-  EXPECT_NEAR(fresh.depth_of_cut(0.01, x, r), 0.0004, 1e-12) << "uncut stock ahead of the tool";
-  EXPECT_DOUBLE_EQ(fresh.depth_of_cut(0.01, -0.002, r), 0.0) << "above the stock";
-  EXPECT_NEAR(fresh.depth_of_cut(0.01, 0.0001, r), 0.001, 1e-15) << "on the base: all the stock";
+  EXPECT_NEAR(fresh.depth_of_cut(0.01, x, r, 0.02), 0.0004, 1e-12) << "uncut stock ahead of the tool";
+  EXPECT_DOUBLE_EQ(fresh.depth_of_cut(0.01, -0.002, r, 0.02), 0.0) << "above the stock";
+  EXPECT_NEAR(fresh.depth_of_cut(0.01, 0.0001, r, 0.02), 0.001, 1e-15) << "on the base: all the stock";
+}
+
+TEST(MaterialProfile, DepthOfCutReadsTheLeadingEdgeInTheDirectionOfTheFeed) {
+  // Stock only on s in [0, 0.01) m (cells 0..19), none beyond: a tool of
+  // r = 5 mm centred at s = 0.012 has the stock behind it along +t (at
+  // s − r = 7 mm) and none ahead (s + r = 17 mm).
+  std::vector<double> h(40, 0.0);
+  for (std::size_t i = 0; i < 20; ++i) h[i] = 0.001;
+  const MaterialProfile m(0.0, 0.0005, h);
+  const double r = 0.005, x = -0.0006;  // deepest point 0.4 mm into the 1 mm stock
+  EXPECT_DOUBLE_EQ(m.depth_of_cut(0.012, x, r, +0.01), 0.0) << "feed along +t: the leading edge s + r is bare";
+  EXPECT_NEAR(m.depth_of_cut(0.012, x, r, -0.01), 0.0004, 1e-12) << "feed along −t: the leading edge s − r";
+  EXPECT_NEAR(m.depth_of_cut(0.012, x, r, 0.0), 0.0, 1e-15) << "at rest: read as v_t >= 0 (s + r)";
+  // Mirrored: a tool at s = 0.003 moving along −t has passed the stock at s + r.
+  EXPECT_DOUBLE_EQ(m.depth_of_cut(-0.003, x, r, -0.01), 0.0) << "s − r = −8 mm: off the profile";
+  EXPECT_NEAR(m.depth_of_cut(-0.003, x, r, +0.01), 0.0004, 1e-12) << "s + r = 2 mm: in the stock";
 }
 
 void feed(Cell& cell, double f_press, double v_feed, double seconds) {
