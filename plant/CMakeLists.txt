@@ -13,6 +13,7 @@ add_library(hil_plant
   contact_law.cpp
   material_profile.cpp
   process_model.cpp
+  removal_model.cpp
   drive_physics.cpp
   ft_sensor_physics.cpp
   ground_truth.cpp

@@ -16,7 +16,14 @@ std::uint64_t steps_in(double T, double h) { return static_cast<std::uint64_t>(s
 }  // namespace
 
 MaterialProfile Cell::make_profile(const ProcessConfig& p) {
-  if (!p.profile_m.empty()) return MaterialProfile(p.profile_x0_m, p.resolution_m, p.profile_m);
+  if (!p.profile_m.empty()) return MaterialProfile(p.profile_x0_m, p.resolution_m, p.profile_m, p.removal);
+  // Chamfer removal grinds the edge itself: its cells cover the allowance
+  // range even with no stock (allowance_m = 0, validate() checks the range).
+  if (p.removal == RemovalModel::kGrindingEnergy) {
+    const auto n = static_cast<std::size_t>(
+        std::max<long long>(1, std::llround((p.allowance_x_end_m - p.allowance_x_start_m) / p.resolution_m)));
+    return MaterialProfile(p.allowance_x_start_m, p.resolution_m, std::vector<double>(n, p.allowance_m), p.removal);
+  }
   if (p.allowance_m > 0.0) {
     const auto n = static_cast<std::size_t>(
         std::max<long long>(1, std::llround((p.allowance_x_end_m - p.allowance_x_start_m) / p.resolution_m)));
@@ -136,11 +143,23 @@ void Cell::sub_step(double h) noexcept {
   const double f_n_prev = std::max(f_contact_W_.dot(n_W_), 0.0);
   const double x_tool = x - f_n_prev / kt_;
   const double v_t = ts.v_WT_W.dot(t_W_);  // feed velocity along t (−0.01 m/s for the five-bar's wall)
-  depth_of_cut_ = profile_.depth_of_cut(s, x_tool, r, v_t);
-  const ProcessForce pf = process_force(config_.process.params, depth_of_cut_, v_t, f_n_prev);
-  f_process_W_ = pf.world(n_W_, t_W_);
-  if (f_process_W_.squaredNorm() > 0.0) robot_->add_tool_force(f_process_W_, p_contact);
-  profile_.cut(s, x_tool, r, depth_of_cut_ > 0.0 || sc.active);
+  if (config_.process.removal == RemovalModel::kGeometric) {
+    depth_of_cut_ = profile_.depth_of_cut(s, x_tool, r, v_t);
+    const ProcessForce pf = process_force(config_.process.params, depth_of_cut_, v_t, f_n_prev);
+    f_process_W_ = pf.world(n_W_, t_W_);
+    if (f_process_W_.squaredNorm() > 0.0) robot_->add_tool_force(f_process_W_, p_contact);
+    profile_.cut(s, x_tool, r, depth_of_cut_ > 0.0 || sc.active);
+  } else {
+    // Grinding energy (removal_model.hpp): the wheel grinds the edge while it
+    // touches it on the profile's cells; Eq. 17's force, Q = |F_t| v_s / u,
+    // Q h of material this sub-step (a 45° chamfer; the base surface stays).
+    const bool grinding = sc.active && profile_.covers(s);
+    const ProcessForce pf = grinding ? grinding_force(config_.process.params, f_n_prev) : ProcessForce{};
+    f_process_W_ = pf.world(n_W_, t_W_);
+    if (f_process_W_.squaredNorm() > 0.0) robot_->add_tool_force(f_process_W_, p_contact);
+    if (grinding) profile_.grind_chamfer(s, r, config_.process.grinding_energy.removal_rate_m3_per_s(pf.tangential_n) * h);
+    depth_of_cut_ = grinding ? profile_.chamfer_leg_at(s) : 0.0;  // the chamfer leg under the tool
+  }
 
   robot_->step(h);
 

@@ -16,6 +16,9 @@
 //      ODE contact joint (soft ERP/CFM, Coulomb friction μ for the probe)
 //   3. process: depth of cut δ from the stock profile, process force at the
 //      contact point (dBodyAddForceAtPos), stock removed under the tool
+//      (process.removal "geometric"); or, for "grinding_energy", the grinding
+//      force while the tool touches the edge on the profile's cells and Q h
+//      of material taken off as a 45° chamfer (plant/removal_model.hpp)
 //   4. dWorldStep; contact force from dJointFeedback
 //   5. F/T input: (contact + process) wrench in S about the tool centre
 // Every sensor period the sensor takes a sample; every truth period a
@@ -88,7 +91,9 @@ class Cell {
   const RobotModel& robot() const noexcept { return *robot_; }
   const ContactLaw& contact_law() const noexcept { return contact_; }
   const MaterialProfile& profile() const noexcept { return profile_; }
-  double removed_volume_m3() const noexcept { return profile_.removed_area_m2() * config_.workpiece.thickness_m; }
+  /// Removed volume [m³]: geometric Σ (h0 − h) ds × workpiece.thickness_m,
+  /// grinding_energy Σ A_i ds (MaterialProfile::removed_volume_m3).
+  double removed_volume_m3() const noexcept { return profile_.removed_volume_m3(config_.workpiece.thickness_m); }
   /// Contact force on the tool [N] in W from the last step.
   const Eigen::Vector3d& contact_force_W() const noexcept { return f_contact_W_; }
   /// Process force on the tool [N] in W from the last step.

@@ -86,6 +86,19 @@ void PlantConfig::validate() const {
                            " joints; give one [[devices.drive]] per joint");
   contact_law().validate();
   process.params.validate();
+  if (process.removal == RemovalModel::kGrindingEnergy) {
+    process.grinding_energy.validate();
+    if (process.params.kind != ProcessKind::kGrinding)
+      throw PlantConfigError("process.removal: \"grinding_energy\" takes its power from the grinding force (Eq. 17); "
+                             "set process.model = \"grinding\" or removal = \"geometric\"");
+    if (process.profile_m.empty() && !(process.allowance_x_end_m > process.allowance_x_start_m))
+      throw PlantConfigError("process.allowance_x_end_m: removal = \"grinding_energy\" needs the edge's cells, "
+                             "allowance_x_end_m > allowance_x_start_m (got " + fmt(process.allowance_x_end_m) +
+                             " <= " + fmt(process.allowance_x_start_m) + ")");
+  } else if (!(process.target_height_m >= 0.0)) {
+    throw PlantConfigError("process.target_height_m: must be >= 0 with removal = \"geometric\" (got " +
+                           fmt(process.target_height_m) + "); the stock stands off the base surface");
+  }
   for (std::size_t j = 0; j < devices.list.drives.size(); ++j)
     devices.drive_params(j).validate(("devices (drive " + std::to_string(j + 1) + "):").c_str());
   devices.sensor.validate();
@@ -176,7 +189,7 @@ ProcessConfig read_process(const toml::table& root, const std::string& source) {
   Section s(root, "process", source,
             {"model", "xi", "movement", "cutting_coefficient_n_s_per_m2", "alpha_rad", "allowance_m",
              "allowance_x_start_m", "allowance_x_end_m", "profile_m", "profile_x0_m", "resolution_m",
-             "target_height_m"});
+             "target_height_m", "removal", "wheel_diameter_m", "wheel_speed_rpm", "specific_energy_j_per_m3"});
   const char* kind_names[] = {"none", "grinding", "cutting"};  // ProcessKind order
   p.params.kind = process_kind(s.text("model", kind_names[static_cast<int>(p.params.kind)], {"none", "grinding", "cutting"}));
   p.params.xi = s.number("xi", p.params.xi);
@@ -192,7 +205,18 @@ ProcessConfig read_process(const toml::table& root, const std::string& source) {
   p.profile_m = s.list("profile_m", p.profile_m);
   p.profile_x0_m = s.number("profile_x0_m", p.profile_x0_m);
   p.resolution_m = s.positive("resolution_m", p.resolution_m);
-  p.target_height_m = s.non_negative("target_height_m", p.target_height_m);
+  const char* removal_names[] = {"geometric", "grinding_energy"};  // RemovalModel order
+  p.removal = s.text("removal", removal_names[static_cast<int>(p.removal)], {"geometric", "grinding_energy"}) ==
+                      "geometric"
+                  ? RemovalModel::kGeometric
+                  : RemovalModel::kGrindingEnergy;
+  p.grinding_energy.wheel_diameter_m = s.positive("wheel_diameter_m", p.grinding_energy.wheel_diameter_m);
+  p.grinding_energy.wheel_speed_rpm = s.positive("wheel_speed_rpm", p.grinding_energy.wheel_speed_rpm);
+  p.grinding_energy.specific_energy_j_per_m3 =
+      s.positive("specific_energy_j_per_m3", p.grinding_energy.specific_energy_j_per_m3);
+  // The chamfer's finished height is below the edge (h0 − w): negative targets only there.
+  p.target_height_m = p.removal == RemovalModel::kGrindingEnergy ? s.number("target_height_m", p.target_height_m)
+                                                                  : s.non_negative("target_height_m", p.target_height_m);
   if (!p.profile_m.empty() && s.has("allowance_m"))
     s.fail("allowance_m", "give either allowance_m (uniform) or profile_m (explicit), not both");
   if (p.allowance_x_end_m < p.allowance_x_start_m) s.fail("allowance_x_end_m", "must be >= allowance_x_start_m");

@@ -21,6 +21,7 @@
 #include "plant/ft_sensor_physics.hpp"
 #include "drivers/cell/device_list.hpp"
 #include "plant/process_model.hpp"
+#include "plant/removal_model.hpp"
 #include "plant/robot_config.hpp"
 
 namespace hil::plant {
@@ -75,13 +76,18 @@ struct WorkpieceConfig {
 
 struct ProcessConfig {
   ProcessParams params;
+  /// How material is removed (plant/removal_model.hpp): geometric (the stock
+  /// above the tool's envelope) or grinding_energy (Q = |F_t| v_s / u, a 45°
+  /// chamfer of the edge; needs model = "grinding").
+  RemovalModel removal = RemovalModel::kGeometric;
+  GrindingEnergyParams grinding_energy;   ///< wheel and material (grinding_energy only)
   double allowance_m = 0.0;               ///< uniform stock height (if profile_m is empty)
   double allowance_x_start_m = -0.25;
   double allowance_x_end_m = 0.31;
   std::vector<double> profile_m;          ///< explicit stock heights, cell i at profile_x0_m + (i + ½)·resolution
   double profile_x0_m = -0.25;
   double resolution_m = 0.0005;
-  double target_height_m = 0.0;           ///< finished height the task aims at (for the profile CSV)
+  double target_height_m = 0.0;           ///< finished height the task aims at (for the profile CSV; < 0 only for grinding_energy)
 };
 
 struct DevicesConfig {

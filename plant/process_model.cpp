@@ -1,5 +1,6 @@
 #include "plant/process_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -16,6 +17,12 @@ void ProcessParams::validate() const {
     throw PlantConfigError("process.alpha_rad: must be in [0, π/2] (got " + std::to_string(alpha_rad) + ")");
 }
 
+ProcessForce grinding_force(const ProcessParams& p, double f_n) noexcept {
+  ProcessForce f;
+  f.tangential_n = -p.xi * std::max(f_n, 0.0);  // Eq. 17 with t_P = −t: F = ξ f_n t_P = −ξ f_n t
+  return f;
+}
+
 ProcessForce process_force(const ProcessParams& p, double delta, double v_t, double f_n) noexcept {
   ProcessForce f;
   if (!(delta > 0.0)) return f;
@@ -23,8 +30,7 @@ ProcessForce process_force(const ProcessParams& p, double delta, double v_t, dou
     case ProcessKind::kNone:
       break;
     case ProcessKind::kGrinding:
-      // Eq. 17 with t_P = −t: F = ξ f_n t_P = −ξ f_n t.
-      f.tangential_n = -p.xi * std::max(f_n, 0.0);
+      f = grinding_force(p, f_n);
       break;
     case ProcessKind::kCutting: {
       const double Fc = p.cutting_coefficient_n_s_per_m2 * delta * std::abs(v_t);  // Eq. 18–19

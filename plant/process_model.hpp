@@ -50,6 +50,10 @@ struct ProcessForce {
   }
 };
 
+/// The grinding force of Eq. 17 on a tool that is grinding: tangential
+/// −ξ max(f_n, 0) along t, no normal part. Cycle-safe, pure.
+ProcessForce grinding_force(const ProcessParams& p, double normal_contact_force_n) noexcept;
+
 /// Process force for depth of cut δ [m] >= 0, feed velocity v_t [m/s] (along
 /// t) and normal contact force f_n [N] >= 0 (grinding). Cycle-safe, pure.
 ProcessForce process_force(const ProcessParams& p, double depth_of_cut_m, double feed_velocity_m_s,

@@ -7,6 +7,7 @@ add_executable(plant_unit_tests
   contact_test.cpp
   calibration_test.cpp
   process_test.cpp
+  chamfer_removal_test.cpp
   devices_test.cpp
   cell_test.cpp
   plant_config_test.cpp

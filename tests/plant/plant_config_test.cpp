@@ -118,6 +118,55 @@ TEST(PlantConfig, OutOfRangeValuesAreErrors) {
   EXPECT_NE(error_of("[workpiece]\nrigidity = \"custom\"\n").find("workpiece.stiffness_n_per_m"), std::string::npos);
 }
 
+TEST(PlantConfig, ReadsTheGrindingEnergyRemoval) {
+  const PlantConfig d = parse_plant_config("", "s.toml");
+  EXPECT_EQ(d.process.removal, RemovalModel::kGeometric) << "default: today's geometric removal";
+  const PlantConfig c = parse_plant_config(R"(
+[process]
+model = "grinding"
+xi = 0.5
+removal = "grinding_energy"
+wheel_diameter_m = 0.02
+wheel_speed_rpm = 12000
+specific_energy_j_per_m3 = 3.0e10
+allowance_m = 0.0
+allowance_x_start_m = -0.04
+allowance_x_end_m = 0.0
+target_height_m = -0.00036
+)",
+                                           "s.toml");
+  EXPECT_EQ(c.process.removal, RemovalModel::kGrindingEnergy);
+  EXPECT_DOUBLE_EQ(c.process.grinding_energy.wheel_diameter_m, 0.02);
+  EXPECT_DOUBLE_EQ(c.process.grinding_energy.wheel_speed_rpm, 12000.0);
+  EXPECT_DOUBLE_EQ(c.process.grinding_energy.specific_energy_j_per_m3, 3.0e10);
+  EXPECT_DOUBLE_EQ(c.process.target_height_m, -0.00036) << "a chamfer ends below the edge";
+  const PlantConfig defaults = parse_plant_config("[process]\nmodel = \"grinding\"\nremoval = \"grinding_energy\"\n", "s.toml");
+  EXPECT_DOUBLE_EQ(defaults.process.grinding_energy.wheel_diameter_m, 0.016);
+  EXPECT_DOUBLE_EQ(defaults.process.grinding_energy.wheel_speed_rpm, 30000.0);
+  EXPECT_DOUBLE_EQ(defaults.process.grinding_energy.specific_energy_j_per_m3, 4.0e10);
+}
+
+TEST(PlantConfig, BadGrindingEnergyValuesAreRefusedNamingTheKey) {
+  const std::string ge = "[process]\nmodel = \"grinding\"\nremoval = \"grinding_energy\"\n";
+  std::string e = error_of(ge + "specific_energy_j_per_m3 = -4.0e10\n");
+  EXPECT_NE(e.find("process.specific_energy_j_per_m3: must be > 0"), std::string::npos) << e;
+  e = error_of(ge + "wheel_speed_rpm = 0\n");
+  EXPECT_NE(e.find("process.wheel_speed_rpm: must be > 0"), std::string::npos) << e;
+  e = error_of(ge + "wheel_diameter_m = -0.016\n");
+  EXPECT_NE(e.find("process.wheel_diameter_m: must be > 0"), std::string::npos) << e;
+  e = error_of("[process]\nremoval = \"ablation\"\n");
+  EXPECT_NE(e.find("process.removal: \"ablation\" is not one of \"geometric\", \"grinding_energy\""),
+            std::string::npos)
+      << e;
+  e = error_of("[process]\nmodel = \"cutting\"\nremoval = \"grinding_energy\"\n");
+  EXPECT_NE(e.find("process.removal: \"grinding_energy\" takes its power from the grinding force"), std::string::npos)
+      << e;
+  e = error_of(ge + "allowance_x_start_m = 0.0\nallowance_x_end_m = 0.0\n");
+  EXPECT_NE(e.find("process.allowance_x_end_m"), std::string::npos) << e;
+  e = error_of("[process]\ntarget_height_m = -0.0001\n");
+  EXPECT_NE(e.find("process.target_height_m: must be >= 0"), std::string::npos) << "geometric: as before; " << e;
+}
+
 TEST(PlantConfig, TheDeviceListIsTheScenariosWhenItGivesOne) {
   const PlantConfig c = parse_plant_config(R"(
 [[devices.drive]]
