@@ -232,7 +232,21 @@ void add_controller_totals(const CsvTable& ctl, Summary& s) {
     for (double x : ctl.numbers("compute_us")) s.max_cycle_compute_us = std::max(s.max_cycle_compute_us, x);
 }
 
-/// profile_metrics() of the profile CSV's columns (throws naming a missing one).
+/// Σ A_i dx, dx as profile_metrics(): the removed volume of a chamfer
+/// profile (plant removal = "grinding_energy"), whose column removed_area_m2
+/// is each cell's removed cross-section A_i across the edge; the sheet
+/// thickness does not enter.
+double chamfer_removed_volume_m3(std::span<const double> x_m, std::span<const double> removed_area_m2) {
+  double v = 0.0;
+  for (std::size_t i = 0; i < x_m.size() && i < removed_area_m2.size(); ++i) {
+    const double dx = i + 1 < x_m.size() ? x_m[i + 1] - x_m[i] : (i > 0 ? x_m[i] - x_m[i - 1] : 0.0);
+    v += removed_area_m2[i] * dx;
+  }
+  return v;
+}
+
+/// profile_metrics() of the profile CSV's columns (throws naming a missing
+/// one); a chamfer profile's removed volume from its removed_area_m2 column.
 void add_profile(const CsvTable& profile, Summary& s) {
   ProfileColumns cols;
   cols.x_m = profile.numbers("x_m");
@@ -242,7 +256,9 @@ void add_profile(const CsvTable& profile, Summary& s) {
   cols.worked = profile.numbers("worked");
   cols.width_m = profile.has("width_m") ? profile.numbers("width_m").front() : 0.0;
   const ProfileMetrics m = profile_metrics(cols);
-  s.removed_volume_m3 = m.removed_volume_m3;
+  s.removed_volume_m3 = profile.has("removed_area_m2")
+                            ? chamfer_removed_volume_m3(cols.x_m, profile.numbers("removed_area_m2"))
+                            : m.removed_volume_m3;
   s.profile_max_deviation_m = m.max_deviation_m;
   s.profile_rms_deviation_m = m.rms_deviation_m;
   s.chamfer_width_m = chamfer_width(cols.initial_height_m, cols.final_height_m);
