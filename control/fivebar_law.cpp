@@ -62,10 +62,15 @@ void FivebarLawConfig::validate() const {
                                                    {"approach_s", approach_s}, {"hold_s", hold_s},
                                                    {"approach_speed_m_s", approach_speed_m_s},
                                                    {"contact_force_n", contact_force_n},
+                                                   {"hold_k_i_1_s3", hold_k_i_1_s3},
+                                                   {"hold_integral_limit_m_s2", hold_integral_limit_m_s2},
                                                    {"start_tolerance_m", start_tolerance_m},
                                                    {"start_speed_limit_m_s", start_speed_limit_m_s}};
   for (const auto& [nm, v] : gains) require(std::isfinite(v) && v >= 0.0, std::string(nm) + " = " + num(v) + " must be >= 0");
   require(k_p_1_s2 > 0.0 && k_v_1_s > 0.0, "k_p_1_s2 and k_v_1_s must be > 0");
+  require(hold_k_i_1_s3 < k_v_1_s * k_p_1_s2, "hold_k_i_1_s3 = " + num(hold_k_i_1_s3) +
+                                                  " must be below k_v_1_s * k_p_1_s2 = " + num(k_v_1_s * k_p_1_s2) +
+                                                  " (the hold's PID is unstable above)");
   for (int i = 0; i < 2; ++i)
     require(std::isfinite(torque_limit_nm[i]) && torque_limit_nm[i] > 0.0,
             "torque_limit_nm[" + std::to_string(i) + "] = " + num(torque_limit_nm[i]) + " N·m must be > 0");
@@ -244,9 +249,18 @@ void FivebarLaw::hold(const CellMeasurement& m, std::span<double> torque_nm) noe
   const Vector2 q(m.q_rad[0], m.q_rad[1]), qd(m.qdot_rad_s[0], m.qdot_rad_s[1]);
   const FivebarKinematics& kin = dyn_.kinematics();
   const Vector2 x = kin.forward(q), xd = kin.jacobian(q) * qd;
-  if (!holding_) hold_x_m_ = x;
+  if (!holding_) {
+    hold_x_m_ = x;
+    hold_integral_m_s_.setZero();
+  }
   holding_ = true;
-  const Vector2 a = config_.k_p_1_s2 * (hold_x_m_ - x) - config_.k_v_1_s * xd - kin.jacobian_dot(q, qd) * qd;
+  // PID: the integral removes the static error of the model (a balancer
+  // whose lift differs from lift_n over its stroke), bounded (anti-windup).
+  const double lim = config_.hold_k_i_1_s3 > 0.0 ? config_.hold_integral_limit_m_s2 / config_.hold_k_i_1_s3 : 0.0;
+  if (std::isfinite(m.period_s) && m.period_s > 0.0)
+    hold_integral_m_s_ = (hold_integral_m_s_ + (hold_x_m_ - x) * m.period_s).cwiseMax(-lim).cwiseMin(lim);
+  const Vector2 a = config_.k_p_1_s2 * (hold_x_m_ - x) + config_.hold_k_i_1_s3 * hold_integral_m_s_ -
+                    config_.k_v_1_s * xd - kin.jacobian_dot(q, qd) * qd;
   const Vector2 tau = dyn_.mass_matrix(q) * kin.jacobian(q).lu().solve(a) + dyn_.coriolis(q, qd) + dyn_.gravity(q) +
                       dyn_.friction(qd) - dyn_.balancer_torque(q, config_.lift_n);
   for (std::size_t j = 0; j < torque_nm.size(); ++j) {

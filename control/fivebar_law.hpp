@@ -62,6 +62,10 @@ struct FivebarLawConfig {
   /// force loop from the first cycle, as printed) ...
   double approach_speed_m_s = 0.002;
   double contact_force_n = 0.5;  ///< ... until f_n reaches this [N] (latched; always in hybrid)
+  /// hold(): integral gain of the position hold (with K_p, K_v; stable for
+  /// K_i < K_v K_p) [1/s³] and the bound on its K_i ∫e dt [m/s²].
+  double hold_k_i_1_s3 = 9000.0;
+  double hold_integral_limit_m_s2 = 2.0;
   double hold_s = 0.5;      ///< hold at the end point after the motion [s]
   Vector2 torque_limit_nm = Vector2(2.0, 3.9);  ///< motor limits (Table 2)
   int saturation_stop_cycles = 250;             ///< consecutive saturated cycles that stop the task
@@ -117,6 +121,7 @@ class FivebarLaw final : public CellLaw {
   bool stopped_ = false;
   Phase last_phase_ = Phase::kApproach;
   Vector2 hold_x_m_ = Vector2::Zero();  ///< the end point hold() keeps (latched at its first call)
+  Vector2 hold_integral_m_s_ = Vector2::Zero();  ///< ∫(hold_x − x) dt [m·s]
   bool holding_ = false;
   bool in_contact_ = false;  ///< the guarded approach found the surface (latched)
   bool approach_started_ = false;

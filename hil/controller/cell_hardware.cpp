@@ -31,6 +31,7 @@ void CellHardware::activate(const HoldTorque& hold) {
   if (hold) {
     walk_torque = [&hold](const hil::cia402::Cia402Group& group, std::span<hil::cia402::DriveCommand> commands) {
       hil::control::CellMeasurement m;
+      m.period_s = static_cast<double>(group.config().cycle_period_us) * 1e-6;
       m.joints = group.size();
       for (std::size_t j = 0; j < m.joints; ++j) {
         m.q_rad[j] = group.state(j).position_rad;

@@ -79,6 +79,7 @@ bool ControlLoop::pad_to_task_start(const std::atomic<bool>& stop, LoopResult& r
   const auto budget = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(cfg_.pacing.lockstep_timeout_s));
   hil::control::CellMeasurement m;
+  m.period_s = cfg_.pacing.period_s;
   std::array<double, hil::control::kMaxJoints> hold_nm{};
   while (hardware_->sync_count() + 1 < first_task_sync && !stop.load(std::memory_order_relaxed)) {
     const HardwareResult r = hardware_->read(Clock::now() + budget, m, /*with_sensor=*/false);

@@ -66,6 +66,8 @@ void read_controller(const Section& ctl, hil::control::FivebarLawConfig& c) {
   c.k_vn_1_s = ctl.non_negative("k_vn_1_s", c.k_vn_1_s);
   c.approach_speed_m_s = ctl.non_negative("approach_speed_m_s", c.approach_speed_m_s);
   c.contact_force_n = ctl.non_negative("contact_force_n", c.contact_force_n);
+  c.hold_k_i_1_s3 = ctl.non_negative("hold_k_i_1_s3", c.hold_k_i_1_s3);
+  c.hold_integral_limit_m_s2 = ctl.non_negative("hold_integral_limit_m_s2", c.hold_integral_limit_m_s2);
   c.k_fp = ctl.non_negative("k_fp", c.k_fp);
   c.k_f_1_s = ctl.non_negative("k_f_1_s", c.k_f_1_s);
   c.force_integral_limit_n = ctl.non_negative("force_integral_limit_n", c.force_integral_limit_n);
