@@ -24,7 +24,17 @@ struct Slot {
   std::size_t cell = 0;
 };
 
-// A slot's cell has ended: its status and summary go into the plan.
+// The first error `hil run` logged (its "[hil] error " lines go to the
+// cell's .log), without the prefix; "" if none.
+std::string first_error(const fs::path& log) {
+  std::ifstream in(log);
+  const std::string tag = "[hil] error ";
+  for (std::string line; std::getline(in, line);)
+    if (const auto p = line.find(tag); p != std::string::npos) return line.substr(p + tag.size());
+  return {};
+}
+
+// A slot's cell has ended: its status, summary and error go into the plan.
 void collect_cell(SweepPlan& plan, Slot& slot, int status, std::size_t done) {
   auto& c = plan.cells[slot.cell];
   c.status = status;
@@ -32,9 +42,12 @@ void collect_cell(SweepPlan& plan, Slot& slot, int status, std::size_t done) {
   std::stringstream ss;
   ss << in.rdbuf();
   c.summary_json = ss.str();
+  if (status != 0) c.error = first_error(plan.out / (c.name + ".log"));
+  const bool expected = failure_expected(plan, c);
   spdlog::info("[{}/{}] {} {}", done, plan.cells.size(), c.name,
-               status == 0 ? "ok"
-                           : "FAILED (" + ChildProcess::describe_status(status) + "), see " +
+               status == 0 ? (expected ? "ran to the end, but it is expected to fail" : "ok")
+                           : std::string(expected ? "failed as expected" : "FAILED") + " (" +
+                                 ChildProcess::describe_status(status) + "): " + c.error + "; see " +
                                  (plan.out / (c.name + ".log")).string());
   slot.child.reset();
 }

@@ -37,11 +37,12 @@ const toml::table& section(const toml::table& t, const char* name, const std::st
 }
 
 void check_sweep_keys(const toml::table& sweep, const std::string& path) {
-  static const std::set<std::string> known = {"base", "out", "jobs", "interfaces", "tables", "name", "set"};
+  static const std::set<std::string> known = {"base",   "out", "jobs",    "interfaces",    "tables",
+                                              "name",   "set", "metrics", "expect_failure"};
   for (const auto& [k, v] : sweep)
     if (!known.count(std::string(k.str())))
       throw SweepError(path + ": unknown key sweep." + std::string(k.str()) +
-                       " (known: base, out, jobs, interfaces, tables, set)");
+                       " (known: base, out, jobs, interfaces, tables, set, metrics, expect_failure)");
 }
 
 std::vector<SweepAxis> read_axes(const toml::table& grid, const std::string& path) {
@@ -61,6 +62,36 @@ std::vector<SweepAxis> read_axes(const toml::table& grid, const std::string& pat
 }
 
 }  // namespace
+
+const std::vector<std::string> kDefaultMetrics = {"peak_normal_force_n", "bounces", "force_mean_n",
+                                                  "force_rms_error_n", "xi_estimate", "removed_volume_m3",
+                                                  "cycles", "overruns", "wall_s"};
+
+std::vector<std::string> strings(const toml::node_view<const toml::node>& v, const std::string& what,
+                                 const std::string& path) {
+  std::vector<std::string> out;
+  if (!v) return out;
+  const auto* arr = v.as_array();
+  if (!arr) throw SweepError(path + ": " + what + " must be an array of strings");
+  for (const auto& n : *arr) {
+    const auto s = n.value<std::string>();
+    if (!s) throw SweepError(path + ": " + what + " must be an array of strings");
+    out.push_back(*s);
+  }
+  return out;
+}
+
+// A scenario axis's values become paths next to the sweep file; each must exist.
+void resolve_scenarios(std::vector<SweepAxis>& axes, const std::string& path) {
+  for (auto& a : axes) {
+    if (a.key != kScenarioAxis) continue;
+    for (auto& v : a.values) {
+      if (v.size() < 2 || v.front() != '"') throw SweepError(path + ": grid.scenario values must be file names");
+      const fs::path file = fs::path(path).parent_path() / v.substr(1, v.size() - 2);
+      if (!fs::exists(file)) throw SweepError(path + ": grid.scenario: no file " + file.string());
+    }
+  }
+}
 
 std::vector<SweepCell> expand_grid(const std::vector<SweepAxis>& axes) {
   std::vector<SweepCell> cells(1);
@@ -90,9 +121,12 @@ SweepPlan load_sweep_plan(const SweepOptions& opt) {
   const auto& grid = section(t, "grid", opt.sweep_path);
   check_sweep_keys(sweep, opt.sweep_path);
   const auto base_rel = sweep["base"].value<std::string>();
-  if (!base_rel) throw SweepError(opt.sweep_path + ": sweep.base (the scenario file to vary) is missing");
+  const bool scenario_axis = grid.contains(kScenarioAxis);
+  if (!base_rel && !scenario_axis)
+    throw SweepError(opt.sweep_path + ": sweep.base (the scenario file to vary) is missing (or give grid.scenario)");
   SweepPlan plan;
-  plan.base = (fs::path(opt.sweep_path).parent_path() / *base_rel).string();
+  plan.sweep_dir = fs::path(opt.sweep_path).parent_path();
+  if (base_rel) plan.base = (plan.sweep_dir / *base_rel).string();
   plan.out = !opt.out_dir.empty() ? fs::path(opt.out_dir) : fs::path(sweep["out"].value_or<std::string>("out/sweep"));
   plan.jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(sweep["jobs"].value_or<long long>(2));
   if (const auto* arr = sweep["interfaces"].as_array())
@@ -103,14 +137,31 @@ SweepPlan load_sweep_plan(const SweepOptions& opt) {
   if (const auto* s = sweep["set"].as_table())
     for (const auto& [k, v] : *s) plan.fixed.push_back(std::string(k.str()) + "=" + toml_value(v));
   plan.axes = read_axes(grid, opt.sweep_path);
+  resolve_scenarios(plan.axes, opt.sweep_path);
   plan.cells = expand_grid(plan.axes);
   plan.tables = sweep["tables"].value_or<std::string>("");
+  plan.metrics = strings(sweep["metrics"], "sweep.metrics", opt.sweep_path);
+  if (plan.metrics.empty()) plan.metrics = kDefaultMetrics;
+  plan.expect_failure = strings(sweep["expect_failure"], "sweep.expect_failure", opt.sweep_path);
   return plan;
+}
+
+std::string cell_scenario(const SweepPlan& plan, const SweepCell& cell) {
+  for (const auto& [k, v] : cell.settings)
+    if (k == kScenarioAxis) return (plan.sweep_dir / v.substr(1, v.size() - 2)).string();
+  return plan.base;
+}
+
+bool failure_expected(const SweepPlan& plan, const SweepCell& cell) {
+  for (const auto& e : plan.expect_failure)
+    for (const auto& [k, v] : cell.settings)
+      if (v == e || v == "\"" + e + "\"") return true;
+  return false;
 }
 
 std::vector<std::string> cell_run_argv(const SweepPlan& plan, const SweepCell& cell, const std::string& hil_bin,
                                        const std::string& bus, const std::string& interface) {
-  std::vector<std::string> argv = {hil_bin, "run", plan.base};
+  std::vector<std::string> argv = {hil_bin, "run", cell_scenario(plan, cell)};
   if (bus == "loopback") {
     argv.insert(argv.end(), {"--bus", "loopback"});
   } else {
@@ -118,7 +169,8 @@ std::vector<std::string> cell_run_argv(const SweepPlan& plan, const SweepCell& c
   }
   argv.insert(argv.end(), {"--out", (plan.out / cell.name).string(), "--no-progress"});
   for (const auto& f : plan.fixed) argv.insert(argv.end(), {"--set", f});
-  for (const auto& [k, v] : cell.settings) argv.insert(argv.end(), {"--set", k + "=" + v});
+  for (const auto& [k, v] : cell.settings)
+    if (k != kScenarioAxis) argv.insert(argv.end(), {"--set", k + "=" + v});
   return argv;
 }
 
@@ -138,9 +190,24 @@ std::string json_field(const std::string& json, const std::string& key) {
 }
 
 namespace {
-const std::vector<std::string> kMetrics = {"peak_normal_force_n", "bounces", "force_mean_n",
-                                           "force_rms_error_n", "xi_estimate", "removed_volume_m3",
-                                           "cycles", "overruns", "wall_s"};
+// A markdown cell's text: pipes escaped, one line.
+std::string md_cell(std::string s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '|') o += "\\|";
+    else if (c != '\n') o.push_back(c);
+  }
+  return o;
+}
+
+// A CSV field, quoted (RFC 4180) when it holds a comma, e.g. an array
+// "[1.9, 2.7]" or an error message; a TOML string "\"normal\"" stays as is.
+std::string csv_field(const std::string& s) {
+  if (s.find(',') == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
 
 void write_headers(const SweepPlan& plan, std::ostream& csv, std::ostream& md) {
   for (const auto& a : plan.axes) csv << a.key << ",";
@@ -148,32 +215,40 @@ void write_headers(const SweepPlan& plan, std::ostream& csv, std::ostream& md) {
   md << "| ";
   for (const auto& a : plan.axes) md << a.key << " | ";
   md << "status |";
-  for (const auto& m : kMetrics) { csv << "," << m; md << " " << m << " |"; }
-  csv << "\n";
-  md << "\n|";
-  for (std::size_t i = 0; i < plan.axes.size() + 1 + kMetrics.size(); ++i) md << "---|";
+  for (const auto& m : plan.metrics) { csv << "," << m; md << " " << m << " |"; }
+  csv << ",error\n";
+  md << " error |\n|";
+  for (std::size_t i = 0; i < plan.axes.size() + 2 + plan.metrics.size(); ++i) md << "---|";
   md << "\n";
 }
 
-CellResult write_row(const SweepCell& c, std::ostream& csv, std::ostream& md) {
+// "ok", "failed", "failed as expected" or "ran, expected to fail".
+std::string cell_status(const SweepPlan& plan, const SweepCell& c) {
+  const bool expected = failure_expected(plan, c);
+  if (c.status == 0) return expected ? "ran, expected to fail" : "ok";
+  return expected ? "failed as expected" : "failed";
+}
+
+CellResult write_row(const SweepPlan& plan, const SweepCell& c, std::ostream& csv, std::ostream& md) {
   md << "| ";
   CellResult r;
   for (const auto& [k, v] : c.settings) {
-    csv << v << ",";
+    csv << csv_field(v) << ",";
     md << v << " | ";
     r.settings[k] = v;
   }
-  csv << (c.status == 0 ? "ok" : "failed");
-  md << (c.status == 0 ? "ok" : "**failed**") << " |";
-  for (const auto& m : kMetrics) {
+  const std::string status = cell_status(plan, c);
+  csv << status;
+  md << (status == "ok" || status == "failed as expected" ? status : "**" + status + "**") << " |";
+  for (const auto& m : plan.metrics) {
     const auto v = json_field(c.summary_json, m);
-    csv << "," << v;
+    csv << "," << csv_field(v);
     md << " " << v << " |";
     r.metrics[m] = v;
   }
   r.ok = c.status == 0;
-  csv << "\n";
-  md << "\n";
+  csv << "," << csv_field(c.error) << "\n";
+  md << " " << md_cell(c.error) << " |\n";
   return r;
 }
 }  // namespace
@@ -185,8 +260,8 @@ int write_sweep_results(const SweepPlan& plan) {
   int failed = 0;
   std::vector<CellResult> results;
   for (const auto& c : plan.cells) {
-    results.push_back(write_row(c, csv, md));
-    failed += c.status != 0;
+    results.push_back(write_row(plan, c, csv, md));
+    failed += (c.status != 0) != failure_expected(plan, c);
   }
   if (plan.tables == "pagilla") write_pagilla_tables(results, plan.out.string());
   return failed;

@@ -23,15 +23,21 @@ struct SweepAxis {
   std::vector<std::string> values;  ///< TOML syntax
 };
 
+/// The grid key whose values are scenario files (relative to the sweep
+/// file) instead of a setting: each cell runs its own scenario.
+inline constexpr const char* kScenarioAxis = "scenario";
+
 struct SweepCell {
   std::vector<std::pair<std::string, std::string>> settings;  ///< {key, TOML value}, one per axis
   std::string name;                 ///< folder name: "zeta_m-0.001__rigidity-_high_"
   int status = -1;                  ///< exit status of its `hil run` (-1: not run)
   std::string summary_json;         ///< its summary.json ("" if none)
+  std::string error;                ///< a failed run's first error line (from its log)
 };
 
 struct SweepPlan {
-  std::string base;                  ///< scenario file every cell varies
+  std::string base;                  ///< scenario file every cell varies ("" with a scenario axis)
+  std::filesystem::path sweep_dir;   ///< the sweep file's folder (scenario files are relative to it)
   std::filesystem::path out;         ///< output folder
   int jobs = 1;                      ///< cells at once
   std::vector<std::string> interfaces;  ///< vcan: cell slot s runs on interfaces[s]
@@ -39,7 +45,17 @@ struct SweepPlan {
   std::vector<SweepAxis> axes;
   std::vector<SweepCell> cells;      ///< the grid's cartesian product
   std::string tables;                ///< sweep.tables ("pagilla" or "")
+  std::vector<std::string> metrics;  ///< sweep.metrics: the summary keys of the results' columns
+  /// sweep.expect_failure: cells (by a setting's TOML value, e.g. the
+  /// scenario file) that must fail; they do not count as failed, and count
+  /// as failed if they run to the end.
+  std::vector<std::string> expect_failure;
 };
+
+/// Whether `cell` is one of plan.expect_failure.
+bool failure_expected(const SweepPlan& plan, const SweepCell& cell);
+/// The scenario file `cell` runs: its kScenarioAxis value or plan.base.
+std::string cell_scenario(const SweepPlan& plan, const SweepCell& cell);
 
 /// Reads the sweep file and builds the plan; options' out_dir, jobs and bus
 /// take precedence over the file (over loopback, jobs is not limited by the

@@ -97,3 +97,50 @@ TEST(SweepPlan, ResultsTableHasOneRowPerCellWithItsMetrics) {
   EXPECT_EQ(json_field(plan.cells[0].summary_json, "max_abs_torque_nm"), "[1, 2]");
   EXPECT_EQ(json_field(plan.cells[0].summary_json, "nothing"), "");
 }
+
+// A grid over scenario files (each cell runs its own, no --set for it), the
+// results' own columns, and a cell that must fail: it does not count as
+// failed, and a run that should have failed but did not does.
+TEST(SweepPlan, AScenarioAxisWithItsOwnColumnsAndAnExpectedFailure) {
+  const auto dir = write_sweep("a.toml", "").parent_path();
+  std::ofstream(dir / "b.toml") << "";
+  SweepOptions opt;
+  opt.sweep_path = write_sweep("scen.toml",
+                               "[sweep]\nout = \"x\"\nexpect_failure = [\"b.toml\"]\n"
+                               "metrics = [\"force_mean_n\", \"max_abs_torque_nm\"]\n"
+                               "[grid]\nscenario = [\"a.toml\", \"b.toml\"]\n")
+                       .string();
+  opt.out_dir = (dir / "scen_results").string();
+  SweepPlan plan = load_sweep_plan(opt);
+  ASSERT_EQ(plan.cells.size(), 2u);
+  EXPECT_EQ(plan.metrics, (std::vector<std::string>{"force_mean_n", "max_abs_torque_nm"}));
+  const auto argv = cell_run_argv(plan, plan.cells[1], "hil", "loopback", "");
+  EXPECT_EQ(argv[2], (dir / "b.toml").string());
+  for (const auto& a : argv) EXPECT_EQ(a.find("scenario="), std::string::npos) << a;
+  EXPECT_FALSE(failure_expected(plan, plan.cells[0]));
+  EXPECT_TRUE(failure_expected(plan, plan.cells[1]));
+  fs::create_directories(plan.out);
+  plan.cells[0].status = 0;
+  plan.cells[0].summary_json = "{\n  \"force_mean_n\": 5.0,\n  \"max_abs_torque_nm\": [1.9, 2.7],\n}";
+  plan.cells[1].status = 1;
+  plan.cells[1].error = "the law stopped the task: sustained torque saturation, check the lift";
+  EXPECT_EQ(write_sweep_results(plan), 0);
+  std::ifstream csv(plan.out / "results.csv");
+  std::string header, row0, row1;
+  std::getline(csv, header);
+  std::getline(csv, row0);
+  std::getline(csv, row1);
+  EXPECT_EQ(header, "scenario,status,force_mean_n,max_abs_torque_nm,error");
+  EXPECT_EQ(row0, "\"a.toml\",ok,5.0,\"[1.9, 2.7]\",");
+  EXPECT_EQ(row1, "\"b.toml\",failed as expected,,,\"the law stopped the task: sustained torque saturation, check the lift\"");
+  plan.cells[1].status = 0;  // it should have failed
+  EXPECT_EQ(write_sweep_results(plan), 1);
+  // A scenario that does not exist is named.
+  opt.sweep_path = write_sweep("scen_bad.toml", "[sweep]\nout = \"x\"\n[grid]\nscenario = [\"nope.toml\"]\n").string();
+  try {
+    load_sweep_plan(opt);
+    FAIL() << "no error";
+  } catch (const SweepError& e) {
+    EXPECT_NE(std::string(e.what()).find("nope.toml"), std::string::npos) << e.what();
+  }
+}
