@@ -95,6 +95,15 @@ std::string physics_only(std::string json) {
 
 const std::string kShort = kSrc + "/tests/hil/short_following.toml";
 
+// TPDO2 frames of drives 1 and 2 in a recorded bus log.
+int tpdo2_frames(const fs::path& bus_log) {
+  std::ifstream bus(bus_log);
+  int n = 0;
+  for (std::string line; std::getline(bus, line);)
+    if (line.find(" 281#") != std::string::npos || line.find(" 282#") != std::string::npos) ++n;
+  return n;
+}
+
 }  // namespace
 
 TEST(HilRun, SurfaceFollowingRegulatesTheNormalForce) {
@@ -113,19 +122,12 @@ TEST(HilRun, SurfaceFollowingRegulatesTheNormalForce) {
   EXPECT_GT(number(json, "peak_normal_force_n"), 40.0) << json;
   // 6 s task + 25 tare cycles at 4 ms.
   EXPECT_EQ(number(json, "cycles"), 1500.0 + 25.0) << json;
-  // Bus: SYNC + READ_SG + 2 TPDO1 + 2 sensor replies + 2 RPDO1 at least.
-  EXPECT_GE(number(json, "bits_per_cycle"), 55.0 + 55.0 + 2 * 135.0 + 135.0 + 115.0 + 2 * 95.0);
-  // TPDO2 {statusword, torque actual} goes out on a statusword change only,
-  // not with every new torque value: a handful per drive (the enable walk,
-  // the shutdown), not one per cycle.
-  {
-    std::ifstream bus(out / "bus.log");
-    std::string line;
-    int tpdo2 = 0;
-    while (std::getline(bus, line))
-      if (line.find(" 281#") != std::string::npos || line.find(" 282#") != std::string::npos) ++tpdo2;
-    EXPECT_LT(tpdo2, 30) << "TPDO2 frames in bus.log";
-  }
+  // Bus: SYNC + READ_SG + 2 TPDO1 + 2 TPDO2 + 2 sensor replies + 2 RPDO1 at least.
+  EXPECT_GE(number(json, "bits_per_cycle"), 55.0 + 55.0 + 2 * 135.0 + 2 * 95.0 + 135.0 + 115.0 + 2 * 95.0);
+  // In lockstep the drives send TPDO2 {statusword, torque actual} with every
+  // SYNC (transmission type 1, hil/controller/bus_setup.cpp), so the enable
+  // walk sees each SYNC's state: one per drive and cycle at least.
+  EXPECT_GE(tpdo2_frames(out / "bus.log"), 2 * 1525) << "TPDO2 frames in bus.log";
   for (const char* f : {"controller.csv", "truth.csv", "bus.log", "scenario.toml"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   // The recorded bus log is candump -l text that candump's parsers accept.
@@ -258,6 +260,10 @@ TEST(HilRun, RealtimeRunAgainstThePlantReportsItsOverruns) {
               overruns, number(json, "peak_normal_force_n"), number(json, "bounces"));
   // The controller said so too.
   EXPECT_NE(read_file(out / "controller.log").find("overruns"), std::string::npos);
+  // In realtime TPDO2 goes out on a statusword change only (transmission
+  // type 255, as on the lab's bus), not with every torque: a handful per
+  // drive (the enable walk, the shutdown), not one per cycle.
+  EXPECT_LT(tpdo2_frames(out / "bus.log"), 30) << "TPDO2 frames in bus.log";
 }
 
 // The realtime pacing against two drive-emu processes and an ft-emu (light
