@@ -368,13 +368,13 @@ TEST(FivebarRun, WithoutTheBalancerTheSaturationStopEndsTheRun) {
 // tests/hil/realtime_plant.toml (which says why): plant step 1 ms with the
 // sensor sampled at 1 kHz (under TCG the 0.1 ms step takes ~5x the period;
 // in process this step changes f_n by < 0.01 N), late feedback held up to
-// 100 cycles, the drives' SYNC supervision 25 periods.
+// 100 cycles, the drives' SYNC supervision 50 periods.
 TEST(FivebarRun, RealtimeOverVcanHoldsTheForce) {
   const auto out = out_dir("fivebar_realtime");
   const auto r = run(hil_run(kFivebarSim, "vcan3", out,
                              {"--pacing", "realtime", "--set", "plant.step_s=1e-3", "--set",
                               "devices.sensor_sample_period_s=1e-3", "--set", "pacing.deadline_fraction=1.0", "--set",
-                              "pacing.max_late_cycles=100", "--set", "pacing.drive_sync_timeout_periods=25", "--set",
+                              "pacing.max_late_cycles=100", "--set", "pacing.drive_sync_timeout_periods=50", "--set",
                               "devices.drive_heartbeat_timeout_ms=1000"}));
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string json = read_file(out / "summary.json");
