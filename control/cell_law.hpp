@@ -35,6 +35,13 @@ struct CellMeasurement {
   std::size_t joints = 0;   ///< actuated joints measured
   std::array<double, kMaxJoints> q_rad{};       ///< joint positions [rad] (motor encoders)
   std::array<double, kMaxJoints> qdot_rad_s{};  ///< joint velocities [rad/s]
+  /// Load-side (link) encoders, for cells whose joints are elastic (a
+  /// second encoder after the transmission; ElasticImpedanceLaw): link
+  /// positions and velocities, valid when has_load_side. The rigid cells
+  /// leave them unset; q_rad/qdot_rad_s stay the motor side.
+  bool has_load_side = false;
+  std::array<double, kMaxJoints> q_load_rad{};       ///< link positions [rad] (load-side encoders)
+  std::array<double, kMaxJoints> qdot_load_rad_s{};  ///< link velocities [rad/s]
   Vector3 force_S_n = Vector3::Zero();    ///< force on the tool, sensor frame S [N]
   Vector3 torque_S_nm = Vector3::Zero();  ///< torque about the sensor origin, in S [N·m]
 };
