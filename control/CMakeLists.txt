@@ -1,4 +1,4 @@
-# hil::control — pure control math (Pagilla & Yu 2001; Uddin & Nasu five-bar): kinematics, dynamics,
+# hil::control — pure control math (Pagilla & Yu 2001; Uddin & Nasu five-bar; Barasuol et al. elastic joints): kinematics, dynamics,
 # constraint, trajectory, laws, supervisor, controller. No I/O, no clocks;
 # links Eigen only (nothing of ours).
 add_library(hil_control
@@ -10,7 +10,9 @@ add_library(hil_control
   fivebar_kinematics.cpp
   fivebar_law.cpp
   constrained_motion_law.cpp
+  elastic_arm_model.cpp
   pagilla_law.cpp
+  smooth_trajectory.cpp
   gain_checks.cpp
   phase_supervisor.cpp
   straight_constraint.cpp

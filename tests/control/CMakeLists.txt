@@ -13,8 +13,10 @@ add_executable(control_unit_tests
   fivebar_kinematics_test.cpp
   fivebar_law_test.cpp
   constrained_motion_law_test.cpp
+  elastic_arm_model_test.cpp
   pagilla_law_test.cpp
   phase_supervisor_test.cpp
+  smooth_trajectory_test.cpp
   straight_constraint_test.cpp
   surface_finishing_controller_test.cpp
   task_trajectory_test.cpp
