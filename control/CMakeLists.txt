@@ -11,6 +11,7 @@ add_library(hil_control
   fivebar_law.cpp
   constrained_motion_law.cpp
   elastic_arm_model.cpp
+  elastic_gain_preconditions.cpp
   pagilla_law.cpp
   smooth_trajectory.cpp
   gain_checks.cpp

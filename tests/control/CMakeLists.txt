@@ -14,6 +14,7 @@ add_executable(control_unit_tests
   fivebar_law_test.cpp
   constrained_motion_law_test.cpp
   elastic_arm_model_test.cpp
+  elastic_gain_preconditions_test.cpp
   pagilla_law_test.cpp
   phase_supervisor_test.cpp
   smooth_trajectory_test.cpp
