@@ -12,6 +12,7 @@ add_library(hil_control
   constrained_motion_law.cpp
   elastic_arm_model.cpp
   elastic_gain_preconditions.cpp
+  elastic_impedance_law.cpp
   pagilla_law.cpp
   smooth_trajectory.cpp
   gain_checks.cpp

@@ -1,6 +1,6 @@
 # Unit tests of hil::control against an in-test rigid model (rigid_arm_sim.hpp):
 # no CAN, no ODE.
-add_library(control_test_support INTERFACE)  # tests/control/rigid_arm_sim.hpp, fivebar_sim.hpp
+add_library(control_test_support INTERFACE)  # tests/control/rigid_arm_sim.hpp, fivebar_sim.hpp, elastic_arm_sim.hpp
 hil_library_includes(control_test_support tests/control)
 target_link_libraries(control_test_support INTERFACE hil::control Eigen3::Eigen)
 
@@ -15,6 +15,7 @@ add_executable(control_unit_tests
   constrained_motion_law_test.cpp
   elastic_arm_model_test.cpp
   elastic_gain_preconditions_test.cpp
+  elastic_impedance_law_test.cpp
   pagilla_law_test.cpp
   phase_supervisor_test.cpp
   smooth_trajectory_test.cpp

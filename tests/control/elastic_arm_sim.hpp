@@ -1,0 +1,81 @@
+#pragma once
+// In-test elastic-joint arm (no CAN, no ODE): Eq. 1–3 of Barasuol et al.
+// with the plant's own (true) parameters, in the link-side-referred form
+//   B(q1) q̈1 + C q̇1 + g1 = K (q2 − q1),   J q̈2 + K (q2 − q1) = u
+// in free space (no contact). RK4 at 0.1 ms (the springs' mode is near
+// 300 rad/s). The measurement carries the motor encoders (q2, q̇2) and the
+// load-side encoders (q1, q̇1) when asked to.
+
+#include <algorithm>
+#include <cmath>
+
+#include "control/cell_law.hpp"
+#include "control/elastic_arm_model.hpp"
+
+namespace hil::control::testing {
+
+class ElasticArmSim {
+ public:
+  explicit ElasticArmSim(const ElasticArmParams& truth, double step_s = 1e-4) : model_(truth), h_(step_s) {}
+
+  Vector2 q1 = Vector2::Zero(), q1d = Vector2::Zero(), q2 = Vector2::Zero(), q2d = Vector2::Zero();
+
+  const ElasticArmModel& model() const { return model_; }
+
+  /// At rest at link angles q, the springs holding gravity (z = K⁻¹ g1).
+  void rest_at(const Vector2& q) {
+    q1 = q;
+    q2 = q + model_.gravity(q).cwiseQuotient(model_.params().stiffness_nm_rad);
+    q1d.setZero();
+    q2d.setZero();
+  }
+
+  struct Deriv {
+    Vector2 q1, q1d, q2, q2d;
+  };
+
+  Deriv f(const Vector2& a, const Vector2& ad, const Vector2& b, const Vector2& bd, const Vector2& u) const {
+    const Vector2 z = b - a;
+    return {ad, model_.link_acceleration(a, ad, z),
+            bd, (u - model_.spring_torque(z)).cwiseQuotient(model_.rotor_inertia().diagonal())};
+  }
+
+  void integrate(const Vector2& u, double duration_s) {
+    const int n = std::max(1, static_cast<int>(std::lround(duration_s / h_)));
+    const double h = duration_s / n;
+    for (int i = 0; i < n; ++i) {
+      const Deriv k1 = f(q1, q1d, q2, q2d, u);
+      const Deriv k2 = f(q1 + 0.5 * h * k1.q1, q1d + 0.5 * h * k1.q1d, q2 + 0.5 * h * k1.q2, q2d + 0.5 * h * k1.q2d, u);
+      const Deriv k3 = f(q1 + 0.5 * h * k2.q1, q1d + 0.5 * h * k2.q1d, q2 + 0.5 * h * k2.q2, q2d + 0.5 * h * k2.q2d, u);
+      const Deriv k4 = f(q1 + h * k3.q1, q1d + h * k3.q1d, q2 + h * k3.q2, q2d + h * k3.q2d, u);
+      q1 += h / 6.0 * (k1.q1 + 2.0 * k2.q1 + 2.0 * k3.q1 + k4.q1);
+      q1d += h / 6.0 * (k1.q1d + 2.0 * k2.q1d + 2.0 * k3.q1d + k4.q1d);
+      q2 += h / 6.0 * (k1.q2 + 2.0 * k2.q2 + 2.0 * k3.q2 + k4.q2);
+      q2d += h / 6.0 * (k1.q2d + 2.0 * k2.q2d + 2.0 * k3.q2d + k4.q2d);
+    }
+  }
+
+  /// The tool tip (the true, load-side one).
+  Vector2 tip() const { return model_.kinematics().forward(q1); }
+
+  CellMeasurement measure(double t_s, double period_s, bool load_side = true) const {
+    CellMeasurement m;
+    m.t_s = t_s;
+    m.period_s = period_s;
+    m.joints = 2;
+    for (int i = 0; i < 2; ++i) {
+      m.q_rad[i] = q2[i];
+      m.qdot_rad_s[i] = q2d[i];
+      m.q_load_rad[i] = q1[i];
+      m.qdot_load_rad_s[i] = q1d[i];
+    }
+    m.has_load_side = load_side;
+    return m;
+  }
+
+ private:
+  ElasticArmModel model_;
+  double h_;
+};
+
+}  // namespace hil::control::testing
