@@ -176,8 +176,8 @@ TEST(ElasticImpedanceLaw, ICRMLeavesTheSpringsDeflectionAsAStaticError) {
   // I.C.R.M. puts the motors where the links should be: the tip sags by J_A K⁻¹ g1.
   const Vector2 q = b.q1;
   const Vector2 sag = b.model().kinematics().jacobian(q) * b.model().gravity(q).cwiseQuotient(b.model().params().stiffness_nm_rad);
-  std::printf("static error: I.C. %.2e mm, I.C.R.M. %.4f mm (J K^-1 g = %.4f mm)\n", 1e3 * e_ic, 1e3 * e_icrm,
-              1e3 * sag.norm());
+  std::printf("static error: I.C. %.2e mm, I.C.R.M. %.4f mm (J K^-1 g = %.4f mm); I.C.R.M. max tracking error %.3f mm\n",
+              1e3 * e_ic, 1e3 * e_icrm, 1e3 * sag.norm(), 1e3 * max_error(rb, 0.3, 0.3 + icrm.trajectory().duration_s()));
   EXPECT_GT(e_icrm, 5.0 * e_ic);
   EXPECT_NEAR(e_icrm, sag.norm(), 0.3 * sag.norm());
 }
