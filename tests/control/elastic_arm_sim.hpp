@@ -2,9 +2,12 @@
 // In-test elastic-joint arm (no CAN, no ODE): Eq. 1–3 of Barasuol et al.
 // with the plant's own (true) parameters, in the link-side-referred form
 //   B(q1) q̈1 + C q̇1 + g1 = K (q2 − q1),   J q̈2 + K (q2 − q1) = u
-// in free space (no contact). RK4 at 0.1 ms (the springs' mode is near
-// 300 rad/s). The measurement carries the motor encoders (q2, q̇2) and the
-// load-side encoders (q1, q̇1) when asked to.
+// with J_Aᵀ f added to the links for an optional spring–damper floor
+// y = floor_y_m (below the tool; f = (0, k d − c ẏ)⁺ while the tip is d > 0
+// below it). RK4 at 0.1 ms (the springs' mode is near 300 rad/s). The
+// measurement carries the motor encoders (q2, q̇2), the load-side encoders
+// (q1, q̇1) when asked to, and the floor's force on the tool in the sensor
+// frame S on link 2 (x axis at q11 + q12 + mount in W).
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +25,18 @@ class ElasticArmSim {
 
   const ElasticArmModel& model() const { return model_; }
 
+  bool floor = false;
+  double floor_y_m = 0.0, floor_k_n_m = 1.0e5, floor_c_n_s_m = 200.0;
+  double sensor_mount_angle_rad = 0.0;
+
+  /// The floor's force on the tool, W.
+  Vector2 contact_force(const Vector2& a, const Vector2& ad) const {
+    if (!floor) return Vector2::Zero();
+    const Vector2 x = model_.kinematics().forward(a), v = model_.kinematics().jacobian(a) * ad;
+    const double d = floor_y_m - x[1];
+    return d > 0.0 ? Vector2(0.0, std::max(0.0, floor_k_n_m * d - floor_c_n_s_m * v[1])) : Vector2::Zero();
+  }
+
   /// At rest at link angles q, the springs holding gravity (z = K⁻¹ g1).
   void rest_at(const Vector2& q) {
     q1 = q;
@@ -36,7 +51,7 @@ class ElasticArmSim {
 
   Deriv f(const Vector2& a, const Vector2& ad, const Vector2& b, const Vector2& bd, const Vector2& u) const {
     const Vector2 z = b - a;
-    return {ad, model_.link_acceleration(a, ad, z),
+    return {ad, model_.link_acceleration(a, ad, z, contact_force(a, ad)),
             bd, (u - model_.spring_torque(z)).cwiseQuotient(model_.rotor_inertia().diagonal())};
   }
 
@@ -70,6 +85,9 @@ class ElasticArmSim {
       m.qdot_load_rad_s[i] = q1d[i];
     }
     m.has_load_side = load_side;
+    const Vector2 f = contact_force(q1, q1d);
+    const double th = q1[0] + q1[1] + sensor_mount_angle_rad, c = std::cos(th), sn = std::sin(th);
+    m.force_S_n = Vector3(c * f[0] + sn * f[1], -sn * f[0] + c * f[1], 0.0);  // R(−θ) f
     return m;
   }
 

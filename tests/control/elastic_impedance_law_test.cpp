@@ -199,6 +199,38 @@ TEST(ElasticImpedanceLaw, ICRMsStaticErrorGrowsWithTheReach) {
   EXPECT_GT(err[1], 2.0 * err[0]);
 }
 
+TEST(ElasticImpedanceLaw, PressingOnAFloorTheImpedanceHoldsKmXTildeEqualsH) {
+  // Static Eq. 12: K_m x̃ = h, h = −f the force the tool exerts. A floor
+  // (k = 1e5 N/m) 2 mm above the line's end: the tip stops on it with
+  // d = 2 mm · K_m/(K_m + k) and presses f_y = k d = 33.3 N with I.C.;
+  // I.C.R.M. presses harder by its sag. The sensor is mounted at 0.4 rad.
+  for (ElasticLawMode mode : {ElasticLawMode::kElastic, ElasticLawMode::kRigidModel}) {
+    ElasticImpedanceLawConfig c = config(mode);
+    c.sensor_mount_angle_rad = 0.4;
+    ElasticImpedanceLaw law(c);
+    ElasticArmSim sim = start_sim(law, truth());
+    sim.floor = true;
+    sim.floor_y_m = c.path_end_m[1] + 0.002;
+    sim.sensor_mount_angle_rad = 0.4;
+    const LawRun r = run(law, sim, law.task_duration_s(), mode == ElasticLawMode::kElastic);
+    for (const auto& cmd : r.cmds) ASSERT_EQ(cmd.status, LawStatus::kOk);
+    const double k = sim.floor_k_n_m, k_m = c.impedance.k_m_n_m[1];
+    const double f_expected = k * 0.002 * k_m / (k_m + k);
+    const double f_y = r.cmds.back().signals[signal_index(law, "f_y_n")];
+    const double e_y = r.cmds.back().signals[signal_index(law, "e_y_m")];
+    std::printf("%s on the floor: f_y = %.2f N (expected %.2f N), x~_y = %.4f mm (h/K_m = %.4f mm)\n",
+                mode == ElasticLawMode::kElastic ? "I.C." : "I.C.R.M.", f_y, f_expected, 1e3 * e_y, -1e3 * f_y / k_m);
+    EXPECT_NEAR(r.cmds.back().signals[signal_index(law, "f_x_n")], 0.0, 0.05);
+    if (mode == ElasticLawMode::kElastic) {
+      EXPECT_NEAR(f_y, f_expected, 0.05);
+      EXPECT_NEAR(e_y, -f_y / k_m, 2e-6);
+    } else {  // the springs' sag (~0.3 mm down here) presses it deeper: ~ +4.6 N
+      EXPECT_GT(f_y, f_expected + 2.0);
+      EXPECT_LT(f_y, f_expected + 8.0);
+    }
+  }
+}
+
 TEST(ElasticImpedanceLaw, StiffnessErrorLeavesAStaticErrorToIC) {
   // The paper's caveat (Sec. 6): I.C. compensates K with its model of K. The
   // springs 3 % stiffer than modelled: z_d's torque is delivered 3 % too
