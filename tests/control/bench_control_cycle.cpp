@@ -5,11 +5,15 @@
 // Uddin & Nasu Eq. 13: blend trajectory, kinematics, dynamics M, H, G, F_f,
 // the force loop) in its hybrid phase with the default configuration
 // (hil/scenarios/fivebar_simulation.toml's task).
+// BM_ElasticLawStep/0: one cycle of ElasticImpedanceLaw in I.C. (Barasuol et
+// al.: z_d of Eq. 9 and its jet derivatives, the rotor loop Eq. 13-15)
+// mid-line with a contact force; /1: the same in I.C.R.M.
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 
+#include "control/elastic_impedance_law.hpp"
 #include "control/fivebar_law.hpp"
 #include "control/surface_finishing_controller.hpp"
 
@@ -134,6 +138,39 @@ void BM_FivebarLawStep(benchmark::State& state) {
   state.SetLabel(c.phase);
 }
 BENCHMARK(BM_FivebarLawStep);
+
+void BM_ElasticLawStep(benchmark::State& state) {
+  ElasticImpedanceLawConfig cfg;
+  cfg.mode = state.range(0) == 0 ? ElasticLawMode::kElastic : ElasticLawMode::kRigidModel;
+  ElasticImpedanceLaw law{cfg};
+  const double t = cfg.settle_s + 0.5 * law.trajectory().duration_s();
+  Vector2 q;
+  if (!law.model().kinematics().inverse(law.trajectory().sample(t - cfg.settle_s).p_m, Elbow::kPositive, q)) {
+    state.SkipWithError("mid-line point not reachable");
+    return;
+  }
+  const Vector2 z = law.model().gravity(q).cwiseQuotient(cfg.model.stiffness_nm_rad);
+  CellMeasurement m;
+  m.t_s = t;
+  m.period_s = 0.0005;
+  m.joints = 2;
+  m.has_load_side = true;
+  for (int i = 0; i < 2; ++i) {
+    m.q_load_rad[i] = q[i];
+    m.qdot_load_rad_s[i] = 0.01 * (i == 0 ? 1 : -1);
+    m.q_rad[i] = q[i] + z[i];
+    m.qdot_rad_s[i] = m.qdot_load_rad_s[i];
+  }
+  m.force_S_n = Vector3(5.0, 20.0, 0.0);
+  CellCommand c;
+  for (auto _ : state) {
+    c = law.step(m);
+    benchmark::DoNotOptimize(c);
+  }
+  if (c.status != LawStatus::kOk) state.SkipWithError("the law did not step normally");
+  state.SetLabel(cfg.mode == ElasticLawMode::kElastic ? "I.C." : "I.C.R.M.");
+}
+BENCHMARK(BM_ElasticLawStep)->Arg(0)->Arg(1);
 
 }  // namespace
 }  // namespace hil::control
