@@ -41,9 +41,9 @@ void ElasticImpedanceLawConfig::validate() const {
   model.validate();
   impedance.validate();
   rotor.validate();
-  for (const auto& [nm, v] : {std::pair{"settle_s", settle_s}, std::pair{"hold_s", hold_s},
-                              std::pair{"sensor_mount_angle_rad", std::abs(sensor_mount_angle_rad)}})
-    require(std::isfinite(v) && v >= 0.0, std::string(nm) + " = " + num(v) + " must be finite and >= 0");
+  for (const auto& [nm, v] : {std::pair{"settle_s", settle_s}, std::pair{"hold_s", hold_s}})
+    require(std::isfinite(v) && v >= 0.0, std::string(nm) + " = " + num(v) + " s must be finite and >= 0");
+  require(std::isfinite(sensor_mount_angle_rad), "sensor_mount_angle_rad must be finite");
   require(std::isfinite(jet_step_s) && jet_step_s > 0.0 && jet_step_s <= 1e-2,
           "jet_step_s = " + num(jet_step_s) + " s must be in (0, 0.01]");
   require(std::isfinite(singularity_margin) && singularity_margin > 0.0 && singularity_margin < 1.0,
