@@ -1,6 +1,6 @@
 # Unit tests of hil::control against an in-test rigid model (rigid_arm_sim.hpp):
 # no CAN, no ODE.
-add_library(control_test_support INTERFACE)  # tests/control/rigid_arm_sim.hpp, fivebar_sim.hpp
+add_library(control_test_support INTERFACE)  # tests/control/rigid_arm_sim.hpp, fivebar_sim.hpp, elastic_arm_sim.hpp
 hil_library_includes(control_test_support tests/control)
 target_link_libraries(control_test_support INTERFACE hil::control Eigen3::Eigen)
 
@@ -13,8 +13,12 @@ add_executable(control_unit_tests
   fivebar_kinematics_test.cpp
   fivebar_law_test.cpp
   constrained_motion_law_test.cpp
+  elastic_arm_model_test.cpp
+  elastic_gain_preconditions_test.cpp
+  elastic_impedance_law_test.cpp
   pagilla_law_test.cpp
   phase_supervisor_test.cpp
+  smooth_trajectory_test.cpp
   straight_constraint_test.cpp
   surface_finishing_controller_test.cpp
   task_trajectory_test.cpp
