@@ -120,7 +120,9 @@ TEST(FivebarLaw, TheGuardedApproachClosesAGapSlowlyThenHoldsTheForce) {
     const CellCommand& c = r.cmds[k];
     peak = std::max(peak, c.signals[fn]);
     if (t_contact < 0.0 && c.signals[ic] > 0.5) t_contact = r.t[k];
-    if (t_contact < 0.0) EXPECT_EQ(c.signals[fc], 0.0) << "no force command before contact, t = " << r.t[k];
+    if (t_contact < 0.0) {
+      EXPECT_EQ(c.signals[fc], 0.0) << "no force command before contact, t = " << r.t[k];
+    }
   }
   // 0.5 mm at 2 mm/s: about 0.25 s plus the reference's lag.
   EXPECT_GT(t_contact, 0.15);
@@ -175,7 +177,9 @@ TEST(FivebarLaw, WithoutTheBalancerTheArmCannotHoldItselfAndTheTaskStops) {
     EXPECT_STREQ(r.cmds[k].phase, "saturation_stop");
     EXPECT_EQ(r.cmds[k].torque_nm[0], 0.0);
     EXPECT_EQ(r.cmds[k].torque_nm[1], 0.0);
-    if (k > stop) EXPECT_FALSE(r.cmds[k].event.has_value());
+    if (k > stop) {
+      EXPECT_FALSE(r.cmds[k].event.has_value());
+    }
   }
   EXPECT_STREQ(to_string(LawStatus::kSaturationStop), "saturation stop");
   law.reset();
