@@ -11,6 +11,17 @@ std::size_t worst_case_frame_bits(const hil::can::CanFrame& f) {
   return 8 * n + 47 + (34 + 8 * n - 1) / 4;
 }
 
+double worst_case_frame_time_s(const hil::can::CanFrame& f, const FdBitRates& r) {
+  if (!f.fd) return static_cast<double>(worst_case_frame_bits(f)) / r.nominal_bps;
+  const std::size_t n = f.length;
+  const std::size_t arbitration = f.extended ? 37 : 17;
+  const std::size_t nominal_bits = arbitration + (arbitration - 1) / 4 + 13;
+  const std::size_t crc = n <= 16 ? 17 : 21;
+  const std::size_t data_bits = 1 + 4 + 8 * n + (5 + 8 * n) / 4 + 4 + crc + (4 + crc + 3) / 4;
+  const double data_bps = f.bitrate_switch ? r.data_bps : r.nominal_bps;
+  return static_cast<double>(nominal_bits) / r.nominal_bps + static_cast<double>(data_bits) / data_bps;
+}
+
 BusLoad compute_bus_load(std::span<const hil::can::CanFrame> frames, double period_s,
                          double bitrate_bps, double max_utilisation) {
   BusLoad load;

@@ -18,6 +18,24 @@ namespace hil::runner {
 /// Worst-case length in bits of one frame on the wire (with stuffing and IFS).
 std::size_t worst_case_frame_bits(const hil::can::CanFrame& frame);
 
+/// Bit rates of a CAN FD bus: the nominal (arbitration) rate and the data
+/// rate used after BRS.
+struct FdBitRates {
+  double nominal_bps = 1e6;
+  double data_bps = 5e6;
+};
+
+/// Worst-case time [s] of one frame on the wire. Classic frames:
+/// worst_case_frame_bits / nominal. CAN FD frames with BRS (ISO 11898-1:2015):
+///   nominal phase: SOF, 11-bit ID (29: + 20), RRS, IDE, FDF, res, BRS = 17
+///     bits (37), worst-case dynamic stuffing floor((17 − 1)/4) = 4 (9), the
+///     CRC delimiter, ACK slot and delimiter, EOF 7 and IFS 3 (13 bits);
+///   data phase: ESI, DLC 4, 8n data bits with worst-case dynamic stuffing
+///     floor((5 + 8n)/4), the stuff count 4, the CRC (17 bits for n <= 16,
+///     21 above) with its fixed stuff bits ceil((4 + CRC)/4).
+/// An FD frame without BRS counts both phases at the nominal rate.
+double worst_case_frame_time_s(const hil::can::CanFrame& frame, const FdBitRates& rates);
+
 struct BusLoad {
   std::size_t cycles = 0;               ///< control cycles (SYNC frames) seen
   double bits_per_cycle_worst = 0.0;    ///< largest sum over one cycle
