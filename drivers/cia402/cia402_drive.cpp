@@ -140,6 +140,16 @@ void Cia402Drive::set_feedback(double position_rad, double velocity_rad_s,
                                              : std::int16_t{0});
 }
 
+void Cia402Drive::set_load_feedback(double position_rad, double velocity_rad_s) {
+  if (params_.load_encoder_increments == 0) return;
+  std::lock_guard lock(mutex_);
+  DriveScaling load;  // the load encoder: increments per load revolution
+  load.encoder_increments = params_.load_encoder_increments;
+  canopen::ObjectDictionary& od = node_->od();
+  od.put<std::int32_t>(obj::kAdditionalPositionActual, 1, load.position_to_counts(position_rad));
+  od.put<std::int32_t>(obj::kAdditionalVelocityActual, 1, load.velocity_to_counts(velocity_rad_s));
+}
+
 void Cia402Drive::raise_fault(std::uint16_t code, bool cause_persists) {
   std::lock_guard lock(mutex_);
   enter_fault(code, cause_persists);

@@ -122,6 +122,10 @@ class Cia402Drive {
   /// Reports the state at this SYNC edge; converted to increments (0x6064),
   /// increments/s (0x606C) and per mille of 0x6076 (0x6077). Cycle-safe.
   void set_feedback(double position_rad, double velocity_rad_s, double torque_actual_nm);
+  /// Reports the load-side encoder at this SYNC edge: 0x60E4:01 / 0x60E5:01
+  /// in increments (/s) of DriveParameters::load_encoder_increments per
+  /// revolution. Ignored by a drive without that encoder. Cycle-safe.
+  void set_load_feedback(double position_rad, double velocity_rad_s);
   /// Injects a fault (over-current 0x2310, encoder 0x7305, ...): EMCY,
   /// 0x603F = code, fault reaction → Fault. `cause_persists`: the fault
   /// reset is refused until clear_fault_cause(), and the fault comes back

@@ -65,7 +65,9 @@ Cia402Master::Cia402Master(can::CanBus& bus, DriveMasterConfig config)
       config_((config.validate(), std::move(config))),
       rpdo1_(or_default(config_.rpdo1_mapping, default_rpdo1_mapping)),
       tpdo1_(or_default(config_.tpdo1_mapping, default_tpdo1_mapping)),
-      tpdo2_(or_default(config_.tpdo2_mapping, default_tpdo2_mapping)) {
+      tpdo2_(or_default(config_.tpdo2_mapping, default_tpdo2_mapping)),
+      tpdo3_(config_.load_counts_per_rev > 0 ? default_tpdo3_load_mapping() : canopen::PdoMapping{}) {
+  load_scaling_.encoder_increments = config_.load_counts_per_rev > 0 ? config_.load_counts_per_rev : 1;
   if (!rpdo1_.contains(obj::kControlword, 0) || !rpdo1_.contains(obj::kTargetTorque, 0)) {
     throw DriveError(config_.node_id, std::nullopt,
                      "RPDO1 mapping must contain 0x6040 (controlword) and 0x6071 (target torque)");
@@ -80,6 +82,26 @@ Cia402Master::Cia402Master(can::CanBus& bus, DriveMasterConfig config)
 }
 
 // ------------------------------------------------------------------ setup
+
+// TPDO3 {0x60E4:01, 0x60E5:01} every SYNC for a load-side encoder, else
+// disabled (a drive without TPDO3 at all is fine then).
+void Cia402Master::configure_load_tpdo(canopen::SdoClient& sdo) {
+  if (config_.load_counts_per_rev == 0) {
+    try {
+      canopen::disable_tpdo(sdo, 3);
+    } catch (const SdoAbort& e) {
+      if (e.code() != SdoAbortCode::kObjectDoesNotExist) throw;
+    }
+    return;
+  }
+  try {
+    canopen::configure_tpdo(sdo, {.number = 3, .transmission_type = 1, .mapping = tpdo3_.mapping()});
+  } catch (const SdoAbort& e) {
+    throw DriveError(config_.node_id, std::nullopt,
+                     std::string("cannot map the load-side encoder (0x60E4:01, 0x60E5:01) to TPDO3: ") + e.what() +
+                         "; does this drive have a second encoder (devices.drive encoders = [\"motor\", \"load\"])?");
+  }
+}
 
 void Cia402Master::wait_for_boot_up(const FrameSink& sink) {
   if (canopen::receive_boot_up(bus_, config_.node_id, config_.boot_timeout, sink)) return;
@@ -131,7 +153,8 @@ void Cia402Master::configure(const FrameSink& other_frames) {
       }
     };
     for (unsigned k = 2; k <= 4; ++k) tolerate_missing([&] { canopen::disable_rpdo(sdo, k); });
-    for (unsigned k = 3; k <= 4; ++k) tolerate_missing([&] { canopen::disable_tpdo(sdo, k); });
+    configure_load_tpdo(sdo);
+    tolerate_missing([&] { canopen::disable_tpdo(sdo, 4); });
   }
 
   sdo.write<std::int8_t>(obj::kModesOfOperation, 0, kModeCst);
@@ -176,6 +199,15 @@ void Cia402Master::read_statusword(const FrameSink& other_frames) {
 bool Cia402Master::handle(const can::CanFrame& f, std::uint64_t now_us) {
   if (f.rtr || f.extended) return false;
   const canopen::NodeId node = config_.node_id;
+  if (config_.load_counts_per_rev > 0 && f.id == canopen::cob::tpdo(3, node)) {
+    if (!tpdo3_.assign(f.payload())) return true;  // short TPDO: ignored
+    state_.has_load = true;
+    state_.load_position_rad = load_scaling_.counts_to_position(tpdo3_.get<std::int32_t>(obj::kAdditionalPositionActual, 1));
+    state_.load_velocity_rad_s = load_scaling_.counts_to_velocity(tpdo3_.get<std::int32_t>(obj::kAdditionalVelocityActual, 1));
+    tpdo3_seen_ = true;
+    state_.fresh = cycle_complete();
+    return true;
+  }
   if (f.id == canopen::cob::tpdo(1, node) || f.id == canopen::cob::tpdo(2, node)) {
     PdoPayload& p = (f.id == canopen::cob::tpdo(1, node)) ? tpdo1_ : tpdo2_;
     if (!p.assign(f.payload())) return true;  // short TPDO: ignored, keep the old values
@@ -248,6 +280,7 @@ void Cia402Master::begin_cycle() {
   tpdo1_held_ = false;
   tpdo1_seen_ = false;
   tpdo2_seen_ = false;
+  tpdo3_seen_ = false;
   state_.fresh = false;
 }
 
@@ -260,7 +293,8 @@ void Cia402Master::end_cycle_wait() {
 }
 
 bool Cia402Master::cycle_complete() const {
-  return (!tpdo_is_synchronous(1) || tpdo1_seen_) && (!tpdo_is_synchronous(2) || tpdo2_seen_);
+  return (!tpdo_is_synchronous(1) || tpdo1_seen_) && (!tpdo_is_synchronous(2) || tpdo2_seen_) &&
+         (config_.load_counts_per_rev == 0 || tpdo3_seen_);
 }
 
 can::CanFrame Cia402Master::rpdo_frame(const DriveCommand& command) const {

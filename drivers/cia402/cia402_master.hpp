@@ -34,6 +34,7 @@
 #include "drivers/canopen/nmt.hpp"
 #include "drivers/canopen/pdo_mapping.hpp"
 #include "drivers/canopen/sdo_client.hpp"
+#include "drivers/canopen/sdo_client.hpp"
 #include "drivers/cia402/power_state_machine.hpp"
 #include "drivers/cia402/scaling.hpp"
 
@@ -85,6 +86,10 @@ struct DriveMasterConfig {
   std::uint8_t tpdo1_transmission_type = 1;      ///< every SYNC
   std::uint8_t tpdo2_transmission_type = 0xFF;   ///< on change; 1 = every SYNC
   std::uint16_t tpdo2_inhibit_time_100us = 10;   ///< 1 ms
+  /// Load-side (second) encoder, increments per load revolution: > 0 maps
+  /// TPDO3 {0x60E4:01, 0x60E5:01} every SYNC and fills DriveState's load_*
+  /// fields; 0 (default): none, TPDO3 disabled.
+  std::uint32_t load_counts_per_rev = 0;
 
   /// Throws DriveError naming the field for an invalid node ID, zero period
   /// or timeouts.
@@ -102,6 +107,9 @@ struct DriveState {
   std::uint16_t fault_code = 0;    ///< last EMCY error code (0 after the EMCY reset)
   bool heartbeat_lost = false;     ///< the drive's heartbeat timed out
   std::optional<canopen::NmtState> nmt_state;  ///< from the drive's heartbeat
+  bool has_load = false;           ///< the drive reports a load-side encoder (TPDO3)
+  double load_position_rad = 0.0;  ///< 0x60E4:01 converted (load side)
+  double load_velocity_rad_s = 0.0;  ///< 0x60E5:01 converted (load side)
   bool fresh = false;              ///< every synchronous TPDO of this cycle arrived
   std::uint64_t last_tpdo_us = 0;  ///< `now_us` of the last TPDO
 };
@@ -186,6 +194,7 @@ class Cia402Master {
  private:
   void wait_for_boot_up(const FrameSink& sink);
   void apply_tpdo(const canopen::PdoPayload& payload);
+  void configure_load_tpdo(canopen::SdoClient& sdo);
   void update_fault_flag();
 
   can::CanBus& bus_;
@@ -195,10 +204,13 @@ class Cia402Master {
   mutable canopen::PdoPayload rpdo1_;  // scratch for rpdo_frame (no allocation in the cycle)
   canopen::PdoPayload tpdo1_;
   canopen::PdoPayload tpdo2_;
+  canopen::PdoPayload tpdo3_;  // the load-side encoder (empty mapping when none)
+  DriveScaling load_scaling_;  // load_counts_per_rev per revolution
   std::uint16_t controlword_ = 0;
   DriveState state_;
   bool tpdo1_seen_ = false;
   bool tpdo2_seen_ = false;
+  bool tpdo3_seen_ = false;
   bool tpdo1_ever_ = false;    // the drive has answered a SYNC with TPDO1
   bool tpdo1_owed_ = false;    // the previous cycle's TPDO1 is still on its way
   bool tpdo1_held_ = false;    // this cycle's first TPDO1 was taken as that late one

@@ -21,6 +21,9 @@ canopen::PdoMapping default_tpdo1_mapping() {
 canopen::PdoMapping default_tpdo2_mapping() {
   return {{obj::kStatusword, 0, 16}, {obj::kTorqueActual, 0, 16}};
 }
+canopen::PdoMapping default_tpdo3_load_mapping() {
+  return {{obj::kAdditionalPositionActual, 1, 32}, {obj::kAdditionalVelocityActual, 1, 32}};
+}
 
 void DriveParameters::validate() const {
   canopen::validate_node_id(node_id, "drive node ID");
@@ -69,6 +72,10 @@ canopen::ObjectDictionary make_drive_object_dictionary(const DriveParameters& p)
                  .transmission_type = canopen::transmission::kEventProfile,
                  .inhibit_time_100us = p.tpdo2_inhibit_time_100us,
                  .mapping = default_tpdo2_mapping()}};
+  if (p.load_encoder_increments > 0)
+    comm.tpdos.push_back({.number = 3,
+                          .transmission_type = canopen::transmission::kSynchronousEvery,
+                          .mapping = default_tpdo3_load_mapping()});
   canopen::add_communication_objects(od, comm);
 
   // ---- manufacturer-specific ----
@@ -116,6 +123,14 @@ canopen::ObjectDictionary make_drive_object_dictionary(const DriveParameters& p)
   od.add(OdObject::record(obj::kEncoderResolution, "Position encoder resolution",
                           {u32_ro(1, "Encoder increments", p.encoder_increments),
                            u32_ro(2, "Motor revolutions", p.motor_revolutions)}));
+  if (p.load_encoder_increments > 0) {
+    od.add(OdObject::array(obj::kAdditionalPositionActual, "Additional position actual value", 1,
+                           "Additional position actual value", DataType::kInteger32, Access::kRo,
+                           std::int64_t{0}, true));
+    od.add(OdObject::array(obj::kAdditionalVelocityActual, "Additional velocity actual value", 1,
+                           "Additional velocity actual value", DataType::kInteger32, Access::kRo,
+                           std::int64_t{0}, true));
+  }
   od.add(OdObject::variable(obj::kSupportedDriveModes, "Supported drive modes",
                             DataType::kUnsigned32, Access::kRo,
                             std::int64_t{kSupportedModeCstBit}, false));

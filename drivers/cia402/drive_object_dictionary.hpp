@@ -19,11 +19,16 @@
 //   0x6076     motor rated torque       UNSIGNED32 ro  (mN·m)
 //   0x6077     torque actual value      INTEGER16  ro  mappable (‰ of 0x6076)
 //   0x608F     position encoder resol.  RECORD: 1 encoder increments, 2 motor revolutions (UNSIGNED32 ro)
+//   0x60E4     additional position act. ARRAY 1 × INTEGER32 ro mappable (load-side encoder, increments)
+//   0x60E5     additional velocity act. ARRAY 1 × INTEGER32 ro mappable (load-side encoder, increments/s)
+//              (0x60E4/0x60E5 only on a drive with a load-side encoder:
+//              DriveParameters::load_encoder_increments > 0)
 //   0x6502     supported drive modes    UNSIGNED32 ro  (0x00000200: CST)
 // Default PDOs (CST, chosen for bus time; docs/cells/pagilla.md):
 //   RPDO1 0x200+id {0x6040, 0x6071} 4 bytes, type 1 (applied at the next SYNC)
 //   TPDO1 0x180+id {0x6064, 0x606C} 8 bytes, type 1 (every SYNC)
 //   TPDO2 0x280+id {0x6041, 0x6077} 4 bytes, type 0xFF (on statusword change), inhibit time
+//   TPDO3 0x380+id {0x60E4:01, 0x60E5:01} 8 bytes, type 1 (with a load-side encoder; else unused)
 #pragma once
 
 #include <cstdint>
@@ -51,6 +56,8 @@ inline constexpr std::uint16_t kRatedTorque = 0x6076;
 inline constexpr std::uint16_t kTorqueActual = 0x6077;
 inline constexpr std::uint16_t kEncoderResolution = 0x608F;  ///< sub 1 increments, sub 2 revolutions
 inline constexpr std::uint16_t kSupportedDriveModes = 0x6502;
+inline constexpr std::uint16_t kAdditionalPositionActual = 0x60E4;  ///< sub 1: the load-side encoder
+inline constexpr std::uint16_t kAdditionalVelocityActual = 0x60E5;  ///< sub 1: the load-side encoder
 }  // namespace obj
 
 /// Device type 0x1000 of a CiA 402 servo drive: profile 402 (0x0192) in the
@@ -66,6 +73,7 @@ inline constexpr std::uint32_t kSupportedModeCstBit = 0x00000200;
 canopen::PdoMapping default_rpdo1_mapping();  ///< {0x6040:00/16, 0x6071:00/16}
 canopen::PdoMapping default_tpdo1_mapping();  ///< {0x6064:00/32, 0x606C:00/32}
 canopen::PdoMapping default_tpdo2_mapping();  ///< {0x6041:00/16, 0x6077:00/16}
+canopen::PdoMapping default_tpdo3_load_mapping();  ///< {0x60E4:01/32, 0x60E5:01/32}
 
 /// Parameters of one emulated drive's OD (defaults are those written in
 /// drive.eds, for node ID 1).
@@ -80,6 +88,9 @@ struct DriveParameters {
   std::uint16_t max_torque_permille = 1000;     ///< 0x6072 default
   std::uint32_t encoder_increments = 156'400;   ///< 0x608F:01
   std::uint32_t motor_revolutions = 1;          ///< 0x608F:02
+  /// Load-side (second) encoder, increments per revolution of the load
+  /// shaft: 0x60E4:01 / 0x60E5:01 and TPDO3 exist when > 0 (0: none).
+  std::uint32_t load_encoder_increments = 0;
   std::uint32_t communication_cycle_period_us = 4000;  ///< 0x1006 default
   std::uint8_t sync_timeout_factor = 3;         ///< 0x2000: SYNC loss after this × 0x1006 (0 = off)
   std::uint16_t producer_heartbeat_ms = 0;      ///< 0x1017 default (master sets it)

@@ -308,3 +308,60 @@ TEST(Cia402Master, EnableStepWalksTheStatewordSequenceAndTimesOutPerStep) {
 
 }  // namespace
 }  // namespace hil::cia402
+
+namespace hil::cia402 {
+namespace {
+
+// A drive with a load-side encoder (0x60E4:01 / 0x60E5:01 in TPDO3 every
+// SYNC): the master maps it, converts it with the load encoder's own
+// resolution, and counts the cycle complete only once TPDO3 arrived too.
+TEST(Cia402Group, ALoadSideEncoderIsReportedInTpdo3WithItsOwnResolution) {
+  DriveBench b;
+  auto p = drive_params(1);
+  p.load_encoder_increments = 1u << 20;
+  b.add_drive(p);
+  const double q_motor = 31.4, q_load = 0.314, qd_load = -0.25;
+  b.drive(0).set_cycle_callback([&](Cia402Drive& d, const canopen::SyncEvent&) {
+    d.set_feedback(q_motor, 0.0, 0.0);
+    d.set_load_feedback(q_load, qd_load);
+  });
+  RealtimeDrives rt(b);
+  auto mc = master_config(1);
+  mc.load_counts_per_rev = 1u << 20;
+  Cia402Group group(*b.master_bus, {mc}, group_config());
+  group.bring_up();
+  const DriveCommand cmd[1] = {{0.0}};
+  run_cycle(group, cmd);
+  const auto st = run_cycle(group, cmd);
+  ASSERT_TRUE(st.complete);
+  const DriveState& s = group.state(0);
+  EXPECT_TRUE(s.has_load);
+  const double load_counts_per_rad = double(1u << 20) / (2.0 * M_PI);
+  EXPECT_NEAR(s.load_position_rad, std::round(q_load * load_counts_per_rad) / load_counts_per_rad, 1e-12);
+  EXPECT_NEAR(s.load_velocity_rad_s, std::round(qd_load * load_counts_per_rad) / load_counts_per_rad, 1e-12);
+  EXPECT_NEAR(s.position_rad, q_motor, 1e-4);  // the motor encoder, 156 400 per rev
+  group.shutdown();
+}
+
+// A master that expects a load encoder the drive does not have gets a
+// DriveError naming the objects and the device-list key, not a hang.
+TEST(Cia402Group, ALoadEncoderTheDriveLacksIsNamed) {
+  DriveBench b;
+  b.add_drive(drive_params(1));
+  RealtimeDrives rt(b);
+  auto mc = master_config(1);
+  mc.load_counts_per_rev = 4096;
+  Cia402Group group(*b.master_bus, {mc}, group_config());
+  try {
+    group.bring_up();
+    FAIL() << "no error";
+  } catch (const DriveError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("0x60E4"), std::string::npos) << what;
+    EXPECT_NE(what.find("encoders"), std::string::npos) << what;
+  }
+  group.shutdown();
+}
+
+}  // namespace
+}  // namespace hil::cia402
