@@ -26,17 +26,31 @@ CellHardware::~CellHardware() {
   if (group_) group_->stop_heartbeat();
 }
 
+namespace {
+// The drives' encoders into the measurement: the motor encoders always, the
+// load-side encoders when every drive reports one (TPDO3).
+void fill_joints(const hil::cia402::Cia402Group& group, hil::control::CellMeasurement& m) noexcept {
+  m.joints = group.size();
+  bool load = m.joints > 0;
+  for (std::size_t j = 0; j < m.joints; ++j) {
+    const auto& s = group.state(j);
+    m.q_rad[j] = s.position_rad;
+    m.qdot_rad_s[j] = s.velocity_rad_s;
+    m.q_load_rad[j] = s.load_position_rad;
+    m.qdot_load_rad_s[j] = s.load_velocity_rad_s;
+    load = load && s.has_load;
+  }
+  m.has_load_side = load;
+}
+}  // namespace
+
 void CellHardware::activate(const HoldTorque& hold) {
   hil::cia402::Cia402Group::WalkTorque walk_torque;
   if (hold) {
     walk_torque = [&hold](const hil::cia402::Cia402Group& group, std::span<hil::cia402::DriveCommand> commands) {
       hil::control::CellMeasurement m;
       m.period_s = static_cast<double>(group.config().cycle_period_us) * 1e-6;
-      m.joints = group.size();
-      for (std::size_t j = 0; j < m.joints; ++j) {
-        m.q_rad[j] = group.state(j).position_rad;
-        m.qdot_rad_s[j] = group.state(j).velocity_rad_s;
-      }
+      fill_joints(group, m);
       std::array<double, hil::control::kMaxJoints> torque_nm{};
       hold(m, std::span(torque_nm.data(), m.joints));
       for (std::size_t j = 0; j < commands.size(); ++j) commands[j].torque_nm = torque_nm[j];
@@ -83,11 +97,7 @@ HardwareResult CellHardware::read(std::chrono::steady_clock::time_point deadline
   })
                               : group_->wait_for_cycle(deadline);
   if (with_sensor && !sample) sample = sensor_->poll();
-  m.joints = group_->size();
-  for (std::size_t j = 0; j < m.joints; ++j) {
-    m.q_rad[j] = group_->state(j).position_rad;
-    m.qdot_rad_s[j] = group_->state(j).velocity_rad_s;
-  }
+  fill_joints(*group_, m);
   HardwareResult r;
   if (with_sensor && !sample) sensor_->missing();
   // A cycle that does not use the sensor is judged by the drives alone.
