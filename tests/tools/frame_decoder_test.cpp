@@ -304,3 +304,18 @@ TEST(CellBusCia401, RefusesAModuleNodeOnADriveOrTheMaster) {
 
 }  // namespace
 }  // namespace hil::tools
+
+// TPDO3 of a drive with a load-side encoder {0x60E4:01, 0x60E5:01}: with
+// 2^20 counts/rev, 262144 counts (0x00040000) = a quarter turn = π/2 rad;
+// -4096 counts/s (0xFFFFF000) = -4096 · 2π / 2^20 = -0.024544 rad/s.
+TEST(FrameDecoder, Tpdo3IsTheLoadSideEncoder) {
+  CellBus bus;
+  bus.load_counts_per_rev = 1u << 20;
+  FrameDecoder d{bus};
+  const auto f = decode(d, "381#0000040000F0FFFF");
+  EXPECT_EQ(f.name, "TPDO3 node 1");
+  EXPECT_CONTAINS(f.text, "load-side position 1.570796 rad (262144 counts)");
+  EXPECT_CONTAINS(f.text, "velocity -0.024544 rad/s (-4096 counts/s)");
+  FrameDecoder counts_only{CellBus{}};
+  EXPECT_CONTAINS(decode(counts_only, "381#0000040000F0FFFF").text, "load-side position 262144 counts");
+}

@@ -37,6 +37,9 @@ struct CellBus {
   /// Encoder increments per revolution (0x608F:01, one motor revolution);
   /// default: the drive OD's default (docs/cells/pagilla.md: 156,400).
   std::uint32_t counts_per_rev = cia402::DriveScaling{}.encoder_increments;
+  /// Increments per revolution of the drives' load-side encoders (TPDO3
+  /// {0x60E4:01, 0x60E5:01}, `--load-counts-per-rev`); 0: shown in counts only.
+  std::uint32_t load_counts_per_rev = 0;
   std::uint8_t master_node_id = 0x7F;  ///< produces SYNC and heartbeat 0x77F
   std::uint8_t sensor_base = 0x01;     ///< ATI base: sensor IDs (base << 4) | 0x0..0xF
   /// Node ID of a CiA 401 analogue input module (drivers/cia401), if the

@@ -269,6 +269,7 @@ DecodedFrame FrameDecoder::decode_pdo(const CanFrame& f, bool transmit, unsigned
     if (!transmit && k == 1) mapping = cia402::default_rpdo1_mapping();
     if (transmit && k == 1) mapping = cia402::default_tpdo1_mapping();
     if (transmit && k == 2) mapping = cia402::default_tpdo2_mapping();
+    if (transmit && k == 3) mapping = cia402::default_tpdo3_load_mapping();
   }
   if (mapping.empty()) {
     out.text = "[" + hex_bytes(f.payload()) + "] (" +
@@ -285,6 +286,18 @@ DecodedFrame FrameDecoder::decode_pdo(const CanFrame& f, bool transmit, unsigned
   if (!transmit) {
     out.text = controlword_text(p.get<std::uint16_t>(o::kControlword, 0)) + ", " +
                torque_text("target torque", p.get<std::int16_t>(o::kTargetTorque, 0), s);
+  } else if (k == 3) {
+    const auto pos = p.get<std::int32_t>(o::kAdditionalPositionActual, 1);
+    const auto vel = p.get<std::int32_t>(o::kAdditionalVelocityActual, 1);
+    if (bus_.load_counts_per_rev > 0) {
+      cia402::DriveScaling load;
+      load.encoder_increments = bus_.load_counts_per_rev;
+      out.text = fmt("load-side position %.6f rad (%d counts), velocity %.6f rad/s (%d counts/s)",
+                     load.counts_to_position(pos), pos, load.counts_to_velocity(vel), vel);
+    } else {
+      out.text = fmt("load-side position %d counts, velocity %d counts/s (give --load-counts-per-rev for rad)", pos,
+                     vel);
+    }
   } else if (k == 1) {
     const auto pos = p.get<std::int32_t>(o::kPositionActual, 0);
     const auto vel = p.get<std::int32_t>(o::kVelocityActual, 0);

@@ -53,6 +53,11 @@ int main(int argc, char** argv) {
                  "encoder increments per revolution (0x608F:01); position rad = counts·2π/this")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  std::uint32_t load_counts_per_rev = 0;
+  app.add_option("--load-counts-per-rev", load_counts_per_rev,
+                 "increments per revolution of the drives' load-side encoders (TPDO3 {0x60E4:01, 0x60E5:01}, "
+                 "the elastic cell); 0: TPDO3 shown in counts only")
+      ->capture_default_str();
   std::string cia401_text;
   app.add_option("--cia401-node", cia401_text,
                  "node ID of a CiA 401 analogue input module (force sensor front end): names its TPDO1 "
@@ -80,6 +85,7 @@ int main(int argc, char** argv) {
   try {
     const auto base = static_cast<std::uint8_t>(hil::tools::parse_unsigned(base_text, 0x7F, "--base"));
     hil::tools::CellBus bus = hil::tools::make_cell_bus(nodes_text, torques_text, counts_per_rev, base);
+    bus.load_counts_per_rev = load_counts_per_rev;
     if (!cia401_text.empty()) {
       bus.cia401_node = static_cast<std::uint8_t>(hil::tools::parse_unsigned(cia401_text, 127, "--cia401-node"));
       bus.validate();
