@@ -5,6 +5,8 @@ add_library(hil_runner
   lib/csv_table.cpp
   lib/metrics.cpp
   lib/scenario.cpp
+  runner/elastic_gain_tools.cpp
+  runner/elastic_gains_command.cpp
   runner/fivebar_model_tools.cpp
   runner/fivebar_tools_command.cpp
   runner/loopback_run.cpp

@@ -7,6 +7,7 @@ add_library(hil_controller_lib
   controller_config.cpp
   controller_session.cpp
   cycle_log.cpp
+  elastic_law_config.cpp
   fivebar_law_config.cpp
   force_sensor_port.cpp
   pagilla_law_config.cpp

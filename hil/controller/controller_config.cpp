@@ -4,6 +4,7 @@
 #include "drivers/cell/device_list_reader.hpp"
 #include "drivers/config/toml_file.hpp"
 #include "drivers/config/toml_section.hpp"
+#include "hil/controller/elastic_law_config.hpp"
 #include "hil/controller/fivebar_law_config.hpp"
 #include "hil/controller/pagilla_law_config.hpp"
 
@@ -103,7 +104,8 @@ ControllerProgramConfig from_table(const toml::table& root, const std::string& s
   Section ctl(root, "controller", source, true);
   if (cfg.robot_model == "pagilla") cfg.pagilla = read_pagilla_law_config(root, source, ctl);
   else if (cfg.robot_model == "fivebar") cfg.fivebar = read_fivebar_law_config(root, source, ctl);
-  cfg.devices.tare_samples = static_cast<int>(ctl.integer("tare_samples", cfg.devices.tare_samples, 0, 10000));
+  else if (cfg.robot_model == "elastic2link") cfg.elastic = read_elastic_law_config(root, source, ctl);
+  cfg.devices.tare_samples = read_tare_samples(ctl, cfg.devices.tare_samples);
   ctl.finish();
   std::unique_ptr<hil::control::CellLaw> law;
   try {
@@ -129,6 +131,10 @@ ControllerProgramConfig load_controller_config(const std::string& path) {
   return from_table(hil::config::load_toml<ControllerConfigError>(path), path);
 }
 
+int read_tare_samples(const Section& ctl, int def) {
+  return static_cast<int>(ctl.integer("tare_samples", def, 0, 10000));
+}
+
 void require_law_fits_devices(const hil::control::CellLaw& law, const ControllerProgramConfig& cfg) {
   if (law.joint_count() == cfg.devices.list.drives.size()) return;
   throw ControllerConfigError("devices.drive: the " + cfg.robot_model + " law commands " +
@@ -140,6 +146,7 @@ void require_law_fits_devices(const hil::control::CellLaw& law, const Controller
 std::unique_ptr<hil::control::CellLaw> make_law(const ControllerProgramConfig& cfg) {
   if (cfg.robot_model == "pagilla") return std::make_unique<hil::control::PagillaLaw>(cfg.pagilla);
   if (cfg.robot_model == "fivebar") return std::make_unique<hil::control::FivebarLaw>(cfg.fivebar);
+  if (cfg.robot_model == "elastic2link") return std::make_unique<hil::control::ElasticImpedanceLaw>(cfg.elastic.law);
   throw ControllerConfigError("robot.model: the controller has no law for \"" + cfg.robot_model + "\"");
 }
 

@@ -3,7 +3,8 @@
 // Sections the controller owns (every key checked; an unknown key is an
 // error naming it): [trajectory] [controller] [pacing] [control_model].
 // [trajectory], [controller] and [control_model] hold the keys of the law of
-// robot.model only (pagilla_law_config.hpp, fivebar_law_config.hpp).
+// robot.model only (pagilla_law_config.hpp, fivebar_law_config.hpp,
+// elastic_law_config.hpp).
 // [control_model] is the controller's own model of the cell (link lengths,
 // tool radius, sensor mount angle): it defaults to the nominal values and
 // never reads the plant's true parameters, so a scenario can give the
@@ -27,6 +28,12 @@
 #include "drivers/cell/device_list.hpp"
 #include "drivers/cia401/analog_input_master.hpp"
 #include "drivers/error/error.hpp"
+#include "hil/controller/elastic_cell_config.hpp"
+
+namespace hil::config {
+template <class Error>
+class TomlSection;
+}  // namespace hil::config
 
 namespace hil::controller {
 
@@ -83,6 +90,7 @@ struct ControllerProgramConfig {
   std::string robot_model = hil::cell::kDefaultRobotModel;  ///< [robot] model: the cell
   hil::control::PagillaLawConfig pagilla; ///< the law of robot.model = "pagilla"
   hil::control::FivebarLawConfig fivebar; ///< the law of robot.model = "fivebar"
+  ElasticCellConfig elastic;              ///< the law (and its process) of robot.model = "elastic2link"
   PacingConfig pacing;
   DevicesConfig devices;
 };
@@ -98,6 +106,10 @@ ControllerProgramConfig parse_controller_config(const std::string& toml_text, co
 /// constructor throws (control::ConfigError) on a bad configuration, and
 /// ControllerConfigError for a cell without a law.
 std::unique_ptr<hil::control::CellLaw> make_law(const ControllerProgramConfig& cfg);
+
+/// [controller] tare_samples (the controller program's own key, whatever the
+/// law), `def` if absent. Throws ControllerConfigError out of [0, 10000].
+int read_tare_samples(const hil::config::TomlSection<ControllerConfigError>& controller, int def);
 
 /// Throws ControllerConfigError unless `law` commands as many joints as
 /// the device list has drives. Setup path.

@@ -8,6 +8,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "hil/runner/elastic_gains_command.hpp"
 #include "hil/runner/fivebar_tools_command.hpp"
 #include "hil/runner/run_command.hpp"
 #include "hil/runner/sweep_command.hpp"
@@ -47,6 +48,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out_dir, "Output folder (default out/<scenario name>)");
   run_cmd->add_option("--set", run.overrides, "Override a scenario value, section.key=value in TOML syntax "
                       "(e.g. --set workpiece.zeta_m=0.0025 --set 'workpiece.rigidity=\"high\"'); repeatable");
+  run_cmd->add_flag("--force", run.force, "Run even if the elastic2link cell's gains violate the preconditions "
+                    "of Barasuol et al. (Eq. 37-38; see `hil gains`): the run then shows what goes wrong");
   bool no_report = false, no_progress = false;
   run_cmd->add_flag("--no-report", no_report, "Do not make plots and index.html");
   run_cmd->add_flag("--no-progress", no_progress, "Do not show task time and phase while running");
@@ -92,6 +95,38 @@ int main(int argc, char** argv) {
   ws_cmd->add_option("--force-n", ws.forces_n, "Forces along the wall normal [N] (repeatable)");
   ws_cmd->add_flag("--no-plot", no_plot, "Do not make the PNG");
 
+  // The elastic-joint cell's gain preconditions (Barasuol et al. Sec. 5): no bus.
+  hil::runner::GainsOptions gains;
+  std::vector<double> x_range{gains.map_options.x.min, gains.map_options.x.max};
+  std::vector<double> y_range{gains.map_options.y.min, gains.map_options.y.max};
+  std::string map_keys;
+  for (const auto& k : hil::runner::gain_map_keys()) map_keys += (map_keys.empty() ? "" : ", ") + k;
+  auto* gains_cmd = app.add_subcommand(
+      "gains", "Elastic-joint cell: the eigenvalues of A (Barasuol et al. Eq. 30-31) for the scenario's gains "
+               "and process at the worst cutting depth, concordant and discordant motion, each at its worst feed "
+               "direction, and the closed forms of Eq. 37-38; last line `stable: yes|no (max real part X ...)`. "
+               "Exit 0 stable, 1 unstable, 2 bad input. With --map: DIR/gain_map.csv (+ .png)");
+  gains_cmd->add_option("scenario", gains.scenario_path, "Scenario file of robot.model = \"elastic2link\" (TOML)")
+      ->required()->check(CLI::ExistingFile);
+  gains_cmd->add_flag("--map", gains.map, "Also sweep two gains over a grid (--map-x/--x-range/--x-steps, "
+                      "--map-y/--y-range/--y-steps) and write DIR/gain_map.csv (per cell: stable, Eq. 37 and "
+                      "Eq. 38 met, the largest real part) and DIR/gain_map.png (the stability region)");
+  gains_cmd->add_option("--map-x", gains.map_options.x.key, "Gain on the map's x axis, one of: " + map_keys +
+                        " (b_m, d_m, k_m set both axes; k_d, k_p both joints)")
+      ->capture_default_str();
+  gains_cmd->add_option("--x-range", x_range, "First and last value of the x gain (in its key's unit: kg, N·s/m, "
+                        "N/m, 1/s, 1/s², m, N·s/m², deg)")
+      ->expected(2)->capture_default_str();
+  gains_cmd->add_option("--x-steps", gains.map_options.x.steps, "Values of the x gain, ends included (2..1000)")
+      ->capture_default_str();
+  gains_cmd->add_option("--map-y", gains.map_options.y.key, "Gain on the map's y axis (keys as --map-x)")
+      ->capture_default_str();
+  gains_cmd->add_option("--y-range", y_range, "First and last value of the y gain")->expected(2)->capture_default_str();
+  gains_cmd->add_option("--y-steps", gains.map_options.y.steps, "Values of the y gain, ends included (2..1000)")
+      ->capture_default_str();
+  gains_cmd->add_option("--out", gains.out_dir, "Output folder of --map (default out/<scenario file stem>)");
+  gains_cmd->add_flag("--no-plot", no_plot, "With --map: do not make the PNG");
+
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("hil"));
   spdlog::set_level(spdlog::level::from_str(log_level));
@@ -105,6 +140,15 @@ int main(int argc, char** argv) {
   fb_tool.source_dir = HIL_SOURCE_DIR;
   fb_tool.plot = !no_plot;
   if (*lift_cmd) return hil::runner::run_lift_band(fb_tool, lift);
+  if (*gains_cmd) {
+    gains.source_dir = HIL_SOURCE_DIR;
+    gains.plot = !no_plot;
+    gains.map_options.x.min = x_range[0];
+    gains.map_options.x.max = x_range[1];
+    gains.map_options.y.min = y_range[0];
+    gains.map_options.y.max = y_range[1];
+    return hil::runner::run_gains(gains);
+  }
   if (*ws_cmd) return hil::runner::run_workspace(fb_tool, ws);
   if (*run_cmd) {
     run.report = !no_report;

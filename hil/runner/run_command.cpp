@@ -48,6 +48,11 @@ int run_scenario(const RunOptions& opt) {
   std::string config;
   try {
     scenario = prepare_scenario(opt);
+    // The elastic cell's gains against Eq. 37-38, before any process starts.
+    if (const std::string refusal = gain_precondition_refusal(opt, scenario); !refusal.empty()) {
+      spdlog::error("{}", refusal);
+      return 2;
+    }
   } catch (const std::exception& e) {
     spdlog::error("bad scenario: {}", e.what());
     return 2;

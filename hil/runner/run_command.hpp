@@ -17,6 +17,7 @@ struct RunOptions {
   std::vector<std::string> overrides;    ///< "section.key=value"
   bool report = true;                    ///< run tools/report.py
   bool progress = true;
+  bool force = false;                    ///< run an elastic2link scenario whose gains fail the preconditions
   std::string bin_dir;                   ///< where plant and controller are
   std::string source_dir;                ///< where tools/report.py is
 };

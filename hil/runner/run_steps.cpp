@@ -7,7 +7,9 @@
 
 #include "hil/lib/bus_load.hpp"
 #include "drivers/process/child_process.hpp"
+#include "hil/controller/elastic_law_config.hpp"
 #include "hil/lib/csv_table.hpp"
+#include "hil/runner/elastic_gain_tools.hpp"
 
 namespace hil::runner {
 namespace fs = std::filesystem;
@@ -26,6 +28,15 @@ Scenario prepare_scenario(const RunOptions& opt) {
   }
   if (!opt.pacing.empty()) scenario.set("pacing.mode", "\"" + opt.pacing + "\"");
   return scenario;
+}
+
+std::string gain_precondition_refusal(const RunOptions& opt, const Scenario& scenario) {
+  if (!hil::controller::is_elastic_scenario(scenario.table)) return "";
+  const auto cfg = hil::controller::read_elastic_cell_config(scenario.table, scenario.path);
+  std::string refusal = gain_refusal(cfg, scenario.path);
+  if (refusal.empty() || !opt.force) return refusal;
+  spdlog::warn("--force: running anyway. {}", refusal);
+  return "";
 }
 
 fs::path output_folder(const RunOptions& opt, const Scenario& scenario) {

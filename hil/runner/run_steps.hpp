@@ -29,6 +29,14 @@ std::pair<std::string, std::string> parse_override(const std::string& text);
 /// ScenarioError naming the file, key or override.
 Scenario prepare_scenario(const RunOptions& options);
 
+/// The elastic2link cell's gain check (elastic_gain_tools.hpp), before any
+/// process starts: the refusal (the eigenvalue, the condition of Eq. 37/38,
+/// the fix, --force) when the scenario's gains violate the preconditions and
+/// options.force is off; empty otherwise (another cell, stable gains, or
+/// --force, which logs the refusal as a warning). Throws
+/// controller::ControllerConfigError on a bad controller section.
+std::string gain_precondition_refusal(const RunOptions& options, const Scenario& scenario);
+
 /// --out, or out/<scenario name>.
 std::filesystem::path output_folder(const RunOptions& options, const Scenario& scenario);
 
