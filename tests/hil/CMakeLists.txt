@@ -49,3 +49,11 @@ target_compile_definitions(fivebar_tools_tests PRIVATE HIL_BIN_DIR="${CMAKE_RUNT
                                                        HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(fivebar_tools_tests hil)
 gtest_discover_tests(fivebar_tools_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
+
+# The elastic-joint cell's gain preconditions (hil gains, hil run's check): no bus.
+add_executable(elastic_gains_tests elastic_gain_tools_test.cpp)
+target_link_libraries(elastic_gains_tests PRIVATE hil::runner hil::process GTest::gtest_main)
+target_compile_definitions(elastic_gains_tests PRIVATE HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                                       HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(elastic_gains_tests hil)
+gtest_discover_tests(elastic_gains_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
