@@ -53,6 +53,8 @@ void DriveSpec::validate(const std::string& what) const {
   if (!(std::isfinite(counts_per_rev) && counts_per_rev >= 1.0 && counts_per_rev <= 4294967295.0 &&
         counts_per_rev == std::round(counts_per_rev)))
     throw DeviceListError(what + ".counts_per_rev: must be a whole number in 1..2^32-1 (got " + num(counts_per_rev) + ")");
+  if (!(std::isfinite(gear_ratio) && gear_ratio > 0.0))
+    throw DeviceListError(what + ".gear_ratio: must be finite and > 0 (got " + num(gear_ratio) + ")");
   if (encoders.empty() || encoders.front() != Encoder::kMotor)
     throw DeviceListError(what + ".encoders: the first encoder must be \"motor\" (0x6064/0x606C)");
 }

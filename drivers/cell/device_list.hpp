@@ -50,6 +50,13 @@ struct DriveSpec {
   /// enabled (CiA 402 brake control): the joint is held until the drive is
   /// enabled, instead of falling or rising freely. An emulator models it.
   bool holding_brake = false;
+  /// Motor turns per joint (load-side) turn of the reduction behind the
+  /// motor (0x6091 gear ratio: motor revolutions / shaft revolutions). 1:
+  /// a direct drive. The elastic-joint arm's harmonic drives are 100
+  /// (docs/elastic.md). Positions and torques on the bus stay motor-side;
+  /// a controller that works link-side divides positions by it and
+  /// multiplies torques by it.
+  double gear_ratio = 1.0;
 
   /// Throws DeviceListError naming `what` (e.g. "devices.drive[1]") and the bad value.
   void validate(const std::string& what) const;

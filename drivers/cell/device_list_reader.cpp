@@ -26,7 +26,8 @@ DriveSpec read_drive(const toml::table& entry, std::size_t j, const std::string&
   toml::table holder;
   holder.insert(what, entry);
   const Section s(holder, what, source,
-                  {"node_id", "name", "product", "holding_brake", "rated_torque_nm", "torque_limit_nm", "counts_per_rev", "encoders"});
+                  {"node_id", "name", "product", "holding_brake", "rated_torque_nm", "torque_limit_nm", "counts_per_rev", "encoders",
+                   "gear_ratio"});
   DriveSpec d = def;
   d.node_id = static_cast<std::uint8_t>(s.integer("node_id", def.node_id, 1, 127));
   d.name = s.text("name", def.name, {});
@@ -35,6 +36,7 @@ DriveSpec read_drive(const toml::table& entry, std::size_t j, const std::string&
   d.rated_torque_nm = s.positive("rated_torque_nm", def.rated_torque_nm);
   d.torque_limit_nm = s.positive("torque_limit_nm", def.torque_limit_nm);
   d.counts_per_rev = s.positive("counts_per_rev", def.counts_per_rev);
+  d.gear_ratio = s.positive("gear_ratio", def.gear_ratio);
   d.encoders = read_encoders(s);
   try {
     d.validate(what);

@@ -34,6 +34,29 @@ DeviceList fivebar_devices() {
   return d;
 }
 
+// Barasuol et al.'s elastic-joint two-link arm (docs/elastic.md, "Plant"):
+// two servo motors behind 100:1 harmonic drives (Table 1: "Reduction 100"),
+// nodes 1 and 2. The paper prints no motor data; Table 1's rotor inertia
+// (4.5e-4 kg·m²) is that of a ~1 kW servo motor. Rated 1.3 N·m and a 3×
+// peak of 3.9 N·m (motor side; 130 / 390 N·m at the link): the arm's
+// gravity load at full horizontal reach is 0.92 N·m at motor 1, the
+// 40 N cutting force at 0.5 m 0.2 N·m. A 17-bit motor encoder (2^17
+// counts per motor rev, 1.3e7 per link rev through the reduction).
+// Holding brakes: the arm works in the vertical plane (gravity along −y)
+// and would fall while a drive is walked to Operation enabled. The ATI
+// board at base 0x01 as in the Pagilla cell (the paper's sensor is a
+// wrist force sensor, unnamed).
+DeviceList elastic2link_devices() {
+  DeviceList d;
+  constexpr double kRated_nm = 1.3, kPeak_nm = 3.9, kCounts = 131072.0, kReduction = 100.0;
+  d.drives = {DriveSpec{1, "joint1", "CiA 402 servo drive", kRated_nm, kPeak_nm, kCounts, {Encoder::kMotor}, true,
+                        kReduction},
+              DriveSpec{2, "joint2", "CiA 402 servo drive", kRated_nm, kPeak_nm, kCounts, {Encoder::kMotor}, true,
+                        kReduction}};
+  d.sensor = ForceSensorSpec{ForceSensorKind::kAtiNetCanOem, 0x01, false};
+  return d;
+}
+
 struct RobotEntry {
   const char* model;
   DeviceList (*devices)();
@@ -42,6 +65,7 @@ struct RobotEntry {
 constexpr RobotEntry kRobots[] = {
     {"pagilla", &pagilla_devices},
     {"fivebar", &fivebar_devices},
+    {"elastic2link", &elastic2link_devices},
 };
 
 }  // namespace

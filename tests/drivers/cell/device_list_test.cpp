@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 
 #include <toml++/toml.h>
 
@@ -96,6 +97,50 @@ TEST(DeviceListReader, ReadsTheSensorNodeIdAndKind) {
     const std::string m = e.what();
     EXPECT_NE(m.find("clash.toml"), std::string::npos) << m;
     EXPECT_NE(m.find("devices.drive[1].node_id"), std::string::npos) << m;
+  }
+}
+
+TEST(RobotDevices, Elastic2linkHasTwoGearedDrivesInMotorUnits) {
+  const DeviceList d = robot_devices("elastic2link");
+  ASSERT_EQ(d.drives.size(), 2u);
+  for (const auto& drive : d.drives) {
+    EXPECT_DOUBLE_EQ(drive.gear_ratio, 100.0);  // Table 1: reduction 100
+    EXPECT_DOUBLE_EQ(drive.counts_per_rev, 131072.0);
+    EXPECT_DOUBLE_EQ(drive.rated_torque_nm, 1.3);
+    EXPECT_DOUBLE_EQ(drive.torque_limit_nm, 3.9);
+    EXPECT_TRUE(drive.holding_brake);
+  }
+  EXPECT_EQ(d.drives[0].node_id, 1);
+  EXPECT_EQ(d.drives[1].node_id, 2);
+  EXPECT_NO_THROW(d.validate());
+  const auto models = known_robot_models();
+  EXPECT_NE(std::find(models.begin(), models.end(), "elastic2link"), models.end());
+  // The other robots are direct drives.
+  EXPECT_DOUBLE_EQ(robot_devices("pagilla").drives[0].gear_ratio, 1.0);
+  EXPECT_DOUBLE_EQ(robot_devices("fivebar").drives[1].gear_ratio, 1.0);
+}
+
+TEST(DeviceListReader, ReadsTheGearRatioAndRefusesANonPositiveOne) {
+  const DeviceList d = read_device_list(
+      toml::parse("[[devices.drive]]\nnode_id = 1\ngear_ratio = 50.0\n[[devices.drive]]\nnode_id = 2\n"), "g.toml",
+      "elastic2link");
+  EXPECT_DOUBLE_EQ(d.drives[0].gear_ratio, 50.0);
+  EXPECT_DOUBLE_EQ(d.drives[1].gear_ratio, 100.0) << "a key not given keeps the robot's default";
+  for (const char* bad : {"0.0", "-2.0"}) {
+    try {
+      read_device_list(toml::parse(std::string("[[devices.drive]]\ngear_ratio = ") + bad + "\n"), "g.toml", "pagilla");
+      ADD_FAILURE() << "accepted gear_ratio = " << bad;
+    } catch (const DeviceListError& e) {
+      EXPECT_NE(std::string(e.what()).find("devices.drive[1].gear_ratio"), std::string::npos) << e.what();
+    }
+  }
+  DriveSpec spec;
+  spec.gear_ratio = std::numeric_limits<double>::quiet_NaN();
+  try {
+    spec.validate("devices.drive[3]");
+    ADD_FAILURE() << "accepted a NaN gear ratio";
+  } catch (const DeviceListError& e) {
+    EXPECT_NE(std::string(e.what()).find("devices.drive[3].gear_ratio"), std::string::npos) << e.what();
   }
 }
 
