@@ -8,6 +8,8 @@ add_library(hil_plant
   pagilla_robot_config.cpp
   fivebar_arm.cpp
   fivebar_robot_config.cpp
+  elastic_arm.cpp
+  elastic_robot_config.cpp
   spring_balancer.cpp
   robot_catalog.cpp
   contact_law.cpp

@@ -72,6 +72,7 @@ void PlantConfig::validate() const {
   const auto kin = make_kinematics(robot);
   if (robot.model == "pagilla") robot.pagilla.validate();
   if (robot.model == "fivebar") robot.fivebar.validate();
+  if (robot.model == "elastic2link") robot.elastic.validate();
   if (robot.q0_rad.size() != kin->joint_count() || robot.qd0_rad_s.size() != kin->joint_count())
     throw PlantConfigError("robot.q0_rad: the " + robot.model + " robot has " + std::to_string(kin->joint_count()) +
                            " joints; give one start position and velocity each");

@@ -1,8 +1,8 @@
 // The robot seen by the cell: a set of actuated joints driven by torques and
 // one tool point that touches the workpiece. PagillaArm (two-link
-// direct-drive arm of Pagilla & Yu 2001) implements it in ODE; the five-bar
-// of Uddin & Nasu and the elastic-joint arm of Barasuol et al. implement the
-// same interface later, so the cell (contact, process, devices) is shared.
+// direct-drive arm of Pagilla & Yu 2001), FivebarArm (Uddin & Nasu) and
+// ElasticArm (the elastic-joint arm of Barasuol et al.) implement it in ODE,
+// so the cell (contact, process, devices) is shared.
 //
 // Frames (monogram notation): W world (base joint, z up; the arm moves in
 // the x–y plane), S the sensor/tool frame rigidly attached to the last link
@@ -49,6 +49,14 @@ class RobotModel {
   /// not wrapped to ±π). Valid until the next step(). Cycle-safe.
   virtual std::span<const double> joint_positions() const noexcept = 0;
   virtual std::span<const double> joint_velocities() const noexcept = 0;
+
+  /// Load-side (link) positions [rad] / velocities [rad/s], one per joint:
+  /// what a second encoder on the joint's output would read. A robot whose
+  /// motors drive the links rigidly reports its joint positions (the
+  /// default); the elastic-joint arm its link angles q1 (the motor angles
+  /// are its joint_positions()). Valid until the next step(). Cycle-safe.
+  virtual std::span<const double> load_positions() const noexcept { return joint_positions(); }
+  virtual std::span<const double> load_velocities() const noexcept { return joint_velocities(); }
 
   /// Tool centre pose and velocity in W (ground truth). Cycle-safe.
   virtual ToolState tool_state() const noexcept = 0;

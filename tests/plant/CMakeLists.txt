@@ -21,6 +21,15 @@ target_link_libraries(plant_unit_tests PRIVATE hil::plant GTest::gtest_main spdl
 target_compile_definitions(plant_unit_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(plant_unit_tests DISCOVERY_MODE PRE_TEST)
 
+# The elastic-joint arm (Barasuol et al.): the plant against the controller's
+# pure-math model (control/elastic_arm_model) as the reference.
+add_executable(elastic_plant_tests
+  elastic_arm_test.cpp
+)
+target_link_libraries(elastic_plant_tests PRIVATE hil::plant hil::control GTest::gtest_main)
+target_compile_definitions(elastic_plant_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(elastic_plant_tests DISCOVERY_MODE PRE_TEST)
+
 add_executable(bench_plant_contact bench_plant_contact.cpp)
 target_link_libraries(bench_plant_contact PRIVATE hil::plant benchmark::benchmark)
 target_compile_definitions(bench_plant_contact PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
