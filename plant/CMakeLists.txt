@@ -14,6 +14,7 @@ add_library(hil_plant
   robot_catalog.cpp
   contact_law.cpp
   material_profile.cpp
+  weld_bead.cpp
   process_model.cpp
   removal_model.cpp
   drive_physics.cpp

@@ -87,6 +87,7 @@ void PlantConfig::validate() const {
                            " joints; give one [[devices.drive]] per joint");
   contact_law().validate();
   process.params.validate();
+  if (process.bead) process.bead->validate();
   if (process.removal == RemovalModel::kGrindingEnergy) {
     process.grinding_energy.validate();
     if (process.params.kind != ProcessKind::kGrinding)
@@ -185,12 +186,40 @@ ProcessKind process_kind(const std::string& m) {
   return m == "none" ? ProcessKind::kNone : m == "grinding" ? ProcessKind::kGrinding : ProcessKind::kCutting;
 }
 
+// process.bead = "barasuol": the weld bead of Table 2 as the stock profile,
+// its keys overriding Table 2's values (plant/weld_bead.hpp).
+void read_bead(const Section& s, ProcessConfig& p) {
+  static const char* const kBeadKeys[] = {"bead_x0_m", "bead_length_m", "bead_height_m", "bead_flank_m",
+                                          "ripple_wavelength_m", "ripple_amplitude_m"};
+  if (s.text("bead", "none", {"none", "barasuol"}) == "none") {
+    for (const char* key : kBeadKeys)
+      if (s.has(key)) s.fail(key, "describes the weld bead: set process.bead = \"barasuol\" to use it");
+    return;
+  }
+  for (const char* key : {"profile_m", "profile_x0_m", "allowance_m"})
+    if (s.has(key)) s.fail(key, "the weld bead (process.bead) is the stock profile: give one or the other");
+  if (p.removal != RemovalModel::kGeometric)
+    s.fail("bead", "the weld bead is stock above the plane, removed geometrically: needs removal = \"geometric\"");
+  WeldBead b;
+  b.x0_m = s.number("bead_x0_m", b.x0_m);
+  b.length_m = s.number("bead_length_m", b.length_m);
+  b.height_m = s.number("bead_height_m", b.height_m);
+  b.flank_m = s.number("bead_flank_m", b.flank_m);
+  b.ripple_wavelength_m = s.number("ripple_wavelength_m", b.ripple_wavelength_m);
+  b.ripple_amplitude_m = s.number("ripple_amplitude_m", b.ripple_amplitude_m);
+  if (const auto bad = b.problem()) s.fail(bad->first, bad->second);
+  p.profile_m = b.cells(p.resolution_m);
+  p.profile_x0_m = b.x0_m;
+  p.bead = b;
+}
+
 ProcessConfig read_process(const toml::table& root, const std::string& source) {
   ProcessConfig p;
   Section s(root, "process", source,
             {"model", "xi", "movement", "cutting_coefficient_n_s_per_m2", "alpha_rad", "allowance_m",
              "allowance_x_start_m", "allowance_x_end_m", "profile_m", "profile_x0_m", "resolution_m",
-             "target_height_m", "removal", "wheel_diameter_m", "wheel_speed_rpm", "specific_energy_j_per_m3"});
+             "target_height_m", "removal", "wheel_diameter_m", "wheel_speed_rpm", "specific_energy_j_per_m3", "bead",
+             "bead_x0_m", "bead_length_m", "bead_height_m", "bead_flank_m", "ripple_wavelength_m", "ripple_amplitude_m"});
   const char* kind_names[] = {"none", "grinding", "cutting"};  // ProcessKind order
   p.params.kind = process_kind(s.text("model", kind_names[static_cast<int>(p.params.kind)], {"none", "grinding", "cutting"}));
   p.params.xi = s.number("xi", p.params.xi);
@@ -220,6 +249,7 @@ ProcessConfig read_process(const toml::table& root, const std::string& source) {
                                                                   : s.non_negative("target_height_m", p.target_height_m);
   if (!p.profile_m.empty() && s.has("allowance_m"))
     s.fail("allowance_m", "give either allowance_m (uniform) or profile_m (explicit), not both");
+  read_bead(s, p);
   if (p.allowance_x_end_m < p.allowance_x_start_m) s.fail("allowance_x_end_m", "must be >= allowance_x_start_m");
   return p;
 }

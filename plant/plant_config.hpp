@@ -23,6 +23,7 @@
 #include "plant/process_model.hpp"
 #include "plant/removal_model.hpp"
 #include "plant/robot_config.hpp"
+#include "plant/weld_bead.hpp"
 
 namespace hil::plant {
 
@@ -85,6 +86,9 @@ struct ProcessConfig {
   double allowance_x_start_m = -0.25;
   double allowance_x_end_m = 0.31;
   std::vector<double> profile_m;          ///< explicit stock heights, cell i at profile_x0_m + (i + ½)·resolution
+  /// process.bead = "barasuol": the weld bead of Table 2 (plant/weld_bead.hpp)
+  /// that made profile_m / profile_x0_m; absent: none.
+  std::optional<WeldBead> bead;
   double profile_x0_m = -0.25;
   double resolution_m = 0.0005;
   double target_height_m = 0.0;           ///< finished height the task aims at (for the profile CSV; < 0 only for grinding_energy)

@@ -26,6 +26,8 @@ gtest_discover_tests(plant_unit_tests DISCOVERY_MODE PRE_TEST)
 add_executable(elastic_plant_tests
   elastic_arm_test.cpp
   elastic_robot_config_test.cpp
+  weld_bead_test.cpp
+  elastic_cell_test.cpp
 )
 target_link_libraries(elastic_plant_tests PRIVATE hil::plant hil::control GTest::gtest_main)
 target_compile_definitions(elastic_plant_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
