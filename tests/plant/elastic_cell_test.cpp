@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "control/elastic_arm_model.hpp"
 #include "plant/cell.hpp"
@@ -65,7 +66,9 @@ TEST(ElasticCell, HoldsStillUnderAGravityCompensatingTorque) {
     worst = std::max(worst, (cell.robot().tool_state().p_WT_W - p0).norm());
   }
   EXPECT_LT(worst, 1e-8) << "m";
-  RecordProperty("hold_drift_m", std::to_string(worst));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3e", worst);
+  RecordProperty("hold_drift_m", buf);
   // Without it the arm falls: the rotors are pulled round by the springs.
   Cell free(parse_plant_config(kElasticToml, "elastic.toml"));
   for (int k = 0; k < 50; ++k) free.advance_period();  // 0.2 s
