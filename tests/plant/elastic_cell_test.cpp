@@ -8,9 +8,13 @@
 #include <cstdio>
 
 #include "control/elastic_arm_model.hpp"
+#include "drivers/can/loopback_bus.hpp"
 #include "plant/cell.hpp"
 #include "plant/elastic_arm.hpp"
 #include "plant/plant_config.hpp"
+#include "plant/plant_host.hpp"
+#include "plant/warm_up.hpp"
+#include "scripted_master.hpp"
 
 namespace hil::plant {
 namespace {
@@ -75,7 +79,7 @@ TEST(ElasticCell, HoldsStillUnderAGravityCompensatingTorque) {
   EXPECT_LT(free.robot().tool_state().p_WT_W.y(), p0.y() - 0.01);
 }
 
-TEST(ElasticCell, ABrakedArmSagsOntoItsSpringsOnly) {
+TEST(ElasticCell, ABrakedArmStaysInItsSpringsEquilibrium) {
   Cell cell(parse_plant_config(kElasticToml, "elastic.toml"));
   const std::array<bool, 2> brakes{true, true};
   cell.set_joint_brakes(brakes);
@@ -91,6 +95,63 @@ TEST(ElasticCell, TheWeldBeadIsTheCellsStock) {
   EXPECT_EQ(cell.profile().size(), 500u);
   EXPECT_DOUBLE_EQ(cell.profile().s0_m(), 0.15);
   EXPECT_NEAR(cell.profile().height_at(0.25), 0.010, 1e-4);
+}
+
+// The warm-up's kinematics in motor angles: the tool is put 20 µm into a
+// plane below it and pressed on (Jᵀ f with J = J_A / N, motor torques).
+TEST(ElasticCell, TheWarmUpTouchesAPlaneBelowTheTool) {
+  PlantConfig c = parse_plant_config(std::string(kElasticToml) +
+                                         "\n[workpiece]\nsurface_point_m = [0.30, 0.0]\nnormal = [0.0, 1.0]\n",
+                                     "e.toml");
+  const WarmUpReport r = warm_up(c, 3);
+  EXPECT_TRUE(r.contact);
+  EXPECT_GT(r.max_contact_force_n, 1.0);
+}
+
+// The cell behind its two drives and the ATI board on a loopback bus.
+struct Rig {
+  std::shared_ptr<can::LoopbackNetwork> net = can::LoopbackNetwork::create();
+  std::unique_ptr<can::LoopbackBus> plant_bus = net->endpoint();
+  std::unique_ptr<can::LoopbackBus> master_bus = net->endpoint();
+  std::unique_ptr<PlantHost> host;
+  std::uint64_t t_us = 0;
+  std::unique_ptr<testing::ScriptedMaster> master;
+
+  explicit Rig(const PlantConfig& c) {
+    host = std::make_unique<PlantHost>(*plant_bus, c);
+    host->start(0);
+    master =
+        std::make_unique<testing::ScriptedMaster>(*master_bus, [this] { pump(); }, std::chrono::milliseconds(2000));
+  }
+  void pump() {
+    while (auto rf = plant_bus->receive_frame(std::chrono::microseconds(0))) {
+      if (rf->frame.id == 0x080) t_us += 4000;
+      host->handle(rf->frame, t_us);
+    }
+    host->integrate_pending();
+    host->process(t_us);
+  }
+};
+
+TEST(ElasticPlantHost, BrakesHoldTheArmUntilEnabledAndTheTpdosCarryTheMotorCounts) {
+  Rig rig(parse_plant_config(kElasticToml, "elastic.toml"));
+  ASSERT_TRUE(rig.master->set_sync_timeout_factor(0));
+  rig.master->nmt_start_all();
+  const Cell& cell = rig.host->cell();
+  const Eigen::Vector3d p0 = cell.robot().tool_state().p_WT_W;
+  testing::MasterReading r;
+  for (int k = 0; k < 50; ++k) r = rig.master->cycle(0x00, 0, 0);  // 0.2 s, not enabled: braked
+  ASSERT_TRUE(r.have_tpdo[0] && r.have_tpdo[1]);
+  EXPECT_LT((cell.robot().tool_state().p_WT_W - p0).norm(), 1e-8);
+  for (std::size_t j = 0; j < 2; ++j) {
+    const double theta = cell.robot().joint_positions()[j];
+    EXPECT_EQ(r.position_counts[j], static_cast<std::int32_t>(std::floor(theta * 131072.0 / (2.0 * M_PI))))
+        << "0x6064 in motor counts, drive " << j + 1;
+  }
+  rig.master->enable();  // Operation enabled: the brakes open; no torque, the arm falls
+  for (int k = 0; k < 50; ++k) r = rig.master->cycle(0x0F, 0, 0);
+  EXPECT_EQ(r.statusword[0] & 0x6F, 0x27);
+  EXPECT_LT(cell.robot().tool_state().p_WT_W.y(), p0.y() - 0.01);
 }
 
 }  // namespace
