@@ -37,7 +37,7 @@ control::ElasticArmModel reference(const ElasticArmParams& p) {
 TEST(ElasticArm, LinkInertiaCoriolisAndGravityAreTheControllersEq1) {
   const ElasticArmParams p;
   const auto model = reference(p);
-  for (const Eigen::Vector2d q : {Eigen::Vector2d(0.3, 1.2), Eigen::Vector2d(-0.7, -2.0), Eigen::Vector2d(2.0, 0.1)}) {
+  for (const Eigen::Vector2d& q : {Eigen::Vector2d(0.3, 1.2), Eigen::Vector2d(-0.7, -2.0), Eigen::Vector2d(2.0, 0.1)}) {
     const Eigen::Vector2d qd(0.7, -1.3);
     EXPECT_LT((elastic_link_inertia(p, q) - model.link_inertia(q)).norm(), 1e-12);
     EXPECT_LT((elastic_coriolis_torque(p, q, qd) - model.coriolis(q, qd) * qd).norm(), 1e-12);
