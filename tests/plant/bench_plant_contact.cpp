@@ -5,6 +5,11 @@
 // hil/scenarios/fivebar_simulation.toml (vertical plane, gravity, the spring
 // balancer, the 1 mm probe 0.5 mm clear of the wall x = 0.30 m) pressed on
 // its wall at 5 N by a Cartesian PD stand-in for the controller.
+// BM_ElasticPlant: the elastic-joint cell (robot.model = "elastic2link",
+// docs/elastic.md "Plant") held still in free motion by its gravity torque
+// g1(q1)/N, at the 0.5 ms period its controller needs (2000 periods of 5
+// plant steps). No torque lag: with the default 1 ms lag the rotors drop
+// while the torque rises and the undamped springs ring (0.1 mm at the tool).
 // x_realtime is simulated seconds per CPU second (Google Benchmark rates use
 // CPU time).
 #include <benchmark/benchmark.h>
@@ -14,6 +19,7 @@
 #include <Eigen/Core>
 
 #include "plant/cell.hpp"
+#include "plant/elastic_arm.hpp"
 #include "plant/fivebar_arm.hpp"
 #include "plant/plant_config.hpp"
 #include "cell_test_support.hpp"
@@ -80,6 +86,32 @@ void BM_FivebarPlant(benchmark::State& state) {
   state.counters["f_n_N"] = f_n;  // the normal force after the last second (5 N pressed, plus what the PD adds)
 }
 BENCHMARK(BM_FivebarPlant)->Unit(benchmark::kMillisecond);
+
+void BM_ElasticPlant(benchmark::State& state) {
+  const PlantConfig c = parse_plant_config("[robot]\nmodel = \"elastic2link\"\n[pacing]\nperiod_s = 0.0005\n"
+                                       "[devices]\ntorque_time_constant_s = 0.0\n", "bench");
+  double simulated = 0.0, drift = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    Cell cell(c);
+    const Eigen::Vector3d p0 = cell.robot().tool_state().p_WT_W;
+    state.ResumeTiming();
+    for (int k = 0; k < 2000; ++k) {  // 1 s at 0.5 ms
+      const auto q1 = cell.robot().load_positions();
+      const Eigen::Vector2d g = elastic_gravity_torque(c.robot.elastic, Eigen::Vector2d(q1[0], q1[1]));
+      const std::array<double, 2> tau{g(0) / c.robot.elastic.reduction, g(1) / c.robot.elastic.reduction};
+      cell.set_torque_commands(tau);
+      cell.advance_period();
+    }
+    drift = (cell.robot().tool_state().p_WT_W - p0).norm();
+    if (drift > 1e-6) state.SkipWithError("the arm did not hold still");
+    benchmark::DoNotOptimize(drift);
+    simulated += 1.0;
+  }
+  state.counters["x_realtime"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["drift_m"] = drift;
+}
+BENCHMARK(BM_ElasticPlant)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
