@@ -8,10 +8,13 @@ add_library(hil_plant
   pagilla_robot_config.cpp
   fivebar_arm.cpp
   fivebar_robot_config.cpp
+  elastic_arm.cpp
+  elastic_robot_config.cpp
   spring_balancer.cpp
   robot_catalog.cpp
   contact_law.cpp
   material_profile.cpp
+  weld_bead.cpp
   process_model.cpp
   removal_model.cpp
   drive_physics.cpp
