@@ -45,6 +45,7 @@ Cell::Cell(const PlantConfig& config)
       drives_(make_drives(config)),
       sensor_(config.devices.sensor),
       drive_samples_(drives_.size()),
+      load_samples_(drives_.size()),
       tau_applied_(drives_.size(), 0.0) {
   robot_ = make_robot(ode_.world(), config_.robot);
   robot_->set_joint_state(config_.robot.q0_rad, config_.robot.qd0_rad_s);
@@ -90,6 +91,12 @@ void Cell::advance_steps(std::uint64_t n) noexcept {
 void Cell::sample_drives(double period_s) noexcept {
   const auto q = robot_->joint_positions();
   for (std::size_t j = 0; j < drives_.size(); ++j) drive_samples_[j] = drives_[j].sample(q[j], period_s);
+  // The load-side encoders read the joints after the reduction and the
+  // spring at the same instant (the true rates: the drive differentiates
+  // its own counts; docs/elastic.md).
+  const auto q_load = robot_->load_positions(), qd_load = robot_->load_velocities();
+  for (std::size_t j = 0; j < load_samples_.size() && j < q_load.size(); ++j)
+    load_samples_[j] = {q_load[j], qd_load[j]};
 }
 
 void Cell::base_step() noexcept {

@@ -46,6 +46,12 @@ namespace hil::plant {
 
 enum class AdvanceStatus { kOk, kBadPeriod };
 
+/// What a load-side encoder reads.
+struct LoadSample {
+  double position_rad = 0.0;
+  double velocity_rad_s = 0.0;
+};
+
 class Cell {
  public:
   /// Builds the cell from a validated configuration. Throws PlantError /
@@ -76,6 +82,9 @@ class Cell {
   std::size_t joint_count() const noexcept { return drives_.size(); }
   /// Drive measurement of joint j at the current period boundary.
   const DriveSample& drive_sample(std::size_t j) const noexcept { return drive_samples_[j]; }
+  /// Joint j's load-side angle [rad] and rate [rad/s] at the last SYNC edge
+  /// (the joint itself for a robot without elasticity).
+  const LoadSample& load_sample(std::size_t j) const noexcept { return load_samples_[j]; }
   /// Latest F/T sensor output (taken at or before now).
   const FtSample& ft_sample() const noexcept { return sensor_.latest(); }
   /// Instantaneous ground truth (also what the sink receives).
@@ -125,6 +134,7 @@ class Cell {
   std::vector<DrivePhysics> drives_;        // one per joint (devices.list.drives), sized at construction
   FtSensorPhysics sensor_;
   std::vector<DriveSample> drive_samples_;
+  std::vector<LoadSample> load_samples_;
   std::vector<double> tau_applied_;
   Eigen::Vector3d n_W_{0.0, -1.0, 0.0};  // outward normal of the workpiece (workpiece.normal, docs/plant.md)
   Eigen::Vector3d t_W_{1.0, 0.0, 0.0};   // feed direction: n turned by +90° about z

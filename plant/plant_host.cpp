@@ -21,6 +21,7 @@ cia402::DriveParameters drive_parameters(const PlantConfig& c, std::size_t j) {
   p.encoder_increments = static_cast<std::uint32_t>(std::lround(spec.counts_per_rev));
   p.communication_cycle_period_us = static_cast<std::uint32_t>(std::lround(c.sim.period_s * 1e6));
   p.producer_heartbeat_ms = 0;  // the master sets 0x1017
+  if (spec.has_load_encoder()) p.load_encoder_increments = static_cast<std::uint32_t>(std::lround(spec.load_counts_per_rev));
   return p;
 }
 
@@ -33,6 +34,8 @@ PlantHost::PlantHost(can::CanBus& bus, const PlantConfig& config)
       tau_nm_[j] = d.applied_torque_nm();
       const DriveSample& s = cell_.drive_sample(j);
       d.set_feedback(s.position_rad, s.velocity_rad_s, s.torque_actual_nm);
+      const LoadSample& l = cell_.load_sample(j);
+      d.set_load_feedback(l.position_rad, l.velocity_rad_s);  // ignored without a load encoder
     });
     drives_[j]->set_fault_callback([this, j, node = drive_parameters(config, j).node_id](std::uint16_t code,
                                                                                          cia402::PowerState) {

@@ -57,6 +57,16 @@ void DriveSpec::validate(const std::string& what) const {
     throw DeviceListError(what + ".gear_ratio: must be finite and > 0 (got " + num(gear_ratio) + ")");
   if (encoders.empty() || encoders.front() != Encoder::kMotor)
     throw DeviceListError(what + ".encoders: the first encoder must be \"motor\" (0x6064/0x606C)");
+  if (encoders.size() > 2 || (encoders.size() == 2 && encoders[1] != Encoder::kLoad))
+    throw DeviceListError(what + ".encoders: expected [\"motor\"] or [\"motor\", \"load\"]");
+  if (!(std::isfinite(load_counts_per_rev) && load_counts_per_rev >= 1.0 && load_counts_per_rev <= 4294967295.0 &&
+        load_counts_per_rev == std::round(load_counts_per_rev)))
+    throw DeviceListError(what + ".load_counts_per_rev: must be a whole number in 1..2^32-1 (got " +
+                          num(load_counts_per_rev) + ")");
+}
+
+bool DriveSpec::has_load_encoder() const noexcept {
+  return encoders.size() == 2 && encoders[1] == Encoder::kLoad;
 }
 
 void DeviceList::validate() const {

@@ -33,6 +33,7 @@ inline constexpr std::size_t kMaxDrives = 6;
 /// A position sensor a drive reports in its TPDOs.
 enum class Encoder : std::uint8_t {
   kMotor,  ///< motor side: 0x6064 position actual value, 0x606C velocity
+  kLoad,   ///< load side (after the reduction and the joint's elasticity): 0x60E4:01 / 0x60E5:01 in TPDO3
 };
 
 const char* to_string(Encoder e) noexcept;
@@ -57,6 +58,12 @@ struct DriveSpec {
   /// a controller that works link-side divides positions by it and
   /// multiplies torques by it.
   double gear_ratio = 1.0;
+  /// Increments per load-shaft revolution of the load-side encoder (with
+  /// encoders = ["motor", "load"]).
+  double load_counts_per_rev = 1048576.0;
+
+  /// Whether the drive has a load-side encoder.
+  bool has_load_encoder() const noexcept;
 
   /// Throws DeviceListError naming `what` (e.g. "devices.drive[1]") and the bad value.
   void validate(const std::string& what) const;

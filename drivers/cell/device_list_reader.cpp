@@ -16,7 +16,8 @@ std::vector<Encoder> read_encoders(const Section& s) {
   for (const auto& e : *a) {
     const auto name = e.value<std::string>();
     if (name == "motor") out.push_back(Encoder::kMotor);
-    else s.fail("encoders", "\"" + name.value_or("?") + "\" is not an encoder kind (known: \"motor\")");
+    else if (name == "load") out.push_back(Encoder::kLoad);
+    else s.fail("encoders", "\"" + name.value_or("?") + "\" is not an encoder kind (known: \"motor\", \"load\")");
   }
   return out;
 }
@@ -27,7 +28,7 @@ DriveSpec read_drive(const toml::table& entry, std::size_t j, const std::string&
   holder.insert(what, entry);
   const Section s(holder, what, source,
                   {"node_id", "name", "product", "holding_brake", "rated_torque_nm", "torque_limit_nm", "counts_per_rev", "encoders",
-                   "gear_ratio"});
+                   "gear_ratio", "load_counts_per_rev"});
   DriveSpec d = def;
   d.node_id = static_cast<std::uint8_t>(s.integer("node_id", def.node_id, 1, 127));
   d.name = s.text("name", def.name, {});
@@ -37,6 +38,7 @@ DriveSpec read_drive(const toml::table& entry, std::size_t j, const std::string&
   d.torque_limit_nm = s.positive("torque_limit_nm", def.torque_limit_nm);
   d.counts_per_rev = s.positive("counts_per_rev", def.counts_per_rev);
   d.gear_ratio = s.positive("gear_ratio", def.gear_ratio);
+  d.load_counts_per_rev = s.positive("load_counts_per_rev", def.load_counts_per_rev);
   d.encoders = read_encoders(s);
   try {
     d.validate(what);

@@ -41,7 +41,8 @@ DeviceList fivebar_devices() {
 // peak of 3.9 N·m (motor side; 130 / 390 N·m at the link): the arm's
 // gravity load at full horizontal reach is 0.92 N·m at motor 1, the
 // 40 N cutting force at 0.5 m 0.2 N·m. A 17-bit motor encoder (2^17
-// counts per motor rev, 1.3e7 per link rev through the reduction).
+// counts per motor rev, 1.3e7 per link rev through the reduction), and a
+// 20-bit load-side encoder on each link (TPDO3, 0x60E4 / 0x60E5).
 // Holding brakes: the arm works in the vertical plane (gravity along −y)
 // and would fall while a drive is walked to Operation enabled. The ATI
 // board at base 0x01 as in the Pagilla cell (the paper's sensor is a
@@ -49,10 +50,11 @@ DeviceList fivebar_devices() {
 DeviceList elastic2link_devices() {
   DeviceList d;
   constexpr double kRated_nm = 1.3, kPeak_nm = 3.9, kCounts = 131072.0, kReduction = 100.0;
-  d.drives = {DriveSpec{1, "joint1", "CiA 402 servo drive", kRated_nm, kPeak_nm, kCounts, {Encoder::kMotor}, true,
-                        kReduction},
-              DriveSpec{2, "joint2", "CiA 402 servo drive", kRated_nm, kPeak_nm, kCounts, {Encoder::kMotor}, true,
-                        kReduction}};
+  // Each joint also has a load-side encoder (20 bits per link revolution):
+  // the controller measures q1 and q2 and so z = q2 − q1 (Hypothesis 2.2).
+  const std::vector<Encoder> both{Encoder::kMotor, Encoder::kLoad};
+  d.drives = {DriveSpec{1, "joint1", "CiA 402 servo drive", kRated_nm, kPeak_nm, kCounts, both, true, kReduction},
+              DriveSpec{2, "joint2", "CiA 402 servo drive", kRated_nm, kPeak_nm, kCounts, both, true, kReduction}};
   d.sensor = ForceSensorSpec{ForceSensorKind::kAtiNetCanOem, 0x01, false};
   return d;
 }

@@ -29,13 +29,17 @@ CellHardware::~CellHardware() {
 namespace {
 // The drives' encoders into the measurement: the motor encoders always, the
 // load-side encoders when every drive reports one (TPDO3).
-void fill_joints(const hil::cia402::Cia402Group& group, hil::control::CellMeasurement& m) noexcept {
+// Motor positions are divided by the drive's gear ratio (the law works on
+// the joint side of the reduction; 1 for a direct drive).
+void fill_joints(const hil::cia402::Cia402Group& group, const hil::cell::DeviceList& devices,
+                 hil::control::CellMeasurement& m) noexcept {
   m.joints = group.size();
   bool load = m.joints > 0;
   for (std::size_t j = 0; j < m.joints; ++j) {
     const auto& s = group.state(j);
-    m.q_rad[j] = s.position_rad;
-    m.qdot_rad_s[j] = s.velocity_rad_s;
+    const double n = devices.drives[j].gear_ratio;
+    m.q_rad[j] = s.position_rad / n;
+    m.qdot_rad_s[j] = s.velocity_rad_s / n;
     m.q_load_rad[j] = s.load_position_rad;
     m.qdot_load_rad_s[j] = s.load_velocity_rad_s;
     load = load && s.has_load;
@@ -47,13 +51,14 @@ void fill_joints(const hil::cia402::Cia402Group& group, hil::control::CellMeasur
 void CellHardware::activate(const HoldTorque& hold) {
   hil::cia402::Cia402Group::WalkTorque walk_torque;
   if (hold) {
-    walk_torque = [&hold](const hil::cia402::Cia402Group& group, std::span<hil::cia402::DriveCommand> commands) {
+    walk_torque = [&hold, this](const hil::cia402::Cia402Group& group, std::span<hil::cia402::DriveCommand> commands) {
       hil::control::CellMeasurement m;
       m.period_s = static_cast<double>(group.config().cycle_period_us) * 1e-6;
-      fill_joints(group, m);
+      fill_joints(group, config_.devices, m);
       std::array<double, hil::control::kMaxJoints> torque_nm{};
       hold(m, std::span(torque_nm.data(), m.joints));
-      for (std::size_t j = 0; j < commands.size(); ++j) commands[j].torque_nm = torque_nm[j];
+      for (std::size_t j = 0; j < commands.size(); ++j)
+        commands[j].torque_nm = torque_nm[j] / config_.devices.drives[j].gear_ratio;
     };
   }
   try {
@@ -97,7 +102,7 @@ HardwareResult CellHardware::read(std::chrono::steady_clock::time_point deadline
   })
                               : group_->wait_for_cycle(deadline);
   if (with_sensor && !sample) sample = sensor_->poll();
-  fill_joints(*group_, m);
+  fill_joints(*group_, config_.devices, m);
   HardwareResult r;
   if (with_sensor && !sample) sensor_->missing();
   // A cycle that does not use the sensor is judged by the drives alone.
@@ -125,7 +130,9 @@ HardwareResult CellHardware::read(std::chrono::steady_clock::time_point deadline
 
 HardwareResult CellHardware::write(std::span<const double> torque_nm) noexcept {
   if (!active_) return {HardwareStatus::kError, {Kind::kNotActive}};
-  for (std::size_t j = 0; j < commands_.size(); ++j) commands_[j].torque_nm = j < torque_nm.size() ? torque_nm[j] : 0.0;
+  // Joint-side torque → motor torque through the reduction (gear ratio N).
+  for (std::size_t j = 0; j < commands_.size(); ++j)
+    commands_[j].torque_nm = j < torque_nm.size() ? torque_nm[j] / config_.devices.drives[j].gear_ratio : 0.0;
   // A lost RPDO leaves the drive on its previous torque for one period,
   // like late feedback: the loop counts it against pacing.max_late_cycles.
   if (!group_->send_commands(commands_)) return {HardwareStatus::kLate, {Kind::kCommandSendFailed}};

@@ -102,12 +102,14 @@ class CellHardware {
   /// `use_sensor` is false and the sensor only answers requests), then
   /// receives until every drive's TPDOs and the sensor's sample of k (if
   /// requested or sent on every SYNC) arrived or `deadline` passes. Fills m.q_rad,
-  /// m.qdot_rad_s, m.joints and the wrench; a late device's previous values
+  /// m.qdot_rad_s (joint side: the motor encoder over the gear ratio), the
+  /// load-side encoders (when every drive has one), m.joints and the wrench; a late device's previous values
   /// are held (kLate). Cycle-safe, noexcept.
   HardwareResult read(std::chrono::steady_clock::time_point deadline, hil::control::CellMeasurement& m,
                       bool use_sensor = true) noexcept;
-  /// One cycle's output: the motor torques [N·m] of joints [0, joint_count())
-  /// as RPDOs (applied by the drives at the next SYNC). Cycle-safe, noexcept.
+  /// One cycle's output: the joint torques [N·m] of joints [0, joint_count())
+  /// as RPDOs (applied by the drives at the next SYNC), divided by each
+  /// drive's gear ratio into motor torques. Cycle-safe, noexcept.
   HardwareResult write(std::span<const double> torque_nm) noexcept;
   /// Zero torque, quick stop, disable voltage, NMT stop, heartbeat off.
   /// Idempotent, never throws.

@@ -74,7 +74,9 @@ void Scenario::read_torque_limits(const toml::table& table, const std::string& p
   try {
     const auto devices = hil::cell::read_device_list(table, path, robot.text("model", hil::cell::kDefaultRobotModel, {}));
     measure.torque_limit_nm.clear();
-    for (const auto& d : devices.drives) measure.torque_limit_nm.push_back(d.torque_limit_nm);
+    // Joint side, as controller.csv logs the torques: the motor's limit
+    // times the reduction.
+    for (const auto& d : devices.drives) measure.torque_limit_nm.push_back(d.torque_limit_nm * d.gear_ratio);
   } catch (const hil::cell::DeviceListError& e) {
     throw ScenarioError(e.what());
   }
