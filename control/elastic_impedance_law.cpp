@@ -15,6 +15,7 @@ constexpr LawSignal kSignals[] = {
     {"e_y_m", 9},         {"zd1_rad", 9},       {"zd2_rad", 9},       {"z1_rad", 9},       {"z2_rad", 9},
     {"zt1_rad", 9},       {"zt2_rad", 9},       {"zdot_d1_rad_s", 6}, {"zdot_d2_rad_s", 6}, {"zddot_d1_rad_s2", 6},
     {"zddot_d2_rad_s2", 6}, {"u1_nm", 6},       {"u2_nm", 6},         {"f_x_n", 6},        {"f_y_n", 6},
+    {"e_t_m", 9},         {"e_n_m", 9},         {"f_n_n", 6},         {"f_t_n", 6},
 };
 static_assert(std::size(kSignals) <= kMaxLawSignals);
 
@@ -162,9 +163,14 @@ ElasticImpedanceLaw::Terms ElasticImpedanceLaw::terms(const State& s, double t, 
 
 void ElasticImpedanceLaw::fill_signals(CellCommand& c, const State& s, const SmoothSample& r, const Terms& t) const noexcept {
   const Vector2 x = model_.kinematics().forward(s.q1), z = s.q2 - s.q1, e = r.p_m - x;
+  // The path frame the metrics read for every cell: t along the path, n = t
+  // turned +90° (the bead's outward normal for a pass along +x).
+  const Vector2 t_path = (config_.path_end_m - config_.path_start_m).normalized();
+  const Vector2 n_path(-t_path[1], t_path[0]);
   const double v[] = {r.p_m[0],     r.p_m[1],     x[0],         x[1],         e[0],          e[1],          t.z_d[0],
                       t.z_d[1],     z[0],         z[1],         t.z_tilde[0], t.z_tilde[1],  t.zdot_d[0],   t.zdot_d[1],
-                      t.zddot_d[0], t.zddot_d[1], t.u[0],       t.u[1],       s.f_W[0],      s.f_W[1]};
+                      t.zddot_d[0], t.zddot_d[1], t.u[0],       t.u[1],       s.f_W[0],      s.f_W[1],
+                      t_path.dot(e), -n_path.dot(e), n_path.dot(s.f_W), t_path.dot(s.f_W)};
   static_assert(std::size(v) == std::size(kSignals));
   for (std::size_t i = 0; i < std::size(v); ++i) c.signals[i] = v[i];
 }

@@ -35,7 +35,11 @@ ProcessForce process_force(const ProcessParams& p, double delta, double v_t, dou
     case ProcessKind::kCutting: {
       const double Fc = p.cutting_coefficient_n_s_per_m2 * delta * std::abs(v_t);  // Eq. 18–19
       const double sgn = p.movement == CuttingMovement::kConcordant ? 1.0 : -1.0;
-      f.tangential_n = sgn * Fc * std::cos(p.alpha_rad);  // Eq. 21
+      // Along the feed (concordant) or against it: the feed's own direction
+      // on t, so a pass along −t is cut as one along +t (the Pagilla edge's
+      // feed is +t).
+      const double feed = v_t < 0.0 ? -1.0 : 1.0;
+      f.tangential_n = feed * sgn * Fc * std::cos(p.alpha_rad);  // Eq. 21
       f.normal_n = sgn * Fc * std::sin(p.alpha_rad);
       break;
     }

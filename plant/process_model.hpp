@@ -20,7 +20,9 @@
 // (Sec. 4: the reaction pushes the tool away and drives it along the feed):
 //     F_tool = +F_t t + F_n n;
 // discordant (pulls the tool into the workpiece, resists the feed):
-//     F_tool = −F_t t − F_n n.
+//     F_tool = −F_t t − F_n n,
+// t standing for the feed's direction sign(v_t) t (t for the Pagilla edge,
+// whose feed is +t; −t for a pass the other way).
 // (Mode 1 of Pagilla ↔ concordant, mode 2 ↔ discordant.)
 #pragma once
 

@@ -16,7 +16,8 @@ constexpr const char* kFn = "f_n_n";
 constexpr const char* kEt = "e_t_m";
 constexpr const char* kEn = "e_n_m";
 constexpr const char* kTruthFn = "contact_normal_force_n";
-constexpr const char* kTruthPenetration = "penetration_m";  // tool into the true surface, < 0: gap
+constexpr const char* kTruthPenetration = "penetration_m";
+constexpr const char* kTruthProcessFt = "process_tangential_force_n";  // the plant's cutting/grinding force  // tool into the true surface, < 0: gap
 
 std::string num(double x);
 
@@ -72,7 +73,7 @@ ContactEvents detect_contacts(std::span<const double> t_s, std::span<const doubl
 }
 
 bool is_constrained_phase(const std::string& phase) noexcept {
-  return phase == "constrained" || phase == "hybrid";
+  return phase == "constrained" || phase == "hybrid" || phase == "move";  // Pagilla, five-bar, elastic
 }
 
 PhaseWindows find_phase_windows(std::span<const double> t_s, std::span<const std::string> phase) {
@@ -140,6 +141,55 @@ SteadyStatistics steady_statistics(std::span<const double> t_s, std::span<const 
   st.tangential_rms_error_m = rms(et);
   st.normal_rms_error_m = rms(en);
   return st;
+}
+
+// The constrained window split by contact: the position error off the part
+// and the force's spread on it (the elastic cell's keys).
+// The first and last truth time with a process force on the tool (the
+// plant's cutting/grinding force, nonzero only while it removes material);
+// {-1, -1} if nothing was cut.
+std::pair<double, double> cut_interval(std::span<const double> truth_t_s, std::span<const double> process_tangential_n) {
+  double from = -1.0, to = -1.0;
+  for (std::size_t i = 0; i < truth_t_s.size() && i < process_tangential_n.size(); ++i)
+    if (std::abs(process_tangential_n[i]) > 0.0) {
+      if (from < 0) from = truth_t_s[i];
+      to = truth_t_s[i];
+    }
+  return {from, to};
+}
+
+// The elastic cell's keys, the constrained window split by the cut:
+// before the first cut, the static position error of the TRUE tool centre
+// (truth tool_x/y_m) against the controller's reference (xd_m, yd_m of the
+// controller.csv row at the same plant time: a law on the rigid model
+// cannot see its springs' sag in its own error); from the first to the
+// last cut, the spread of the measured f_n (the ripple-induced oscillation).
+void add_cut_split(const CsvTable& ctl, const CsvTable& truth, std::span<const std::string> phase, TimeWindow window,
+                   Summary& s) {
+  if (!(truth.has(kTruthProcessFt) && truth.has("tool_x_m") && truth.has("tool_y_m") && ctl.has("xd_m") &&
+        ctl.has("yd_m")))
+    return;
+  const auto& tt = truth.numbers(kT);
+  const auto [cut_from, cut_to] = cut_interval(tt, truth.numbers(kTruthProcessFt));
+  if (cut_from < 0) return;
+  const auto& t = ctl.numbers(kT);
+  const auto &xd = ctl.numbers("xd_m"), &yd = ctl.numbers("yd_m"), &fn = ctl.numbers(kFn);
+  const auto &x = truth.numbers("tool_x_m"), &y = truth.numbers("tool_y_m");
+  std::vector<double> off, on;
+  std::size_t k = 0;  // controller row at truth time tt[i] (both ascending)
+  for (std::size_t i = 0; i < tt.size() && tt[i] < cut_from; ++i) {
+    while (k + 1 < t.size() && t[k + 1] <= tt[i] + 1e-9) ++k;
+    if (!is_constrained_phase(phase[k]) || tt[i] < window.from_s || tt[i] > window.to_s) continue;
+    off.push_back(std::hypot(x[i] - xd[k], y[i] - yd[k]));
+  }
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (is_constrained_phase(phase[i]) && t[i] >= cut_from && t[i] <= cut_to && t[i] <= window.to_s) on.push_back(fn[i]);
+  s.static_position_error_m = rms(off);
+  double mean = 0.0;
+  for (double f : on) mean += f;
+  mean = on.empty() ? 0.0 : mean / static_cast<double>(on.size());
+  for (double& f : on) f -= mean;
+  s.oscillation_rms_n = rms(on);
 }
 
 ProfileMetrics profile_metrics(const ProfileColumns& p) {
@@ -262,6 +312,9 @@ void add_profile(const CsvTable& profile, Summary& s) {
   s.profile_max_deviation_m = m.max_deviation_m;
   s.profile_rms_deviation_m = m.rms_deviation_m;
   s.chamfer_width_m = chamfer_width(cols.initial_height_m, cols.final_height_m);
+  for (std::size_t i = 0; i < cols.x_m.size(); ++i)
+    if (cols.initial_height_m[i] > 0.0 && cols.worked[i] > 0.5)
+      s.remaining_height_max_m = std::max(s.remaining_height_max_m, cols.final_height_m[i]);
 }
 
 }  // namespace
@@ -312,6 +365,8 @@ Summary compute_summary(const CsvTable& ctl, const CsvTable& truth,
       s.f_t_over_f_n = mean_force_ratio(t, phase, fn, ctl.numbers("f_t_n"), steady_window(phases, cfg),
                                         cfg.contact_off_n);
   }
+  if (phases.constrained_start_s >= 0)
+    add_cut_split(ctl, truth, phase, steady_window(phases, cfg), s);
   add_controller_totals(ctl, s);
   if (profile && profile->rows() > 0) add_profile(*profile, s);
   return s;
@@ -343,6 +398,9 @@ std::string Summary::to_json() const {
   o << "  \"saturated_cycles\": " << saturated_cycles << ",\n";
   o << "  \"f_t_over_f_n\": " << num(f_t_over_f_n) << ",\n";
   o << "  \"chamfer_width_m\": " << num(chamfer_width_m) << ",\n";
+  o << "  \"static_position_error_m\": " << num(static_position_error_m) << ",\n";
+  o << "  \"oscillation_rms_n\": " << num(oscillation_rms_n) << ",\n";
+  o << "  \"remaining_height_max_m\": " << num(remaining_height_max_m) << ",\n";
   o << "  \"cycles\": " << cycles << ",\n";
   o << "  \"overruns\": " << overruns << ",\n";
   o << "  \"max_cycle_compute_us\": " << num(max_cycle_compute_us) << ",\n";

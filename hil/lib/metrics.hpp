@@ -55,6 +55,15 @@ struct Summary {
   double f_t_over_f_n = 0.0;
   /// Mean depth removed where material was removed (chamfer_width()).
   double chamfer_width_m = 0.0;
+  /// Elastic cell (Barasuol): RMS of |x_d − x_true| (the truth's tool
+  /// centre against the controller's reference) over the constrained (move)
+  /// phase before the first cut (truth process force), after steady_after_s [m].
+  double static_position_error_m = 0.0;
+  /// Standard deviation of the measured f_n from the first to the last cut
+  /// (truth process force): the ripple-induced oscillation [N].
+  double oscillation_rms_n = 0.0;
+  /// Highest stock left on the worked cells that had stock [m].
+  double remaining_height_max_m = 0.0;
   long cycles = 0;
   long overruns = 0;
   double max_cycle_compute_us = 0.0;

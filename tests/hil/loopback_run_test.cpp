@@ -154,3 +154,29 @@ TEST(LoopbackRun, TheFivebarCellHoldsTheForceAlongTheWall) {
   const auto truth = CsvTable::read((out / "truth.csv").string());
   EXPECT_TRUE(truth.has("lift_y_n"));
 }
+
+// The elastic-joint cell end to end in one process: two geared drives with
+// motor and load-side encoders (TPDO3), the ATI sensor, the ODE elastic arm
+// cutting the weld bead under I.C.: the pass runs to its end, removes the
+// bead down to at most 1 mm (Table 3), inside the motors' limits; the
+// summary has the cell's keys.
+TEST(LoopbackRun, TheElasticCellCutsTheBeadDownToOneMillimetre) {
+  spdlog::set_level(spdlog::level::warn);
+  const auto out = out_dir("elastic");
+  RunOptions opt = loopback_run(out);
+  opt.scenario_path = std::string(HIL_SOURCE_DIR) + "/hil/scenarios/elastic_ic.toml";
+  ASSERT_EQ(run_scenario(opt), 0) << read_file(out / "controller.log");
+  const std::string json = read_file(out / "summary.json");
+  EXPECT_GT(number(json, "removed_volume_m3"), 5e-6) << json;
+  EXPECT_LE(number(json, "remaining_height_max_m"), 1e-3) << json;
+  EXPECT_GT(number(json, "remaining_height_max_m"), 0.0) << json;
+  EXPECT_EQ(number(json, "saturated_cycles"), 0) << json;
+  EXPECT_GT(number(json, "oscillation_rms_n"), 0.0) << json;
+  EXPECT_LT(number(json, "static_position_error_m"), 1e-3) << json;
+  // Joint-side limits: 3.9 N·m motor side through the 100:1 reduction.
+  EXPECT_NE(json.find("\"torque_limit_nm\": [390, 390]"), std::string::npos) << json;
+  // The load-side encoders were on the bus (TPDO3 of nodes 1 and 2).
+  const std::string bus = read_file(out / "bus.log");
+  EXPECT_NE(bus.find(" 381#"), std::string::npos);
+  EXPECT_NE(bus.find(" 382#"), std::string::npos);
+}
