@@ -12,9 +12,12 @@ CellHardwareConfig hardware_config(const ControllerProgramConfig& cfg) {
   const double T = cfg.pacing.period_s;
   const auto T_us = static_cast<std::uint32_t>(std::lround(T * 1e6));
   // In lockstep there is no fixed SYNC spacing: the SYNC-loss supervision
-  // must outlast the lockstep deadline.
-  const auto lockstep_factor = static_cast<std::uint8_t>(
-      std::clamp<long>(std::lround(std::ceil(cfg.pacing.lockstep_timeout_s / T)) + 1, 3, 255));
+  // must outlast the lockstep deadline. 0x2000 holds at most 255 periods;
+  // when that is shorter (a 0.5 ms period: 127 ms against a 0.5 s
+  // deadline) the supervision is off (0) and the drives' master-heartbeat
+  // consumer (0x1016) alone stops them if the controller dies.
+  const long needed = std::lround(std::ceil(cfg.pacing.lockstep_timeout_s / T)) + 1;
+  const auto lockstep_factor = static_cast<std::uint8_t>(needed > 255 ? 0 : std::max(needed, 3L));
   for (const auto& drive : cfg.devices.list.drives) {
     hil::cia402::DriveMasterConfig d;
     d.node_id = drive.node_id;

@@ -386,3 +386,25 @@ TEST(FivebarRun, RealtimeOverVcanHoldsTheForce) {
               number(json, "overruns"), number(json, "force_mean_n"), number(json, "force_rms_error_n"),
               number(json, "saturated_cycles"));
 }
+
+// ---- The elastic-joint cell (Barasuol) over vcan: the plant process with
+// two geared drives (motor encoder in TPDO1, load-side encoder in TPDO3)
+// and the ATI sensor, the controller process at 0.5 ms lockstep. The vcan
+// run equals the in-process run (truth and summary) and cuts the bead down
+// to at most 1 mm.
+TEST(ElasticRun, LockstepOverVcanEqualsTheLoopbackRunAndCutsTheBead) {
+  const std::string scenario = kSrc + "/hil/scenarios/elastic_ic.toml";
+  const auto vcan = out_dir("elastic_vcan"), loop = out_dir("elastic_loopback");
+  const auto rv = run(hil_run(scenario, "vcan2", vcan));
+  ASSERT_EQ(rv.status, 0) << rv.output;
+  const auto rl = run(hil_run(scenario, "vcan2", loop, {"--bus", "loopback"}));
+  ASSERT_EQ(rl.status, 0) << rl.output;
+  const auto jv = read_file(vcan / "summary.json");
+  EXPECT_LE(number(jv, "remaining_height_max_m"), 1e-3) << jv;
+  EXPECT_EQ(number(jv, "saturated_cycles"), 0) << jv;
+  EXPECT_EQ(physics_only(jv), physics_only(read_file(loop / "summary.json")));
+  EXPECT_TRUE(read_file(vcan / "truth.csv") == read_file(loop / "truth.csv")) << "truth.csv differs";
+  EXPECT_NE(read_file(vcan / "bus.log").find(" vcan2 381#"), std::string::npos);
+  std::printf("elastic lockstep 0.5 ms: vcan %.2f s wall, loopback %.2f s wall for %.2f s simulated\n",
+              number(jv, "wall_s"), number(read_file(loop / "summary.json"), "wall_s"), number(jv, "sim_s"));
+}
