@@ -158,12 +158,14 @@ std::pair<double, double> cut_interval(std::span<const double> truth_t_s, std::s
   return {from, to};
 }
 
-// The elastic cell's keys, the constrained window split by the cut:
-// before the first cut, the static position error of the TRUE tool centre
-// (truth tool_x/y_m) against the controller's reference (xd_m, yd_m of the
-// controller.csv row at the same plant time: a law on the rigid model
-// cannot see its springs' sag in its own error); from the first to the
-// last cut, the spread of the measured f_n (the ripple-induced oscillation).
+// The elastic cell's keys. Before the first cut, with the reference at
+// rest (the start's settle), the static position error of the TRUE tool
+// centre (truth tool_x/y_m) against the controller's reference (xd_m, yd_m
+// of the controller.csv row at the same plant time: a law on the rigid
+// model cannot see its springs' sag in its own error). From the first to
+// the last cut, the spread of the measured f_n (the ripple-induced
+// oscillation).
+constexpr double kStaticSettleS = 0.25;  // skipped at the task's start [s]
 void add_cut_split(const CsvTable& ctl, const CsvTable& truth, std::span<const std::string> phase, TimeWindow window,
                    Summary& s) {
   if (!(truth.has(kTruthProcessFt) && truth.has("tool_x_m") && truth.has("tool_y_m") && ctl.has("xd_m") &&
@@ -176,10 +178,19 @@ void add_cut_split(const CsvTable& ctl, const CsvTable& truth, std::span<const s
   const auto &xd = ctl.numbers("xd_m"), &yd = ctl.numbers("yd_m"), &fn = ctl.numbers(kFn);
   const auto &x = truth.numbers("tool_x_m"), &y = truth.numbers("tool_y_m");
   std::vector<double> off, on;
+  // At rest before the first cut: task rows (not the tare) whose reference
+  // has not moved since the previous row, from settle_from_s into the task.
+  double task_start = -1.0;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (phase[k] != "tare") {
+      task_start = t[k];
+      break;
+    }
   std::size_t k = 0;  // controller row at truth time tt[i] (both ascending)
-  for (std::size_t i = 0; i < tt.size() && tt[i] < cut_from; ++i) {
+  for (std::size_t i = 0; task_start >= 0 && i < tt.size() && tt[i] < cut_from; ++i) {
     while (k + 1 < t.size() && t[k + 1] <= tt[i] + 1e-9) ++k;
-    if (!is_constrained_phase(phase[k]) || tt[i] < window.from_s || tt[i] > window.to_s) continue;
+    if (k == 0 || phase[k] == "tare" || tt[i] < task_start + kStaticSettleS) continue;
+    if (xd[k] != xd[k - 1] || yd[k] != yd[k - 1]) continue;  // the reference moves
     off.push_back(std::hypot(x[i] - xd[k], y[i] - yd[k]));
   }
   for (std::size_t i = 0; i < t.size(); ++i)

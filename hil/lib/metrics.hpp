@@ -56,8 +56,9 @@ struct Summary {
   /// Mean depth removed where material was removed (chamfer_width()).
   double chamfer_width_m = 0.0;
   /// Elastic cell (Barasuol): RMS of |x_d − x_true| (the truth's tool
-  /// centre against the controller's reference) over the constrained (move)
-  /// phase before the first cut (truth process force), after steady_after_s [m].
+  /// centre against the controller's reference) while the reference is at
+  /// rest before the first cut (truth process force), from 0.25 s into the
+  /// task [m].
   double static_position_error_m = 0.0;
   /// Standard deviation of the measured f_n from the first to the last cut
   /// (truth process force): the ripple-induced oscillation [N].

@@ -172,7 +172,9 @@ TEST(LoopbackRun, TheElasticCellCutsTheBeadDownToOneMillimetre) {
   EXPECT_GT(number(json, "remaining_height_max_m"), 0.0) << json;
   EXPECT_EQ(number(json, "saturated_cycles"), 0) << json;
   EXPECT_GT(number(json, "oscillation_rms_n"), 0.0) << json;
-  EXPECT_LT(number(json, "static_position_error_m"), 1e-3) << json;
+  // At rest before the cut I.C. leaves no static error (the springs' sag
+  // is compensated; I.C.R.M. leaves 0.075 mm here, docs/results/barasuol.md).
+  EXPECT_LT(number(json, "static_position_error_m"), 1e-5) << json;
   // Joint-side limits: 3.9 N·m motor side through the 100:1 reduction.
   EXPECT_NE(json.find("\"torque_limit_nm\": [390, 390]"), std::string::npos) << json;
   // The load-side encoders were on the bus (TPDO3 of nodes 1 and 2).
