@@ -8,6 +8,7 @@ add_library(hil_runner
   runner/elastic_gain_tools.cpp
   runner/elastic_gains_command.cpp
   runner/fivebar_model_tools.cpp
+  runner/figure_files.cpp
   runner/fivebar_tools_command.cpp
   runner/loopback_run.cpp
   runner/paper_tables.cpp

@@ -46,6 +46,14 @@ void fill_joints(const hil::cia402::Cia402Group& group, const hil::cell::DeviceL
   }
   m.has_load_side = load;
 }
+
+// Joint-side torques → the drives' motor torques through each reduction
+// (gear ratio N); joints beyond `torque_nm` get zero.
+void to_motor_torques(const hil::cell::DeviceList& devices, std::span<const double> torque_nm,
+                      std::span<hil::cia402::DriveCommand> commands) noexcept {
+  for (std::size_t j = 0; j < commands.size(); ++j)
+    commands[j].torque_nm = j < torque_nm.size() ? torque_nm[j] / devices.drives[j].gear_ratio : 0.0;
+}
 }  // namespace
 
 void CellHardware::activate(const HoldTorque& hold) {
@@ -57,8 +65,7 @@ void CellHardware::activate(const HoldTorque& hold) {
       fill_joints(group, config_.devices, m);
       std::array<double, hil::control::kMaxJoints> torque_nm{};
       hold(m, std::span(torque_nm.data(), m.joints));
-      for (std::size_t j = 0; j < commands.size(); ++j)
-        commands[j].torque_nm = torque_nm[j] / config_.devices.drives[j].gear_ratio;
+      to_motor_torques(config_.devices, std::span<const double>(torque_nm.data(), m.joints), commands);
     };
   }
   try {
@@ -130,9 +137,7 @@ HardwareResult CellHardware::read(std::chrono::steady_clock::time_point deadline
 
 HardwareResult CellHardware::write(std::span<const double> torque_nm) noexcept {
   if (!active_) return {HardwareStatus::kError, {Kind::kNotActive}};
-  // Joint-side torque → motor torque through the reduction (gear ratio N).
-  for (std::size_t j = 0; j < commands_.size(); ++j)
-    commands_[j].torque_nm = j < torque_nm.size() ? torque_nm[j] / config_.devices.drives[j].gear_ratio : 0.0;
+  to_motor_torques(config_.devices, torque_nm, commands_);
   // A lost RPDO leaves the drive on its previous torque for one period,
   // like late feedback: the loop counts it against pacing.max_late_cycles.
   if (!group_->send_commands(commands_)) return {HardwareStatus::kLate, {Kind::kCommandSendFailed}};

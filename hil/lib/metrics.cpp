@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 namespace hil::runner {
 namespace {
@@ -53,6 +55,19 @@ double rms(std::span<const double> v) {
   for (double x : v) s += x * x;
   return std::sqrt(s / static_cast<double>(v.size()));
 }
+
+namespace {
+// Mean and population standard deviation of v (0, 0 when empty).
+std::pair<double, double> mean_and_std(std::span<const double> v) {
+  if (v.empty()) return {0.0, 0.0};
+  double mean = 0;
+  for (double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  double var = 0;
+  for (double x : v) var += (x - mean) * (x - mean);
+  return {mean, std::sqrt(var / static_cast<double>(v.size()))};
+}
+}  // namespace
 
 ContactEvents detect_contacts(std::span<const double> t_s, std::span<const double> f_n_n,
                               std::span<const double> penetration_m, const MeasureConfig& cfg) {
@@ -130,13 +145,7 @@ SteadyStatistics steady_statistics(std::span<const double> t_s, std::span<const 
   SteadyStatistics st;
   st.samples = f.size();
   if (f.empty()) return st;
-  double mean = 0;
-  for (double x : f) mean += x;
-  mean /= static_cast<double>(f.size());
-  double var = 0;
-  for (double x : f) var += (x - mean) * (x - mean);
-  st.force_mean_n = mean;
-  st.force_std_n = std::sqrt(var / static_cast<double>(f.size()));
+  std::tie(st.force_mean_n, st.force_std_n) = mean_and_std(f);
   st.force_rms_error_n = rms(ef);
   st.tangential_rms_error_m = rms(et);
   st.normal_rms_error_m = rms(en);
@@ -196,11 +205,7 @@ void add_cut_split(const CsvTable& ctl, const CsvTable& truth, std::span<const s
   for (std::size_t i = 0; i < t.size(); ++i)
     if (is_constrained_phase(phase[i]) && t[i] >= cut_from && t[i] <= cut_to && t[i] <= window.to_s) on.push_back(fn[i]);
   s.static_position_error_m = rms(off);
-  double mean = 0.0;
-  for (double f : on) mean += f;
-  mean = on.empty() ? 0.0 : mean / static_cast<double>(on.size());
-  for (double& f : on) f -= mean;
-  s.oscillation_rms_n = rms(on);
+  s.oscillation_rms_n = mean_and_std(on).second;
 }
 
 ProfileMetrics profile_metrics(const ProfileColumns& p) {

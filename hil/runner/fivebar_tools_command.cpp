@@ -7,7 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "hil/controller/controller_config.hpp"
-#include "drivers/process/child_process.hpp"
+#include "hil/runner/figure_files.hpp"
 
 namespace hil::runner {
 namespace fs = std::filesystem;
@@ -26,31 +26,9 @@ fs::path out_dir(const FivebarToolOptions& o) {
   return out;
 }
 
-void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream f(path);
-  f << text;
-  if (!f) throw std::runtime_error("cannot write " + path.string());
-}
-
 // tools/plot_fivebar.py KIND CSV PNG; exit 3: no matplotlib.
 void plot(const FivebarToolOptions& o, const std::string& kind, const fs::path& csv, const fs::path& png) {
-  if (!o.plot) return;
-  const auto script = fs::path(o.source_dir) / "tools" / "plot_fivebar.py";
-  try {
-    // The system Python, whose matplotlib tools/install-deps installs (as for tools/report.py).
-    const auto r = hil::process::run({"/usr/bin/python3", script.string(), kind, csv.string(), png.string()},
-                                     std::chrono::seconds(120));
-    if (r.status == 3)
-      spdlog::warn("no PNG: /usr/bin/python3 has no matplotlib (tools/install-deps installs python3-matplotlib); {} is written",
-                   csv.string());
-    else if (r.status != 0 || r.timed_out)
-      spdlog::warn("no PNG: {} failed ({}): {}", script.string(), r.timed_out ? "timed out" : "exit status",
-                   r.output);
-    else
-      spdlog::info("wrote {}", png.string());
-  } catch (const std::exception& e) {
-    spdlog::warn("no PNG: {}", e.what());
-  }
+  if (o.plot) plot_csv(fs::path(o.source_dir) / "tools" / "plot_fivebar.py", {kind}, csv, png);
 }
 }  // namespace
 
@@ -59,7 +37,7 @@ int run_lift_band(const FivebarToolOptions& options, const LiftBandOptions& lift
     const auto cfg = load_fivebar(options.scenario_path);
     const auto band = compute_lift_band(cfg, lift);
     const auto out = out_dir(options);
-    write_file(out / "lift_band.csv", lift_band_csv(band));
+    write_text_file(out / "lift_band.csv", lift_band_csv(band));
     spdlog::info("path ({:.3f}, {:.3f}) -> ({:.3f}, {:.3f}) m, t_f {:.2f} s, cruise {:.4f} m/s, f_d {:.2f} N, "
                  "limits {:.2f} / {:.2f} N·m; wrote {}",
                  cfg.path_start_m(0), cfg.path_start_m(1), cfg.path_end_m(0), cfg.path_end_m(1), band.t_f_s,
@@ -80,7 +58,7 @@ int run_workspace(const FivebarToolOptions& options, const WorkspaceOptions& wor
     const auto cfg = load_fivebar(options.scenario_path);
     const auto ws = compute_workspace(cfg, workspace);
     const auto out = out_dir(options);
-    write_file(out / "workspace.csv", workspace_csv(ws));
+    write_text_file(out / "workspace.csv", workspace_csv(ws));
     std::size_t holds = 0;
     std::vector<std::size_t> holds_f(workspace.forces_n.size(), 0);
     for (const auto& p : ws.points) {
