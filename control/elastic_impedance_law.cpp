@@ -84,6 +84,7 @@ double ElasticImpedanceLaw::task_duration_s() const noexcept {
 void ElasticImpedanceLaw::reset() noexcept {
   last_phase_ = Phase::kStart;
   holding_ = false;
+  has_last_u_ = false;  // the first cycle after a reset predicts nothing
 }
 
 ElasticImpedanceLaw::Phase ElasticImpedanceLaw::phase_at(double t) const noexcept {
@@ -157,6 +158,41 @@ ElasticImpedanceLaw::Terms ElasticImpedanceLaw::rigid_terms(const State& s, doub
   return out;
 }
 
+ElasticImpedanceLaw::State ElasticImpedanceLaw::predict(const State& s0, const Vector2& u, double dt) const noexcept {
+  const bool elastic = config_.mode == ElasticLawMode::kElastic;
+  const Vector2 h = -s0.f_W;
+  // The accelerations (q̈1, q̈2) at a state, on the law's own model.
+  auto accel = [&](const State& s, Vector2& a1, Vector2& a2) {
+    if (elastic) {
+      const Vector2 z = s.q2 - s.q1;
+      a1 = model_.link_acceleration(s.q1, s.q1d, z, s.f_W);
+      a2 = a1 + model_.deflection_acceleration(s.q1, s.q1d, z, u, s.f_W);  // Eq. 1-2
+      return;
+    }
+    const Matrix2 B = model_.link_inertia(s.q2) + model_.rotor_inertia();
+    a2 = B.lu().solve(u - model_.coriolis(s.q2, s.q2d) * s.q2d - model_.gravity(s.q2) -
+                      model_.kinematics().jacobian(s.q2).transpose() * h);
+    a1 = a2;
+  };
+  constexpr int kSteps = 4;
+  const double e = dt / kSteps;
+  State s = s0;
+  for (int k = 0; k < kSteps; ++k) {  // explicit midpoint
+    Vector2 a1, a2;
+    accel(s, a1, a2);
+    State m = s;
+    m.q1 += 0.5 * e * s.q1d, m.q1d += 0.5 * e * a1, m.q2 += 0.5 * e * s.q2d, m.q2d += 0.5 * e * a2;
+    accel(m, a1, a2);
+    s.q1 += e * m.q1d, s.q1d += e * a1, s.q2 += e * m.q2d, s.q2d += e * a2;
+  }
+  if (!elastic && !s0.load_side) s.q1 = s.q2, s.q1d = s.q2d;
+  return s;
+}
+
+double ElasticImpedanceLaw::lead_s(const CellMeasurement& m) const noexcept {
+  return config_.predict_delay && has_last_u_ && std::isfinite(m.period_s) && m.period_s > 0.0 ? m.period_s : 0.0;
+}
+
 ElasticImpedanceLaw::Terms ElasticImpedanceLaw::terms(const State& s, double t, const SmoothSample* fixed) const noexcept {
   return config_.mode == ElasticLawMode::kElastic ? elastic_terms(s, t, fixed) : rigid_terms(s, t, fixed);
 }
@@ -184,11 +220,15 @@ CellCommand ElasticImpedanceLaw::step(const CellMeasurement& m) noexcept {
     return c;
   }
   const Phase phase = phase_at(m.t_s);
-  const Terms t = terms(s, m.t_s, nullptr);
+  const double lead = lead_s(m);
+  if (lead > 0.0) s = predict(s, last_u_nm_, lead);
+  const Terms t = terms(s, m.t_s + lead, nullptr);
   if (!t.u.allFinite()) {
     c.status = LawStatus::kInvalidMeasurement;
     return c;
   }
+  last_u_nm_ = t.u;
+  has_last_u_ = true;
   c.torque_nm[0] = t.u[0];
   c.torque_nm[1] = t.u[1];
   c.phase = name(phase);
@@ -200,7 +240,7 @@ CellCommand ElasticImpedanceLaw::step(const CellMeasurement& m) noexcept {
     c.event = e;
     last_phase_ = phase;
   }
-  fill_signals(c, s, reference(m.t_s, nullptr), t);
+  fill_signals(c, s, reference(m.t_s + lead, nullptr), t);
   return c;
 }
 
@@ -240,7 +280,10 @@ void ElasticImpedanceLaw::hold(const CellMeasurement& m, std::span<double> torqu
     hold_ref_.p_m = model_.kinematics().forward(config_.mode == ElasticLawMode::kElastic ? s.q1 : s.q2);
     holding_ = true;
   }
-  const Terms t = terms(s, m.t_s, &hold_ref_);
+  const double lead = lead_s(m);
+  if (lead > 0.0) s = predict(s, last_u_nm_, lead);
+  const Terms t = terms(s, m.t_s + lead, &hold_ref_);
+  if (t.u.allFinite()) last_u_nm_ = t.u, has_last_u_ = true;
   for (std::size_t j = 0; j < torque_nm.size() && j < kJoints; ++j)
     torque_nm[j] = std::isfinite(t.u[static_cast<Eigen::Index>(j)]) ? t.u[static_cast<Eigen::Index>(j)] : 0.0;
 }

@@ -24,6 +24,14 @@
 //   u = (B(q2) + J) a_d(q2, q̇2) + C(q2, q̇2) q̇2 + g1(q2) + J_Aᵀ(q2) h
 // The force sensor turns with link 2: f_W = R(q11 + q12 + mount) f_S (the
 // law's own link angles: q1 for I.C., q2 for I.C.R.M.).
+// The command's delay (predict_delay): a CiA 402 drive applies the torque
+// received after SYNC k at SYNC k+1, so the measured state is one period
+// T old when the command takes effect. With predict_delay the law first
+// carries the measured state T ahead under the command in force meanwhile
+// (the previous cycle's u) and the measured force held, on its own model
+// (I.C.: Eq. 1-2; I.C.R.M.: the rigid model (B + J) q̈ = u − C q̇ − g1 − J_Aᵀ h),
+// 4 midpoint steps, and samples the reference at t + T. A discrete
+// predictor of the loop delay (docs/elastic.md, "The command's delay").
 // Phases: "start" (hold the first point, settle_s), "move" (the smooth
 // line, Hyp. 2.1), "done" (hold the end, hold_s).
 // Signals: x_d, y_d, x, y (the tip from the load side when measured, else
@@ -60,6 +68,7 @@ struct ElasticImpedanceLawConfig {
   double singularity_margin = 0.1;      ///< the path needs |sin q12| above this
   double start_tolerance_m = 0.005;     ///< check_start: |x − path_start|
   double start_speed_limit_m_s = 0.01;  ///< check_start: |ẋ|
+  bool predict_delay = false;           ///< carry the state one period ahead (see the class doc)
 
   void validate() const;  ///< throws ConfigError naming the value
 };
@@ -109,6 +118,10 @@ class ElasticImpedanceLaw final : public CellLaw {
   Terms elastic_terms(const State& s, double t_s, const SmoothSample* fixed) const noexcept;
   Terms rigid_terms(const State& s, double t_s, const SmoothSample* fixed) const noexcept;
   Terms terms(const State& s, double t_s, const SmoothSample* fixed) const noexcept;
+  /// The state `dt_s` after `s` under the link-side torque `u_nm` (the class doc).
+  State predict(const State& s, const Vector2& u_nm, double dt_s) const noexcept;
+  /// The cycle's state and reference time: predicted when predict_delay.
+  double lead_s(const CellMeasurement& m) const noexcept;
   void fill_signals(CellCommand& c, const State& s, const SmoothSample& r, const Terms& t) const noexcept;
 
   ElasticImpedanceLawConfig config_;
@@ -117,6 +130,8 @@ class ElasticImpedanceLaw final : public CellLaw {
   Phase last_phase_ = Phase::kStart;
   bool holding_ = false;
   SmoothSample hold_ref_;
+  Vector2 last_u_nm_ = Vector2::Zero();  ///< the command in force until the next SYNC
+  bool has_last_u_ = false;
 };
 
 }  // namespace hil::control

@@ -58,22 +58,11 @@
 #include "drivers/can/can_bus.hpp"
 #include "drivers/canopen/local_node.hpp"
 #include "drivers/cia402/drive_object_dictionary.hpp"
+#include "drivers/cia402/fault_codes.hpp"
 #include "drivers/cia402/power_state_machine.hpp"
 #include "drivers/cia402/scaling.hpp"
 
 namespace hil::cia402 {
-
-/// CiA 402 / CiA 301 error codes a drive reports (0x603F and EMCY).
-namespace fault_code {
-inline constexpr std::uint16_t kOverCurrent = 0x2310;        ///< continuous over-current
-inline constexpr std::uint16_t kEncoder = 0x7305;            ///< incremental sensor 1 fault
-inline constexpr std::uint16_t kCommunication = 0x8100;      ///< SYNC loss, NMT stop while enabled
-inline constexpr std::uint16_t kHeartbeat = 0x8130;          ///< life guard / heartbeat error
-inline constexpr std::uint16_t kGeneric = 0x1000;
-}  // namespace fault_code
-
-/// Why a communication fault (0x8100) happened: EMCY manufacturer byte 0.
-enum class CommFaultReason : std::uint8_t { kSyncLoss = 1, kNmtLeftOperational = 2 };
 
 /// Counters for tests and logs.
 struct DriveStatistics {

@@ -230,6 +230,7 @@ bool Cia402Master::handle(const can::CanFrame& f, std::uint64_t now_us) {
   if (f.id == canopen::cob::emcy(node)) {
     if (const auto m = canopen::decode_emcy(f)) {
       state_.fault_code = m->error_code;
+      state_.fault_detail = m->manufacturer[0];
       emcy_active_ = !m->is_reset();
       update_fault_flag();
     }

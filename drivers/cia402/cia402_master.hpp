@@ -105,6 +105,7 @@ struct DriveState {
   std::optional<PowerState> state; ///< decoded statusword; nullopt before the first one
   bool fault = false;              ///< Fault / Fault reaction active, or an EMCY error active
   std::uint16_t fault_code = 0;    ///< last EMCY error code (0 after the EMCY reset)
+  std::uint8_t fault_detail = 0;   ///< its manufacturer byte 0 (CommFaultReason for 0x8100)
   bool heartbeat_lost = false;     ///< the drive's heartbeat timed out
   std::optional<canopen::NmtState> nmt_state;  ///< from the drive's heartbeat
   bool has_load = false;           ///< the drive reports a load-side encoder (TPDO3)

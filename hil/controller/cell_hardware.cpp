@@ -4,6 +4,8 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include "drivers/cia402/fault_codes.hpp"
+
 namespace hil::controller {
 
 using Kind = HardwareFault::Kind;
@@ -89,6 +91,7 @@ HardwareResult CellHardware::check_drives() const noexcept {
     r.fault.node_id = config_.devices.drives[j].node_id;
     r.fault.statusword = s.statusword;
     r.fault.error_code = s.fault_code;
+    r.fault.error_detail = s.fault_detail;
     return r;
   }
   return {HardwareStatus::kError, {Kind::kDriveFault}};
@@ -168,10 +171,14 @@ std::string CellHardware::describe(const HardwareFault& f) const {
     }
     case Kind::kSensorReplyLate: return "no " + sensor_->describe();
     case Kind::kDriveFault:
-    case Kind::kDriveHeartbeatLost:
-      return fmt::format("drive node {} reports {} (statusword 0x{:04X}, error code 0x{:04X})", f.node_id,
-                         f.kind == Kind::kDriveHeartbeatLost ? "a lost heartbeat" : "a fault", f.statusword,
-                         f.error_code);
+    case Kind::kDriveHeartbeatLost: {
+      std::string what = fmt::format("drive node {} reports {} (statusword 0x{:04X}, error code 0x{:04X})", f.node_id,
+                                     f.kind == Kind::kDriveHeartbeatLost ? "a lost heartbeat" : "a fault",
+                                     f.statusword, f.error_code);
+      if (const auto why = hil::cia402::describe_comm_fault(f.error_code, f.error_detail); !why.empty())
+        what += fmt::format(": {}", why);
+      return what;
+    }
     case Kind::kSensorFault: return "F/T sensor: " + sensor_->describe_last_sample();
   }
   return "unknown fault";

@@ -58,6 +58,7 @@ struct HardwareFault {
   std::uint8_t node_id = 0;        ///< the drive concerned
   std::uint16_t statusword = 0;    ///< drive 0x6041, or the sensor's status word
   std::uint16_t error_code = 0;    ///< drive's last EMCY error code
+  std::uint8_t error_detail = 0;   ///< its EMCY manufacturer byte 0 (the reason of a 0x8100)
 };
 
 struct HardwareResult {

@@ -102,6 +102,7 @@ void read_controller(const Section& ctl, ElasticCellConfig& c) {
   if (l.singularity_margin >= 1.0) ctl.fail("singularity_margin", "must be < 1 (it bounds |sin q12|)");
   l.start_tolerance_m = ctl.positive("start_tolerance_m", l.start_tolerance_m);
   l.start_speed_limit_m_s = ctl.positive("start_speed_limit_m_s", l.start_speed_limit_m_s);
+  l.predict_delay = ctl.boolean("predict_delay", l.predict_delay);
 }
 
 std::string robot_model_of(const toml::table& root, const std::string& source) {

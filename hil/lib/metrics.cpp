@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -167,44 +168,54 @@ std::pair<double, double> cut_interval(std::span<const double> truth_t_s, std::s
   return {from, to};
 }
 
-// The elastic cell's keys. Before the first cut, with the reference at
-// rest (the start's settle), the static position error of the TRUE tool
-// centre (truth tool_x/y_m) against the controller's reference (xd_m, yd_m
-// of the controller.csv row at the same plant time: a law on the rigid
-// model cannot see its springs' sag in its own error). From the first to
-// the last cut, the spread of the measured f_n (the ripple-induced
-// oscillation).
+// The elastic cell's keys. While the reference rests at the start (after
+// the first kStaticSettleS of the task, until the reference first moves or
+// the first cut), the static position error of the TRUE tool centre (truth
+// tool_x/y_m) against the controller's reference (xd_m, yd_m of the
+// controller.csv row at the same plant time: a law on the rigid model
+// cannot see its springs' sag in its own error). From the first to the
+// last cut, the spread of the measured f_n (the ripple-induced
+// oscillation). A run that never cuts has the first only.
 constexpr double kStaticSettleS = 0.25;  // skipped at the task's start [s]
-void add_cut_split(const CsvTable& ctl, const CsvTable& truth, std::span<const std::string> phase, TimeWindow window,
-                   Summary& s) {
-  if (!(truth.has(kTruthProcessFt) && truth.has("tool_x_m") && truth.has("tool_y_m") && ctl.has("xd_m") &&
-        ctl.has("yd_m")))
-    return;
-  const auto& tt = truth.numbers(kT);
-  const auto [cut_from, cut_to] = cut_interval(tt, truth.numbers(kTruthProcessFt));
-  if (cut_from < 0) return;
+
+double static_rest_error_m(const CsvTable& ctl, const CsvTable& truth, std::span<const std::string> phase,
+                           double until_s) {
   const auto& t = ctl.numbers(kT);
-  const auto &xd = ctl.numbers("xd_m"), &yd = ctl.numbers("yd_m"), &fn = ctl.numbers(kFn);
+  const auto &xd = ctl.numbers("xd_m"), &yd = ctl.numbers("yd_m");
+  const auto& tt = truth.numbers(kT);
   const auto &x = truth.numbers("tool_x_m"), &y = truth.numbers("tool_y_m");
-  std::vector<double> off, on;
-  // At rest before the first cut: task rows (not the tare) whose reference
-  // has not moved since the previous row, from settle_from_s into the task.
   double task_start = -1.0;
   for (std::size_t k = 0; k < t.size(); ++k)
     if (phase[k] != "tare") {
       task_start = t[k];
       break;
     }
+  std::vector<double> off;
   std::size_t k = 0;  // controller row at truth time tt[i] (both ascending)
-  for (std::size_t i = 0; task_start >= 0 && i < tt.size() && tt[i] < cut_from; ++i) {
+  for (std::size_t i = 0; task_start >= 0 && i < tt.size() && tt[i] < until_s; ++i) {
     while (k + 1 < t.size() && t[k + 1] <= tt[i] + 1e-9) ++k;
     if (k == 0 || phase[k] == "tare" || tt[i] < task_start + kStaticSettleS) continue;
-    if (xd[k] != xd[k - 1] || yd[k] != yd[k - 1]) continue;  // the reference moves
+    if (xd[k] != xd[k - 1] || yd[k] != yd[k - 1]) break;  // the reference leaves the start
     off.push_back(std::hypot(x[i] - xd[k], y[i] - yd[k]));
   }
+  return rms(off);
+}
+
+void add_cut_split(const CsvTable& ctl, const CsvTable& truth, std::span<const std::string> phase, TimeWindow window,
+                   Summary& s) {
+  if (!(truth.has(kTruthProcessFt) && truth.has("tool_x_m") && truth.has("tool_y_m") && ctl.has("xd_m") &&
+        ctl.has("yd_m")))
+    return;
+  const auto [cut_from, cut_to] = cut_interval(truth.numbers(kT), truth.numbers(kTruthProcessFt));
+  const bool cuts = cut_from >= 0;
+  s.static_position_error_m =
+      static_rest_error_m(ctl, truth, phase, cuts ? cut_from : std::numeric_limits<double>::infinity());
+  if (!cuts) return;
+  const auto& t = ctl.numbers(kT);
+  const auto& fn = ctl.numbers(kFn);
+  std::vector<double> on;
   for (std::size_t i = 0; i < t.size(); ++i)
     if (is_constrained_phase(phase[i]) && t[i] >= cut_from && t[i] <= cut_to && t[i] <= window.to_s) on.push_back(fn[i]);
-  s.static_position_error_m = rms(off);
   s.oscillation_rms_n = mean_and_std(on).second;
 }
 

@@ -14,13 +14,25 @@ namespace hil::runner {
 namespace fs = std::filesystem;
 namespace {
 
-std::string toml_value(const toml::node& n) {
+// A float inside an array keeps its point (`[0.3, 0.0]`, not `[0.3, 0]`,
+// which TOML reads as an integer); a scalar prints as it always did.
+std::string toml_value(const toml::node& n, bool in_array = false) {
   std::ostringstream o;
   if (auto s = n.value<std::string>()) o << '"' << *s << '"';
   else if (n.is_integer()) o << *n.value<long long>();
-  else if (auto d = n.value<double>()) { o.precision(12); o << *d; }
-  else if (auto b = n.value<bool>()) o << (*b ? "true" : "false");
-  else throw std::runtime_error("grid values must be strings, numbers or booleans");
+  else if (auto d = n.value<double>()) {
+    o.precision(12);
+    o << *d;
+    if (in_array && o.str().find_first_of(".eEn") == std::string::npos) o << ".0";
+  } else if (auto b = n.value<bool>()) o << (*b ? "true" : "false");
+  else if (const auto* a = n.as_array()) {  // a vector value, e.g. a pose [x, y]
+    o << '[';
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      if ((*a)[i].is_array() || (*a)[i].is_table()) throw std::runtime_error("grid values may be arrays of scalars, not deeper");
+      o << (i ? ", " : "") << toml_value((*a)[i], true);
+    }
+    o << ']';
+  } else throw std::runtime_error("grid values must be strings, numbers, booleans or arrays of them");
   return o.str();
 }
 
@@ -50,6 +62,11 @@ std::vector<SweepAxis> read_axes(const toml::table& grid, const std::string& pat
   try {
     for (const auto& [k, v] : grid) {
       SweepAxis a{std::string(k.str()), {}};
+      if (a.key != kScenarioAxis)
+        for (const auto& key : linked_keys(a.key))
+          if (key.find('.') == std::string::npos || key.front() == '.' || key.back() == '.')
+            throw std::runtime_error("grid.\"" + a.key + "\": \"" + key +
+                                     "\" is not a scenario key (section.key; link keys with '|')");
       const auto* arr = v.as_array();
       if (!arr || arr->empty()) throw std::runtime_error("grid.\"" + a.key + "\" must be a non-empty array of values");
       for (const auto& n : *arr) a.values.push_back(toml_value(n));
@@ -101,7 +118,8 @@ std::vector<SweepCell> expand_grid(const std::vector<SweepAxis>& axes) {
       for (const auto& v : a.values) {
         SweepCell n = c;
         n.settings.emplace_back(a.key, v);
-        n.name += (n.name.empty() ? "" : "__") + slug(a.key.substr(a.key.find('.') + 1)) + "-" + slug(v);
+        const std::string first = linked_keys(a.key).front();  // a linked axis is named by its first key
+        n.name += (n.name.empty() ? "" : "__") + slug(first.substr(first.find('.') + 1)) + "-" + slug(v);
         next.push_back(std::move(n));
       }
     cells = std::move(next);
@@ -146,6 +164,15 @@ SweepPlan load_sweep_plan(const SweepOptions& opt) {
   return plan;
 }
 
+std::vector<std::string> linked_keys(const std::string& axis_key) {
+  std::vector<std::string> keys;
+  std::size_t from = 0;
+  for (std::size_t bar; (bar = axis_key.find('|', from)) != std::string::npos; from = bar + 1)
+    keys.push_back(axis_key.substr(from, bar - from));
+  keys.push_back(axis_key.substr(from));
+  return keys;
+}
+
 std::string cell_scenario(const SweepPlan& plan, const SweepCell& cell) {
   for (const auto& [k, v] : cell.settings)
     if (k == kScenarioAxis) return (plan.sweep_dir / v.substr(1, v.size() - 2)).string();
@@ -170,7 +197,8 @@ std::vector<std::string> cell_run_argv(const SweepPlan& plan, const SweepCell& c
   argv.insert(argv.end(), {"--out", (plan.out / cell.name).string(), "--no-progress"});
   for (const auto& f : plan.fixed) argv.insert(argv.end(), {"--set", f});
   for (const auto& [k, v] : cell.settings)
-    if (k != kScenarioAxis) argv.insert(argv.end(), {"--set", k + "=" + v});
+    if (k != kScenarioAxis)
+      for (const auto& key : linked_keys(k)) argv.insert(argv.end(), {"--set", key + "=" + v});
   return argv;
 }
 

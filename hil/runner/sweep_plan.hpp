@@ -52,6 +52,10 @@ struct SweepPlan {
   std::vector<std::string> expect_failure;
 };
 
+/// The scenario keys a grid axis sets: "a.x|b.y" links keys that take the
+/// same value in every cell (e.g. a start pose and the path's start), a
+/// plain key is itself. Never throws.
+std::vector<std::string> linked_keys(const std::string& axis_key);
 /// Whether `cell` is one of plan.expect_failure.
 bool failure_expected(const SweepPlan& plan, const SweepCell& cell);
 /// The scenario file `cell` runs: its kScenarioAxis value or plan.base.

@@ -106,10 +106,12 @@ double max_error(const LawRun& r, double from_s, double to_s) {
 }
 
 /// 2 % settling time of z̃_j [s]: the time after which |z̃_j| stays within 2 % of |z̃_j(0)|.
-std::array<double, 2> rotor_settling_s(double period_s) {
+std::array<double, 2> rotor_settling_s(double period_s, bool predict_delay = false) {
   // Plant = model; the rotors start 1 mrad behind their equilibrium, so
   // z̃(0) ≈ 1e-3 rad (z̃̇(0) = ż_d(0): the links feel the 100 N·m at once).
-  ElasticImpedanceLaw law(config(ElasticLawMode::kElastic));
+  ElasticImpedanceLawConfig c = config(ElasticLawMode::kElastic);
+  c.predict_delay = predict_delay;
+  ElasticImpedanceLaw law(c);
   ElasticArmSim sim = start_sim(law, ElasticArmParams{});
   sim.q2 -= Vector2(1e-3, 1e-3);
   const LawRun r = run(law, sim, 0.2, true, period_s);
@@ -120,8 +122,8 @@ std::array<double, 2> rotor_settling_s(double period_s) {
     EXPECT_GT(z0, 0.9e-3);
     for (std::size_t k = 0; k < r.t.size(); ++k)
       if (!(std::abs(r.cmds[k].signals[zt[j]]) <= 0.02 * z0)) settled[j] = r.t[k] + period_s;
-    std::printf("T = %.2f ms, joint %d: z~(0) = %.3e rad, 2 %% settling time %.1f ms\n", 1e3 * period_s, j + 1, z0,
-                1e3 * settled[j]);
+    std::printf("T = %.2f ms%s, joint %d: z~(0) = %.3e rad, 2 %% settling time %.1f ms\n", 1e3 * period_s,
+                predict_delay ? " (predicted)" : "", j + 1, z0, 1e3 * settled[j]);
   }
   return settled;
 }
@@ -140,6 +142,13 @@ TEST(ElasticImpedanceLaw, AtOneMillisecondTheDelayedRotorLoopSettlesSlower) {
   // leaves joint 2 a slow tail.
   const auto t = rotor_settling_s(0.001);
   EXPECT_GT(std::max(t[0], t[1]), 0.045);
+}
+
+TEST(ElasticImpedanceLaw, PredictingTheDelayAtOneMillisecondSettlesLikeTheUndelayedLoop) {
+  // The state carried one period ahead under the command in force (plant =
+  // model here): the delayed 1 ms loop settles as Eq. 16 says (29.2 ms for
+  // the 2 % band), not with the slow tail the unpredicted delay leaves (> 45 ms).
+  for (double t : rotor_settling_s(0.001, true)) EXPECT_LT(t, 0.036);
 }
 
 TEST(ElasticImpedanceLaw, TheRotorGainsAsPrintedDiverge) {

@@ -83,6 +83,18 @@ TEST(CellHardware, DescribesEachFaultWithTheDevicesOfTheList) {
   EXPECT_EQ(hw.describe(fault), "drive node 2 reports a fault (statusword 0x0218, error code 0x2310)");
   fault.kind = HardwareFault::Kind::kDriveHeartbeatLost;
   EXPECT_NE(hw.describe(fault).find("a lost heartbeat"), std::string::npos);
+  // A communication fault names its reason (EMCY manufacturer byte 0) and
+  // what to widen.
+  fault.kind = HardwareFault::Kind::kDriveFault;
+  fault.error_code = 0x8100;
+  fault.error_detail = 1;
+  EXPECT_EQ(hw.describe(fault).rfind("drive node 2 reports a fault (statusword 0x0218, error code 0x8100): SYNC loss", 0), 0u)
+      << hw.describe(fault);
+  EXPECT_NE(hw.describe(fault).find("pacing.drive_sync_timeout_periods"), std::string::npos);
+  fault.error_detail = 2;
+  EXPECT_NE(hw.describe(fault).find("NMT left operational"), std::string::npos);
+  fault.error_detail = 9;  // unknown reason: nothing invented
+  EXPECT_EQ(hw.describe(fault), "drive node 2 reports a fault (statusword 0x0218, error code 0x8100)");
 }
 
 }  // namespace

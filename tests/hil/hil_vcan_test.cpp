@@ -281,13 +281,14 @@ TEST(ControllerRealtime, RunsTheTaskAt4msAndReportsOverruns) {
   const std::string b = shell_quote(kBin) + "/";
   // Joint angles of home C = (0.20, 0.35) m, elbow up; load inertias close
   // to the arm's diagonal of M at C (p1 + 2 p3 cos q2 ≈ 3.0, p2 = 0.12 kg·m²).
-  // The drives' SYNC-loss supervision is widened to 25 periods (100 ms) for
-  // the VM's scheduling hiccups.
+  // The drives' SYNC-loss supervision is widened to 250 periods (1 s) by the
+  // controller (realtime_4ms.toml) for the VM's stalls: at 25 periods a
+  // drive faulted with SYNC loss in CI.
   const std::string devices =
       b + "drive-emu --can vcan0 --node-id 1 --inertia-kgm2 3.0 --viscous-nms 1 --rated-torque-nm 245 "
-          "--initial-position-rad 0.157748598617655 --sync-timeout-factor 25 >/dev/null 2>&1 & " +
+          "--initial-position-rad 0.157748598617655 >/dev/null 2>&1 & " +
       b + "drive-emu --can vcan0 --node-id 2 --inertia-kgm2 0.12 --viscous-nms 0.1 --rated-torque-nm 40 "
-          "--initial-position-rad 2.237946866091115 --sync-timeout-factor 25 >/dev/null 2>&1 & " +
+          "--initial-position-rad 2.237946866091115 >/dev/null 2>&1 & " +
       b + "ft-emu --can vcan0 --base 1 >/dev/null 2>&1 & sleep 1; ";
   const auto log = test_root() / "controller_realtime.csv";
   const auto r = run(devices + b + "controller --can vcan0 --config " +
@@ -368,13 +369,13 @@ TEST(FivebarRun, WithoutTheBalancerTheSaturationStopEndsTheRun) {
 // tests/hil/realtime_plant.toml (which says why): plant step 1 ms with the
 // sensor sampled at 1 kHz (under TCG the 0.1 ms step takes ~5x the period;
 // in process this step changes f_n by < 0.01 N), late feedback held up to
-// 100 cycles, the drives' SYNC supervision 50 periods.
+// 100 cycles, the drives' SYNC supervision 250 periods (1 s).
 TEST(FivebarRun, RealtimeOverVcanHoldsTheForce) {
   const auto out = out_dir("fivebar_realtime");
   const auto r = run(hil_run(kFivebarSim, "vcan3", out,
                              {"--pacing", "realtime", "--set", "plant.step_s=1e-3", "--set",
                               "devices.sensor_sample_period_s=1e-3", "--set", "pacing.deadline_fraction=1.0", "--set",
-                              "pacing.max_late_cycles=100", "--set", "pacing.drive_sync_timeout_periods=50", "--set",
+                              "pacing.max_late_cycles=100", "--set", "pacing.drive_sync_timeout_periods=250", "--set",
                               "devices.drive_heartbeat_timeout_ms=1000"}));
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string json = read_file(out / "summary.json");

@@ -304,3 +304,45 @@ TEST(Metrics, TheCellKeysComeFromTheLogsAndAreInTheJson) {
   EXPECT_NE(json.find("\"f_t_over_f_n\": 0.5"), std::string::npos) << json;
   EXPECT_NE(json.find("\"chamfer_width_m\": 0.0003"), std::string::npos) << json;
 }
+
+// The elastic cell's keys on a synthetic run (1 ms rows): tare to 0.1 s;
+// the reference rests at (0.12, 0) until 1.0 s while the true tool sits
+// 0.3 mm below it (0.1 mm in the skipped first 0.25 s of the task), then
+// moves along +x; a cut from 1.5 to 2.0 s with f_n = 20 ± 2 N. Static
+// error: 0.3 mm (the settle skipped, the moving reference excluded);
+// oscillation: 2 N. Without a cut, the static error alone, and the rest
+// after the reference has moved (here back at rest from 2.5 s, 1 mm off)
+// never counts.
+namespace {
+void write_elastic_logs(bool cut) {
+  std::ofstream c(path_of("ctl_el.csv"));
+  c << "k,t_s,phase,f_n_n,e_t_m,e_n_m,xd_m,yd_m\n";
+  std::ofstream t(path_of("truth_el.csv"));
+  t << "t_s,contact_normal_force_n,tool_x_m,tool_y_m,process_tangential_force_n\n";
+  for (int k = 0; k < 3000; ++k) {
+    const double ts = k * 0.001;
+    const double xd = ts < 1.0 ? 0.12 : ts < 2.5 ? 0.12 + 0.02 * (ts - 1.0) : 0.15;
+    const bool cutting = cut && ts >= 1.5 && ts <= 2.0;
+    const std::string phase = ts < 0.1 ? "tare" : cutting ? "constrained" : "move";
+    const double sag_m = ts < 0.35 ? 1e-4 : ts < 1.0005 ? 3e-4 : 1e-3;  // the reference leaves at 1.001 s
+    const double fn = cutting ? 20.0 + ((k % 2) ? 2.0 : -2.0) : 0.0;
+    c << k << "," << ts << "," << phase << "," << fn << ",0,0," << xd << ",0\n";
+    t << ts << "," << fn << "," << xd << "," << -sag_m << "," << (cutting ? 30.0 : 0.0) << "\n";
+  }
+}
+}  // namespace
+
+TEST(Metrics, ElasticStaticErrorAtTheStartRestAndOscillationDuringTheCut) {
+  MeasureConfig cfg;
+  cfg.f_nd_n = 20.0;
+  write_elastic_logs(true);
+  auto s = compute_summary(CsvTable::read(path_of("ctl_el.csv")), CsvTable::read(path_of("truth_el.csv")),
+                           std::nullopt, cfg);
+  EXPECT_NEAR(s.static_position_error_m, 3e-4, 1e-12);
+  EXPECT_NEAR(s.oscillation_rms_n, 2.0, 1e-3);
+  write_elastic_logs(false);
+  s = compute_summary(CsvTable::read(path_of("ctl_el.csv")), CsvTable::read(path_of("truth_el.csv")),
+                      std::nullopt, cfg);
+  EXPECT_NEAR(s.static_position_error_m, 3e-4, 1e-12);
+  EXPECT_EQ(s.oscillation_rms_n, 0.0);
+}

@@ -66,6 +66,29 @@ TEST(SweepPlan, CellCommandNamesTheBus) {
   EXPECT_EQ(cell_run_argv(plan, cell, "hil", "loopback", ""), loop);
 }
 
+// "a.x|b.y" links two keys: each cell sets both to the axis's value (a start
+// pose and the path's start), and is named by the first.
+TEST(SweepPlan, ALinkedAxisSetsEveryKeyToTheSameValue) {
+  EXPECT_EQ(linked_keys("a.x"), std::vector<std::string>{"a.x"});
+  EXPECT_EQ(linked_keys("robot.start_tool_m|trajectory.path_start_m"),
+            (std::vector<std::string>{"robot.start_tool_m", "trajectory.path_start_m"}));
+  SweepOptions opt;
+  opt.sweep_path = write_sweep("linked.toml",
+                               "[sweep]\nbase = \"b.toml\"\n[grid]\n\"r.start_m|t.path_start_m\" = [[0.2, 0.0], [0.3, 0.0]]\n"
+                               "\"c.law\" = [\"ic\"]\n")
+                       .string();
+  opt.bus = "loopback";
+  const SweepPlan plan = load_sweep_plan(opt);
+  ASSERT_EQ(plan.cells.size(), 2u);
+  EXPECT_EQ(plan.cells[1].name, "law-_ic___start_m-_0.3__0.0_");
+  const auto argv = cell_run_argv(plan, plan.cells[1], "hil", "loopback", "");
+  const std::vector<std::string> tail(argv.end() - 6, argv.end());
+  EXPECT_EQ(tail, (std::vector<std::string>{"--set", "c.law=\"ic\"", "--set", "r.start_m=[0.3, 0.0]", "--set",
+                                            "t.path_start_m=[0.3, 0.0]"}));
+  opt.sweep_path = write_sweep("linked_bad.toml", "[sweep]\nbase = \"b.toml\"\n[grid]\n\"r.a|b\" = [1]\n").string();
+  EXPECT_THROW(load_sweep_plan(opt), SweepError);
+}
+
 TEST(SweepPlan, NamesWhatIsWrongInTheFile) {
   SweepOptions opt;
   opt.sweep_path = write_sweep("bad1.toml", "[sweep]\nbase = \"b.toml\"\nbogus = 1\n[grid]\n\"a.b\" = [1]\n").string();

@@ -13,8 +13,8 @@
 #include "drivers/canopen/sdo_abort.hpp"
 #include "drivers/cia401/adc_model.hpp"
 #include "drivers/cia401/analog_input_od.hpp"
-#include "drivers/cia402/cia402_drive.hpp"
 #include "drivers/cia402/drive_object_dictionary.hpp"
+#include "drivers/cia402/fault_codes.hpp"
 #include "drivers/cia402/power_state_machine.hpp"
 #include "tools/can-decode/code_names.hpp"
 
@@ -228,11 +228,8 @@ DecodedFrame FrameDecoder::decode_emcy(const CanFrame& f) const {
                  hex_bytes(m->manufacturer).c_str());
   if (bus_.cia401_node && (f.id & 0x7F) == *bus_.cia401_node && m->error_code == cia401::kEmcyInputOverRange) {
     out.text += fmt(": analog input over range, channel mask 0x%02X", m->manufacturer[0]);
-  } else if (m->error_code == cia402::fault_code::kCommunication) {
-    const auto r = m->manufacturer[0];
-    if (r == static_cast<std::uint8_t>(cia402::CommFaultReason::kSyncLoss)) out.text += ": SYNC loss";
-    if (r == static_cast<std::uint8_t>(cia402::CommFaultReason::kNmtLeftOperational))
-      out.text += ": NMT left operational while enabled";
+  } else if (const auto why = cia402::describe_comm_fault(m->error_code, m->manufacturer[0]); !why.empty()) {
+    out.text += ": " + std::string(why.substr(0, why.find(':')));  // the reason, not the advice
   }
   return out;
 }
