@@ -6,7 +6,7 @@ if(TARGET can_decode_lib)
     frame_decoder_test.cpp
     log_decoder_test.cpp
   )
-  target_link_libraries(can_decode_tests PRIVATE can_decode_lib GTest::gtest_main)
+  target_link_libraries(can_decode_tests PRIVATE can_decode_lib hil::cell GTest::gtest_main)
   target_compile_definitions(can_decode_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(can_decode_tests DISCOVERY_MODE PRE_TEST)
 endif()
@@ -17,3 +17,13 @@ find_program(HIL_SH sh REQUIRED)
 add_test(NAME tools.install_deps.installs_only_missing_packages
          COMMAND ${HIL_SH} ${CMAKE_CURRENT_SOURCE_DIR}/install_deps_test.sh ${PROJECT_SOURCE_DIR}/tools/install-deps)
 set_tests_properties(tools.install_deps.installs_only_missing_packages PROPERTIES TIMEOUT 60)
+
+# tools/report.py on a real short elastic-joint run (`hil run --bus loopback`,
+# /usr/bin/python3 with matplotlib, as tools/install-deps installs it): every
+# plot of the cell is drawn and listed in index.html; --strict fails when one
+# lost its data.
+if(TARGET hil)
+  add_test(NAME tools.report.elastic_run_draws_every_plot
+           COMMAND ${HIL_SH} ${CMAKE_CURRENT_SOURCE_DIR}/report_elastic_test.sh $<TARGET_FILE:hil> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tools.report.elastic_run_draws_every_plot PROPERTIES TIMEOUT 600)
+endif()
