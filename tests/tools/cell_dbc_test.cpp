@@ -1,9 +1,13 @@
 // tools/cell.dbc: the committed file equals the generated text, and its
 // IDs, DLCs and scale factors agree with the code's constants (COB-IDs of
 // hil::canopen, mappings of hil::cia402, the sensor's reply lengths from
-// hil::ati's encoders) and with docs/cells/pagilla.md's numbers.
+// hil::ati's encoders) and with docs/cells/pagilla.md's numbers. The same
+// for tools/fivebar.dbc and tools/elastic.dbc (the elastic-joint cell's
+// TPDO3 load-side encoders), whose signals decode frames the emulated
+// devices send.
 #include "tools/can-decode/cell_dbc.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -16,10 +20,13 @@
 #include <gtest/gtest.h>
 
 #include "drivers/ati/protocol.hpp"
+#include "drivers/can/loopback_bus.hpp"
 #include "drivers/canopen/common.hpp"
 #include "drivers/canopen/pdo_mapping.hpp"
 #include "drivers/cia401/adc_model.hpp"
 #include "drivers/cia401/analog_input_od.hpp"
+#include "drivers/cell/device_list.hpp"
+#include "drivers/cia402/cia402_drive.hpp"
 #include "drivers/cia402/drive_object_dictionary.hpp"
 
 namespace {
@@ -83,12 +90,22 @@ std::map<std::uint32_t, DbcMessage> parse_dbc(const std::string& text) {
 const std::string kCommitted = HIL_SOURCE_DIR "/tools/cell.dbc";
 const std::string kAtiDbc = HIL_SOURCE_DIR "/drivers/ati/ft_sensor.dbc";
 const std::string kFivebar = HIL_SOURCE_DIR "/tools/fivebar.dbc";
+const std::string kElastic = HIL_SOURCE_DIR "/tools/elastic.dbc";
 
 /// The five-bar cell's bus (drivers/cell/robot_devices.cpp: drives 1 and 2
 /// rated 2.0 / 3.9 N·m, 102400 counts/rev, the CiA 401 module at node 3).
 hil::tools::CellBus fivebar_bus() {
   hil::tools::CellBus bus = hil::tools::make_cell_bus("1,2", "2.0,3.9", 102400, 0x01);
   bus.cia401_node = 3;
+  return bus;
+}
+
+/// The elastic-joint cell's bus (docs/elastic.md "Plant", "Devices"): drives
+/// 1 and 2 rated 1.3 N·m, 2^17 motor counts/rev, 2^20 load-side counts/rev
+/// in TPDO3, the ATI sensor at base 0x01.
+hil::tools::CellBus elastic_bus() {
+  hil::tools::CellBus bus = hil::tools::make_cell_bus("1,2", "1.3,1.3", 131072, 0x01);
+  bus.load_counts_per_rev = 1048576;
   return bus;
 }
 
@@ -324,6 +341,129 @@ TEST(CellDbc, TheDefaultLayoutHasNoCia401Module) {
   EXPECT_EQ(db.count(0x183), 0u);
   EXPECT_EQ(db.count(0x703), 0u);
   EXPECT_EQ(read_file(kCommitted).find("AI_MODULE"), std::string::npos);
+}
+
+// ---- tools/elastic.dbc: the elastic-joint cell (robot.model = "elastic2link")
+
+TEST(ElasticDbc, CommittedFileEqualsGeneratedText) {
+  const std::string committed = read_file(kElastic);
+  ASSERT_FALSE(committed.empty()) << kElastic << " is missing";
+  const std::string generated = hil::tools::generate_cell_dbc(elastic_bus(), read_file(kAtiDbc));
+  if (committed != generated) std::ofstream("elastic.dbc.generated") << generated;
+  EXPECT_TRUE(committed == generated)
+      << "tools/elastic.dbc is out of date (written: elastic.dbc.generated in the test directory); regenerate with "
+         "`build/bin/can-decode --dbc --nodes 1,2 --rated-torque-nm 1.3,1.3 --counts-per-rev 131072 "
+         "--load-counts-per-rev 1048576 > tools/elastic.dbc`";
+}
+
+// The generator's options are the cell's device list: a change of the
+// drives in drivers/cell/robot_devices.cpp must regenerate the DBC.
+TEST(ElasticDbc, TheOptionsAreTheCellsDeviceList) {
+  const auto devices = hil::cell::robot_devices("elastic2link");
+  const auto bus = elastic_bus();
+  ASSERT_EQ(devices.drives.size(), bus.drives.size());
+  for (std::size_t j = 0; j < devices.drives.size(); ++j) {
+    const auto& d = devices.drives[j];
+    EXPECT_EQ(d.node_id, bus.drives[j].node_id);
+    EXPECT_EQ(d.rated_torque_nm, bus.drives[j].rated_torque_nm);
+    EXPECT_EQ(d.counts_per_rev, bus.counts_per_rev);
+    EXPECT_TRUE(d.has_load_encoder());
+    EXPECT_EQ(d.load_counts_per_rev, bus.load_counts_per_rev);
+  }
+  EXPECT_EQ(devices.sensor.kind, hil::cell::ForceSensorKind::kAtiNetCanOem);
+  EXPECT_EQ(devices.sensor.base, bus.sensor_base);
+  EXPECT_EQ(devices.master_node_id, bus.master_node_id);
+}
+
+TEST(ElasticDbc, EachDriveHasItsTpdo3WithTheLoadSideEncoder) {
+  const std::string text = read_file(kElastic);
+  const auto db = parse_dbc(text);
+  // docs/bus.md: TPDO3 0x380 + node, {0x60E4:01, 0x60E5:01}, 8 bytes.
+  ASSERT_EQ(cob::tpdo(3, 1), 0x381u);
+  EXPECT_EQ(hil::canopen::payload_bytes(hil::cia402::default_tpdo3_load_mapping()), 8u);
+  const double load_rad_per_count = 2.0 * std::numbers::pi / 1048576.0;
+  for (std::uint8_t n : {1, 2}) {
+    ASSERT_TRUE(db.count(cob::tpdo(3, n))) << "no TPDO3 of node " << int(n);
+    const auto& t3 = db.at(cob::tpdo(3, n));
+    EXPECT_EQ(t3.name, "TPDO3_Node" + std::to_string(n));
+    EXPECT_EQ(t3.dlc, 8u);
+    ASSERT_EQ(t3.signals.size(), 2u);
+    const auto& pos = t3.signals.at("LoadPositionActual");
+    const auto& vel = t3.signals.at("LoadVelocityActual");
+    EXPECT_EQ(pos.start, 0u);
+    EXPECT_EQ(vel.start, 32u);
+    for (const auto* s : {&pos, &vel}) {
+      EXPECT_EQ(s->length, 32u);
+      EXPECT_TRUE(s->is_signed);
+      EXPECT_TRUE(s->intel);
+      EXPECT_NEAR(s->scale, load_rad_per_count, 1e-18);
+    }
+    EXPECT_EQ(pos.unit, "rad");
+    EXPECT_EQ(vel.unit, "rad/s");
+    // The motor side: 2^17 counts per motor rev, 1.3 mN·m per permille.
+    EXPECT_NEAR(db.at(cob::tpdo(1, n)).signals.at("PositionActual").scale, 2.0 * std::numbers::pi / 131072.0, 1e-18);
+    EXPECT_NEAR(db.at(cob::rpdo(1, n)).signals.at("TargetTorque").scale, 0.0013, 1e-15);
+    EXPECT_NEAR(db.at(cob::tpdo(2, n)).signals.at("TorqueActual").scale, 0.0013, 1e-15);
+  }
+  // The Pagilla frames (17 CANopen frames, the sensor's 16 IDs) and the two TPDO3.
+  EXPECT_EQ(db.size(), 17u + 16u + 2u);
+  EXPECT_EQ(db.count(0x010), 1u);
+  EXPECT_NE(text.find("tools/elastic.dbc"), std::string::npos);
+  EXPECT_NE(text.find("1048576 increments/rev in TPDO3"), std::string::npos);
+  // Without load-side encoders there is no TPDO3 (tools/cell.dbc).
+  const auto pagilla = parse_dbc(read_file(kCommitted));
+  EXPECT_EQ(pagilla.count(cob::tpdo(3, 1)), 0u);
+}
+
+// Frames an emulated drive of the elastic cell sends (hil::cia402's drive
+// with the device list's parameters, as the plant builds it): its TPDO1 and
+// TPDO3 after one SYNC in NMT Operational, decoded through the DBC's
+// signal layout, give back the motor and link angles it was fed (to one
+// count).
+TEST(ElasticDbc, ADrivesTpdo1AndTpdo3FramesDecodeToItsAngles) {
+  const auto db = parse_dbc(read_file(kElastic));
+  const auto& spec = hil::cell::robot_devices("elastic2link").drives.at(1);
+  hil::cia402::DriveParameters p;  // as plant/plant_host.cpp's drive_parameters()
+  p.node_id = spec.node_id;
+  p.rated_torque_mnm = static_cast<std::uint32_t>(std::lround(spec.rated_torque_nm * 1000.0));
+  p.encoder_increments = static_cast<std::uint32_t>(std::lround(spec.counts_per_rev));
+  p.load_encoder_increments = static_cast<std::uint32_t>(std::lround(spec.load_counts_per_rev));
+  p.communication_cycle_period_us = 500;
+  auto net = hil::can::LoopbackNetwork::create("elastic-dbc");
+  auto master = net->endpoint(), drive_bus = net->endpoint();
+  hil::cia402::Cia402Drive drive(*drive_bus, p);
+  const double theta_rad = 100.0 * 0.734, theta_dot_rad_s = -3.2, q_load_rad = 0.7331, qd_load_rad_s = -0.032;
+  drive.set_cycle_callback([&](hil::cia402::Cia402Drive& d, const hil::canopen::SyncEvent&) {
+    d.set_feedback(theta_rad, theta_dot_rad_s, 0.0);
+    d.set_load_feedback(q_load_rad, qd_load_rad_s);
+  });
+  std::uint64_t t_us = 1'000'000;
+  drive.start(t_us);
+  auto deliver = [&] {
+    while (auto f = drive_bus->receive_frame(std::chrono::microseconds(0))) drive.handle(f->frame, t_us);
+  };
+  master->send(hil::can::CanFrame::classic(cob::kNmt, {0x01, spec.node_id}));  // NMT start
+  deliver();
+  while (master->receive_frame(std::chrono::microseconds(0))) {
+  }
+  t_us += 500;
+  master->send(hil::can::CanFrame::classic(cob::kSync, std::initializer_list<std::uint8_t>{}));
+  deliver();
+  std::map<std::uint32_t, hil::can::CanFrame> sent;
+  while (auto f = master->receive_frame(std::chrono::microseconds(0))) sent[f->frame.id] = f->frame;
+  ASSERT_TRUE(sent.count(cob::tpdo(1, 2))) << "no TPDO1 from node 2";
+  ASSERT_TRUE(sent.count(cob::tpdo(3, 2))) << "no TPDO3 from node 2";
+  const auto& t1 = db.at(cob::tpdo(1, 2));
+  const auto& t3 = db.at(cob::tpdo(3, 2));
+  EXPECT_EQ(sent[cob::tpdo(3, 2)].length, t3.dlc);
+  const double motor_count = 2.0 * std::numbers::pi / 131072.0, load_count = 2.0 * std::numbers::pi / 1048576.0;
+  EXPECT_NEAR(decode_signal(t1.signals.at("PositionActual"), sent[cob::tpdo(1, 2)].payload()), theta_rad, motor_count);
+  EXPECT_NEAR(decode_signal(t1.signals.at("VelocityActual"), sent[cob::tpdo(1, 2)].payload()), theta_dot_rad_s,
+              motor_count);
+  EXPECT_NEAR(decode_signal(t3.signals.at("LoadPositionActual"), sent[cob::tpdo(3, 2)].payload()), q_load_rad,
+              load_count);
+  EXPECT_NEAR(decode_signal(t3.signals.at("LoadVelocityActual"), sent[cob::tpdo(3, 2)].payload()), qd_load_rad_s,
+              load_count);
 }
 
 }  // namespace

@@ -10,11 +10,17 @@
 //   sensor frames                 drivers/ati/ft_sensor.dbc (the ATI helper's file),
 //                                 merged and moved to the cell's base
 //   CiA 401 module (if cia401_node) hil::cia401 default TPDO1 {0x6401:01..03}, 1/16 per A/D code
+//   load-side encoders (if        hil::cia402 TPDO3 {0x60E4:01, 0x60E5:01} per drive,
+//     load_counts_per_rev > 0)    2π / load_counts_per_rev rad per count
 // tools/cell.dbc is this text for the default CellBus; a unit test checks the
 // committed file is identical (regenerate: `can-decode --dbc > tools/cell.dbc`).
 // tools/fivebar.dbc: the five-bar cell (drives 1, 2; CiA 401 module at node 3;
 // no ATI sensor), `can-decode --dbc --no-ati --cia401-node 3 --nodes 1,2
 // --rated-torque-nm 2.0,3.9 --counts-per-rev 102400 > tools/fivebar.dbc`.
+// tools/elastic.dbc: the elastic-joint cell (drives 1, 2 rated 1.3 N·m, 2^17
+// motor counts/rev, load-side encoders of 2^20 counts/rev in TPDO3; the ATI
+// sensor at base 0x01), `can-decode --dbc --nodes 1,2 --rated-torque-nm
+// 1.3,1.3 --counts-per-rev 131072 --load-counts-per-rev 1048576 > tools/elastic.dbc`.
 #pragma once
 
 #include <string>

@@ -28,7 +28,9 @@ int main(int argc, char** argv) {
       "  can-decode out/run1/bus.log --bus-load --period-s 0.004\n"
       "  can-decode --dbc > tools/cell.dbc\n"
       "  can-decode --dbc --no-ati --cia401-node 3 --nodes 1,2 --rated-torque-nm 2.0,3.9 --counts-per-rev 102400 "
-      "> tools/fivebar.dbc"};
+      "> tools/fivebar.dbc\n"
+      "  can-decode --dbc --nodes 1,2 --rated-torque-nm 1.3,1.3 --counts-per-rev 131072 --load-counts-per-rev "
+      "1048576 > tools/elastic.dbc"};
   std::string input = "-";
   std::string base_text = "0x01";
   std::string nodes_text = "1,2";
@@ -56,7 +58,7 @@ int main(int argc, char** argv) {
   std::uint32_t load_counts_per_rev = 0;
   app.add_option("--load-counts-per-rev", load_counts_per_rev,
                  "increments per revolution of the drives' load-side encoders (TPDO3 {0x60E4:01, 0x60E5:01}, "
-                 "the elastic cell); 0: TPDO3 shown in counts only")
+                 "the elastic cell: 1048576); 0: TPDO3 decoded in counts only and left out of --dbc")
       ->capture_default_str();
   std::string cia401_text;
   app.add_option("--cia401-node", cia401_text,
@@ -74,7 +76,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--dbc", dbc,
                "print the cell's DBC file (generated from the code's constants and --nodes/--rated-torque-nm/"
-               "--counts-per-rev/--base) and exit; tools/cell.dbc is the default output");
+               "--counts-per-rev/--load-counts-per-rev/--base) and exit; tools/cell.dbc is the default output");
   bool no_ati = false;
   app.add_flag("--no-ati", no_ati,
                "with --dbc: leave out the ATI F/T sensor's messages (a cell without it, e.g. the five-bar: "
