@@ -442,7 +442,7 @@ def main():
         ax.plot(1e3 * prof["x_m"], 1e3 * prof["initial_height_m"], label="before")
         ax.plot(1e3 * prof["x_m"], 1e3 * prof["final_height_m"], label="after")
         ax.set_xlabel("x along edge [mm]"); ax.set_ylabel("allowance height [mm]"); ax.legend(fontsize=8)
-    if not elastic and (not fivebar or prof is not None):
+    if not elastic and prof is not None:  # a run without stock has a header-only profile.csv
         rep.figure("profile.png", "Burr / chamfer profile", "Stock height along the edge before and after.", profile)
     spectrum_plot(rep, ctl, elastic, prof)
 
