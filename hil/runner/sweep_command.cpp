@@ -25,13 +25,24 @@ struct Slot {
 };
 
 // The first error `hil run` logged (its "[hil] error " lines go to the
-// cell's .log), without the prefix; "" if none.
+// cell's .log), without the prefix, with the lines that continue it (an
+// error over several lines: "refuses scenario X:" then the reason); "" if
+// none.
 std::string first_error(const fs::path& log) {
   std::ifstream in(log);
   const std::string tag = "[hil] error ";
-  for (std::string line; std::getline(in, line);)
-    if (const auto p = line.find(tag); p != std::string::npos) return line.substr(p + tag.size());
-  return {};
+  std::string error;
+  bool found = false;
+  for (std::string line; std::getline(in, line);) {
+    if (found) {
+      if (line.empty() || line.front() == '[') break;  // the next log line
+      error += " " + line;
+    } else if (const auto p = line.find(tag); p != std::string::npos) {
+      error = line.substr(p + tag.size());
+      found = true;
+    }
+  }
+  return error;
 }
 
 // A slot's cell has ended: its status, summary and error go into the plan.
@@ -54,6 +65,8 @@ void collect_cell(SweepPlan& plan, Slot& slot, int status, std::size_t done) {
 
 void start_cell(const SweepPlan& plan, const SweepOptions& opt, Slot& slot, std::size_t s, std::size_t cell) {
   const auto& c = plan.cells[cell];
+  std::error_code ignored;  // an earlier sweep's summary must not stand for this run's
+  fs::remove(plan.out / c.name / "summary.json", ignored);
   const std::string iface = opt.bus == "loopback" ? "" : plan.interfaces[s];
   slot.child = std::make_unique<ChildProcess>(c.name, cell_run_argv(plan, c, opt.hil_bin, opt.bus, iface),
                                               (plan.out / (c.name + ".log")).string(),

@@ -58,3 +58,10 @@ target_compile_definitions(elastic_gains_tests PRIVATE HIL_BIN_DIR="${CMAKE_RUNT
                                                        HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(elastic_gains_tests hil)
 gtest_discover_tests(elastic_gains_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
+
+# `hil sweep` end to end over the loopback bus: a refused cell never shows
+# the figures of an earlier sweep's summary.json in its folder.
+find_program(HIL_TEST_SH sh REQUIRED)
+add_test(NAME HilSweep.AFailedCellShowsNoStaleSummary
+         COMMAND ${HIL_TEST_SH} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_stale_summary_test.sh $<TARGET_FILE:hil> ${PROJECT_SOURCE_DIR})
+set_tests_properties(HilSweep.AFailedCellShowsNoStaleSummary PROPERTIES TIMEOUT 300)
