@@ -173,7 +173,7 @@ TEST(LoopbackRun, TheElasticCellCutsTheBeadDownToOneMillimetre) {
   EXPECT_EQ(number(json, "saturated_cycles"), 0) << json;
   EXPECT_GT(number(json, "oscillation_rms_n"), 0.0) << json;
   // At rest before the cut I.C. leaves no static error (the springs' sag
-  // is compensated; I.C.R.M. leaves 0.075 mm here, docs/results/barasuol.md).
+  // is compensated; I.C.R.M. leaves 0.015 mm here, docs/results/barasuol.md).
   EXPECT_LT(number(json, "static_position_error_m"), 1e-5) << json;
   // Joint-side limits: 3.9 N·m motor side through the 100:1 reduction.
   EXPECT_NE(json.find("\"torque_limit_nm\": [390, 390]"), std::string::npos) << json;
