@@ -22,6 +22,7 @@ cia402::DriveParameters drive_parameters(const PlantConfig& c, std::size_t j) {
   p.communication_cycle_period_us = static_cast<std::uint32_t>(std::lround(c.sim.period_s * 1e6));
   p.producer_heartbeat_ms = 0;  // the master sets 0x1017
   if (spec.has_load_encoder()) p.load_encoder_increments = static_cast<std::uint32_t>(std::lround(spec.load_counts_per_rev));
+  p.can_fd = c.devices.list.can_fd;
   return p;
 }
 

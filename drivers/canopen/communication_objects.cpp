@@ -14,7 +14,8 @@ OdEntry u32(std::uint8_t sub, std::string name, Access access, std::int64_t def)
   return OdEntry{sub, std::move(name), DataType::kUnsigned32, access, false, def, {}, {}};
 }
 
-void add_pdo(ObjectDictionary& od, bool tpdo, unsigned k, const PdoDefault* d, NodeId node) {
+void add_pdo(ObjectDictionary& od, bool tpdo, unsigned k, const PdoDefault* d, NodeId node,
+             const PdoFrameFormat& frames) {
   const std::uint16_t comm = static_cast<std::uint16_t>(
       (tpdo ? od::kTpdoCommunication : od::kRpdoCommunication) + (k - 1));
   const std::uint16_t map = static_cast<std::uint16_t>(
@@ -40,9 +41,10 @@ void add_pdo(ObjectDictionary& od, bool tpdo, unsigned k, const PdoDefault* d, N
       throw CanopenError(kind + std::to_string(k) + " default mapping has " +
                          std::to_string(mapping.size()) + " entries; at most 8 are allowed");
     }
-    if (total_bits(mapping) > kMaxPdoBits) {
+    if (total_bits(mapping) > frames.max_bits()) {
       throw CanopenError(kind + std::to_string(k) + " default mapping has " +
-                         std::to_string(total_bits(mapping)) + " bits; at most 64 fit a CAN frame");
+                         std::to_string(total_bits(mapping)) +
+                         (frames.fd ? " bits; at most 512 fit a CAN FD frame" : " bits; at most 64 fit a CAN frame"));
     }
   }
   const std::int64_t cob_value = std::int64_t{cob_id} | (valid ? 0 : std::int64_t{cob::kInvalidBit});
@@ -141,12 +143,12 @@ void add_communication_objects(ObjectDictionary& od, const CommunicationParamete
   for (unsigned k = 1; k <= od::kPdoCount; ++k) {
     const PdoDefault* d = nullptr;
     for (const auto& x : p.rpdos) if (x.number == k) d = &x;
-    add_pdo(od, false, k, d, p.node_id);
+    add_pdo(od, false, k, d, p.node_id, p.pdo_frames);
   }
   for (unsigned k = 1; k <= od::kPdoCount; ++k) {
     const PdoDefault* d = nullptr;
     for (const auto& x : p.tpdos) if (x.number == k) d = &x;
-    add_pdo(od, true, k, d, p.node_id);
+    add_pdo(od, true, k, d, p.node_id, p.pdo_frames);
   }
 }
 

@@ -83,6 +83,10 @@ struct CommunicationParameters {
   std::uint8_t sync_counter_overflow = 0;             ///< 0x1019 (0: SYNC without counter)
   std::vector<PdoDefault> rpdos;       ///< RPDOs not listed: invalid, unmapped, type 0xFF
   std::vector<PdoDefault> tpdos;       ///< TPDOs not listed: invalid, unmapped, type 0xFF
+  /// The node's PDO frames: the default mappings may hold 64 bits on
+  /// classic CAN, 512 on CAN FD (give the PDO engine the same format:
+  /// LocalNodeConfig::pdo_frames).
+  PdoFrameFormat pdo_frames{};
 };
 
 /// Adds 0x1000, 0x1001, 0x1003, 0x1005, 0x1006, 0x1008, 0x1009, 0x100A,
@@ -90,7 +94,7 @@ struct CommunicationParameters {
 /// 0x1800..0x1803, 0x1A00..0x1A03 to `od` with the given defaults. PDO COB-ID
 /// sub 1 has bit 31 set when the PDO is not valid. Throws OdError/CanopenError
 /// on an invalid node ID, PDO number, or a mapping with more than 8 entries
-/// or 64 bits. Setup path. (Mapping entries are checked against the OD by
+/// or 64 bits (512 with pdo_frames on CAN FD). Setup path. (Mapping entries are checked against the OD by
 /// the PDO engine when it starts, since the mapped objects may be added later.)
 void add_communication_objects(ObjectDictionary& od, const CommunicationParameters& params);
 

@@ -42,7 +42,7 @@ LocalNode::LocalNode(can::CanBus& bus, ObjectDictionary od, LocalNodeConfig conf
       od_(take_od(std::move(od), config)),
       emcy_(std::make_unique<EmcyProducer>(*od_, bus, config.node_id)),
       sdo_(*od_, bus, config.node_id),
-      pdo_(*od_, bus, config.node_id, emcy_.get()),
+      pdo_(*od_, bus, config.node_id, emcy_.get(), config.pdo_frames),
       nmt_(bus, config.node_id),
       hb_producer_(bus, config.node_id, 0) {
   od_->add_written_callback(od::kProducerHeartbeatTime, [this](std::uint16_t, std::uint8_t, WriteOrigin) {

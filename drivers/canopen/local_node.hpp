@@ -57,6 +57,10 @@ struct LocalNodeConfig {
   bool emcy_on_heartbeat_timeout = true;
   /// Raise EMCY 0x8700 on SYNC loss; cleared at the next SYNC.
   bool emcy_on_sync_loss = true;
+  /// How the PDO engine sends its TPDOs and how long a mapping may be
+  /// (classic CAN, or CAN FD: pdo_mapping.hpp). Use the format the OD's
+  /// defaults were built for (CommunicationParameters::pdo_frames).
+  PdoFrameFormat pdo_frames{};
 };
 
 /// Diagnostics counters.

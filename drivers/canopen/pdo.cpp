@@ -42,8 +42,9 @@ std::string pdo_name(bool tpdo, unsigned k) { return (tpdo ? "TPDO" : "RPDO") + 
 
 }  // namespace
 
-PdoEngine::PdoEngine(ObjectDictionary& od, can::CanBus& bus, NodeId node_id, EmcyProducer* emcy)
-    : od_(od), bus_(bus), node_id_(node_id), emcy_(emcy) {
+PdoEngine::PdoEngine(ObjectDictionary& od, can::CanBus& bus, NodeId node_id, EmcyProducer* emcy,
+                     PdoFrameFormat format)
+    : od_(od), bus_(bus), node_id_(node_id), emcy_(emcy), format_(format) {
   validate_node_id(node_id, "PDO engine node ID");
   for (bool tpdo : {false, true}) {
     for (unsigned k = 1; k <= od::kPdoCount; ++k) {
@@ -116,7 +117,7 @@ SdoAbortCode PdoEngine::check_comm_write(bool tpdo, unsigned k, const OdWrite& w
           if (check_entry(tpdo, raw) != SdoAbortCode::kOk) return SdoAbortCode::kParameterIncompatible;
           bits += raw & 0xFF;
         }
-        if (bits > kMaxPdoBits) return SdoAbortCode::kPdoLengthExceeded;
+        if (bits > format_.max_bits()) return SdoAbortCode::kPdoLengthExceeded;
       }
       return SdoAbortCode::kOk;
     }
@@ -145,7 +146,7 @@ SdoAbortCode PdoEngine::check_map_write(bool tpdo, unsigned k, const OdWrite& w)
       if (code != SdoAbortCode::kOk) return code;
       bits += raw & 0xFF;
     }
-    return bits > kMaxPdoBits ? SdoAbortCode::kPdoLengthExceeded : SdoAbortCode::kOk;
+    return bits > format_.max_bits() ? SdoAbortCode::kPdoLengthExceeded : SdoAbortCode::kOk;
   }
   if (od_u8(od_, map, 0) != 0) return SdoAbortCode::kUnsupportedAccess;
   const std::uint32_t raw = get_le<std::uint32_t>(w.data.data());
@@ -190,8 +191,8 @@ bool PdoEngine::load(bool tpdo, unsigned k, std::string* error) noexcept {
       p.map.push_back({e.index, e.subindex, e.bits, e.is_dummy()});
       bits += e.bits;
     }
-    if (ok && bits > kMaxPdoBits) {
-      if (error) *error = pdo_name(tpdo, k) + " mapping has " + std::to_string(bits) + " bits (max 64)";
+    if (ok && bits > format_.max_bits()) {
+      if (error) *error = too_long(tpdo, k, bits);
       ok = false;
     }
     if (ok && cob_valid && !transmission_type_allowed(p.transmission_type)) {
@@ -206,6 +207,11 @@ bool PdoEngine::load(bool tpdo, unsigned k, std::string* error) noexcept {
   p.bytes = (bits + 7) / 8;
   p.valid = ok && cob_valid && !p.map.empty();
   return ok;
+}
+
+std::string PdoEngine::too_long(bool tpdo, unsigned k, std::size_t bits) const {
+  return pdo_name(tpdo, k) + " mapping has " + std::to_string(bits) +
+         (format_.fd ? " bits (max 512 on CAN FD)" : " bits (max 64)");
 }
 
 void PdoEngine::reload() noexcept {
@@ -234,7 +240,7 @@ void PdoEngine::set_operational(bool operational) noexcept {
   }
 }
 
-std::size_t PdoEngine::pack(const Pdo& p, std::array<std::uint8_t, 8>& out) const noexcept {
+std::size_t PdoEngine::pack(const Pdo& p, Bytes& out) const noexcept {
   out.fill(0);
   std::size_t offset = 0;
   for (const Mapped& m : p.map) {
@@ -251,7 +257,7 @@ void PdoEngine::unpack(const Pdo& p, const std::uint8_t* data) noexcept {
   std::size_t offset = 0;
   for (const Mapped& m : p.map) {
     if (!m.dummy) {
-      std::uint8_t value[8] = {};
+      std::uint8_t value[8] = {};  // one object: at most 64 bits (check_entry)
       copy_bits(value, 0, data, offset, m.bits);
       const std::size_t n = (m.bits + 7) / 8;
       if (od_.write(m.index, m.subindex, {value, n}, WriteOrigin::kRpdo) != SdoAbortCode::kOk) {
@@ -273,7 +279,9 @@ bool PdoEngine::handle(const can::CanFrame& frame, std::uint64_t now_us) {
       if (emcy_) emcy_->report(emcy_code::kPdoLength, error_register::kCommunication);
       return true;
     }
-    if (frame.length > p.bytes) {
+    // An FD frame carries the mapped bytes padded to the next FD length.
+    const std::size_t expected = frame.fd ? PdoFrameFormat::fd_brs().frame_length(p.bytes) : p.bytes;
+    if (frame.length > expected) {
       ++stats_.rpdos_long;
       if (emcy_) emcy_->report(emcy_code::kPdoLengthExceeded, error_register::kCommunication);
     } else if (emcy_) {
@@ -282,7 +290,7 @@ bool PdoEngine::handle(const can::CanFrame& frame, std::uint64_t now_us) {
     }
     ++stats_.rpdos_received;
     if (p.transmission_type <= transmission::kSynchronousMax) {
-      std::copy(frame.data.begin(), frame.data.begin() + 8, p.latch.begin());
+      std::copy(frame.data.begin(), frame.data.end(), p.latch.begin());
       p.latched = true;
     } else {
       unpack(p, frame.data.data());
@@ -305,11 +313,9 @@ unsigned PdoEngine::apply_sync_rpdos(std::uint64_t now_us) noexcept {
   return n;
 }
 
-bool PdoEngine::transmit(Pdo& p, const std::array<std::uint8_t, 8>& data, std::uint64_t now_us) noexcept {
-  can::CanFrame frame;  // COB-ID checked (11 bit) and p.bytes <= 8 in load()
-  frame.id = p.cob_id;
-  frame.length = static_cast<std::uint8_t>(p.bytes);
-  std::copy(data.begin(), data.begin() + p.bytes, frame.data.begin());
+bool PdoEngine::transmit(Pdo& p, const Bytes& data, std::uint64_t now_us) noexcept {
+  // COB-ID checked (11 bit) and p.bytes <= format_.max_bits() / 8 in load().
+  const can::CanFrame frame = make_pdo_frame(p.cob_id, {data.data(), p.bytes}, format_);
   if (stats_.tpdo_sends.record(bus_.try_send(frame))) return false;
   p.last_data = data;
   p.have_sent = true;
@@ -322,7 +328,7 @@ bool PdoEngine::transmit(Pdo& p, const std::array<std::uint8_t, 8>& data, std::u
 unsigned PdoEngine::send_sync_tpdos(std::uint64_t now_us) noexcept {
   if (!operational_) return 0;
   unsigned sent = 0;
-  std::array<std::uint8_t, 8> data{};
+  Bytes data{};
   for (Pdo& p : tpdo_) {
     if (!p.valid || p.transmission_type > transmission::kSynchronousMax) continue;
     if (p.transmission_type == transmission::kSynchronousAcyclic) {
@@ -341,7 +347,7 @@ unsigned PdoEngine::send_sync_tpdos(std::uint64_t now_us) noexcept {
 unsigned PdoEngine::process(std::uint64_t now_us) noexcept {
   if (!operational_) return 0;
   unsigned sent = 0;
-  std::array<std::uint8_t, 8> data{};
+  Bytes data{};
   for (Pdo& p : tpdo_) {
     if (!p.valid || p.transmission_type <= transmission::kSynchronousMax) continue;
     pack(p, data);
@@ -363,7 +369,7 @@ void PdoEngine::set_event_trigger(unsigned k, std::uint16_t index, std::uint8_t 
   tpdo_[k - 1].trigger_subindex = subindex;
 }
 
-bool PdoEngine::trigger_changed(const Pdo& p, const std::array<std::uint8_t, 8>& data) noexcept {
+bool PdoEngine::trigger_changed(const Pdo& p, const Bytes& data) noexcept {
   // The trigger object's bit range in the packed payload (little-endian bit order).
   std::size_t offset = 0;
   for (const Mapped& e : p.map) {

@@ -18,13 +18,22 @@
 //     for entries (else 0x06010000 unsupported access);
 //   - each entry must exist (0x06020000 / 0x06090011), be PDO-mappable with
 //     a fitting access and bit length (0x06040041; dummies 0x0002..0x0007
-//     allowed), total <= 64 bits (0x06040042) when sub 0 = n is written;
+//     allowed), total <= 64 bits (0x06040042) when sub 0 = n is written
+//     (512 bits on CAN FD);
 //   - a valid PDO's COB-ID cannot be changed except by setting bit 31;
 //     29-bit COB-IDs and IDs > 0x7FF are refused (0x06090030); the inhibit
 //     time cannot change while valid (0x06090030); transmission types
 //     241..253 are refused (0x06090030; RTR-only PDOs are not supported).
 // Writes with origin kLocal (the device's own setup) bypass the mapping
 // state checks but not the entry validation at reload().
+//
+// CAN FD (CiA 1301; PdoFrameFormat, pdo_mapping.hpp): with an FD format the
+// TPDOs go as FD frames (BRS as set), padded with zeros to the next FD
+// length, and a mapping may hold up to 512 bits. Received RPDOs are taken
+// in either frame format: shorter than the mapping is refused (0x8210);
+// longer than the mapping (classic frame) or than its padded FD length (FD
+// frame) is processed and reported (0x8220). With the classic format
+// (default) every frame and check is that of classic CAN.
 // Time is a parameter (`now_us`); the engine never reads a clock.
 #pragma once
 
@@ -57,7 +66,9 @@ class PdoEngine {
   /// installs its write hooks. `emcy` (optional) receives 0x8210 / 0x8220
   /// reports. Throws CanopenError on an invalid node ID or missing records.
   /// Setup path.
-  PdoEngine(ObjectDictionary& od, can::CanBus& bus, NodeId node_id, EmcyProducer* emcy = nullptr);
+  /// `format`: how the TPDOs go on the wire and how long a mapping may be.
+  PdoEngine(ObjectDictionary& od, can::CanBus& bus, NodeId node_id, EmcyProducer* emcy = nullptr,
+            PdoFrameFormat format = {});
   PdoEngine(const PdoEngine&) = delete;
   PdoEngine& operator=(const PdoEngine&) = delete;
 
@@ -109,8 +120,10 @@ class PdoEngine {
   PdoMapping tpdo_mapping(unsigned k) const;
 
   const PdoStatistics& statistics() const { return stats_; }
+  const PdoFrameFormat& frame_format() const { return format_; }
 
  private:
+  using Bytes = std::array<std::uint8_t, can::kMaxFdLength>;
   struct Mapped {
     std::uint16_t index = 0;
     std::uint8_t subindex = 0;
@@ -131,29 +144,31 @@ class PdoEngine {
     bool have_sent = false;
     std::uint64_t last_sent_us = 0;
     std::uint64_t event_timer_start_us = 0;
-    std::array<std::uint8_t, 8> last_data{};
+    Bytes last_data{};
     std::uint16_t trigger_index = 0;  // 0: any mapped data
     std::uint8_t trigger_subindex = 0;
     // RPDO runtime
     bool latched = false;
-    std::array<std::uint8_t, 8> latch{};
+    Bytes latch{};
     bool length_error = false;
   };
 
-  static bool trigger_changed(const Pdo& p, const std::array<std::uint8_t, 8>& data) noexcept;
+  static bool trigger_changed(const Pdo& p, const Bytes& data) noexcept;
   void install_hooks();
   SdoAbortCode check_comm_write(bool tpdo, unsigned k, const OdWrite& w) const noexcept;
   SdoAbortCode check_map_write(bool tpdo, unsigned k, const OdWrite& w) const noexcept;
   SdoAbortCode check_entry(bool tpdo, std::uint32_t raw) const noexcept;
   bool load(bool tpdo, unsigned k, std::string* error) noexcept;
-  std::size_t pack(const Pdo& p, std::array<std::uint8_t, 8>& out) const noexcept;
+  std::size_t pack(const Pdo& p, Bytes& out) const noexcept;
   void unpack(const Pdo& p, const std::uint8_t* data) noexcept;
-  bool transmit(Pdo& p, const std::array<std::uint8_t, 8>& data, std::uint64_t now_us) noexcept;
+  bool transmit(Pdo& p, const Bytes& data, std::uint64_t now_us) noexcept;
+  std::string too_long(bool tpdo, unsigned k, std::size_t bits) const;
 
   ObjectDictionary& od_;
   can::CanBus& bus_;
   NodeId node_id_;
   EmcyProducer* emcy_;
+  PdoFrameFormat format_;
   bool operational_ = false;
   std::array<Pdo, od::kPdoCount> rpdo_{};
   std::array<Pdo, od::kPdoCount> tpdo_{};

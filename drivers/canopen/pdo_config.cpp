@@ -18,9 +18,9 @@ void configure(SdoClient& sdo, const PdoConfiguration& c, bool tpdo) {
     throw CanopenError("PDO mapping has " + std::to_string(c.mapping.size()) +
                        " entries; at most 8 are allowed");
   }
-  if (total_bits(c.mapping) > kMaxPdoBits) {
+  if (total_bits(c.mapping) > c.frames.max_bits()) {
     throw CanopenError("PDO mapping has " + std::to_string(total_bits(c.mapping)) +
-                       " bits; at most 64 fit a CAN frame");
+                       (c.frames.fd ? " bits; at most 512 fit a CAN FD frame" : " bits; at most 64 fit a CAN frame"));
   }
   const std::uint16_t comm = static_cast<std::uint16_t>(
       (tpdo ? od::kTpdoCommunication : od::kRpdoCommunication) + (c.number - 1));

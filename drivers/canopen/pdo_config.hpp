@@ -22,10 +22,14 @@ struct PdoConfiguration {
   std::uint16_t inhibit_time_100us = 0;  ///< TPDO only (not written for RPDOs)
   std::uint16_t event_timer_ms = 0;
   PdoMapping mapping;                  ///< empty: the PDO is left disabled
+  /// The node's PDO frame format: the mapping may hold 64 bits on classic
+  /// CAN, 512 on CAN FD (CiA 1301). Checked here before anything is sent.
+  PdoFrameFormat frames{};
 };
 
 /// Configures RPDO `config.number` of the client's node. Throws SdoAbort,
-/// or CanopenError for a PDO number outside 1..4 or a mapping over 64 bits.
+/// or CanopenError for a PDO number outside 1..4 or a mapping over 64 bits
+/// (512 on CAN FD).
 void configure_rpdo(SdoClient& sdo, const PdoConfiguration& config);
 /// Configures TPDO `config.number` of the client's node. Throws as configure_rpdo.
 void configure_tpdo(SdoClient& sdo, const PdoConfiguration& config);

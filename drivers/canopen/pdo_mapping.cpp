@@ -29,17 +29,43 @@ void copy_bits(std::uint8_t* dst, std::size_t dst_bit, const std::uint8_t* src, 
   }
 }
 
-PdoPayload::PdoPayload(PdoMapping mapping) : mapping_(std::move(mapping)) {
+std::size_t PdoFrameFormat::frame_length(std::size_t mapped_bytes) const noexcept {
+  if (!fd) return mapped_bytes;
+  for (std::size_t n = mapped_bytes; n < can::kMaxFdLength; ++n)
+    if (can::is_valid_fd_length(n)) return n;
+  return can::kMaxFdLength;
+}
+
+can::CanFrame make_pdo_frame(std::uint32_t cob_id, std::span<const std::uint8_t> mapped,
+                             const PdoFrameFormat& format) noexcept {
+  can::CanFrame f;  // data zero-initialised: the FD padding
+  f.id = cob_id;
+  f.fd = format.fd;
+  f.bitrate_switch = format.fd && format.bitrate_switch;
+  const std::size_t n = std::min(mapped.size(), f.data.size());
+  std::copy(mapped.begin(), mapped.begin() + static_cast<std::ptrdiff_t>(n), f.data.begin());
+  f.length = static_cast<std::uint8_t>(format.frame_length(mapped.size()));
+  return f;
+}
+
+PdoPayload::PdoPayload(PdoMapping mapping, PdoFrameFormat format)
+    : mapping_(std::move(mapping)), format_(format) {
   const std::size_t bits = total_bits(mapping_);
-  if (bits > kMaxPdoBits) {
-    throw CanopenError("PDO mapping of " + std::to_string(bits) +
-                       " bits does not fit a CAN frame (at most 64)");
+  if (bits > format_.max_bits()) {
+    throw CanopenError(format_.fd ? "PDO mapping of " + std::to_string(bits) +
+                                        " bits does not fit a CAN FD frame (at most 512 bits, 64 bytes)"
+                                  : "PDO mapping of " + std::to_string(bits) +
+                                        " bits does not fit a CAN frame (at most 64)");
   }
   std::size_t off = 0;
   for (const auto& e : mapping_) {
     if (e.bits == 0) {
       throw CanopenError("PDO mapping entry " + format_address(e.index, e.subindex) +
                          " has length 0 bits");
+    }
+    if (e.bits > 64) {  // reachable on CAN FD only: no mappable object is longer
+      throw CanopenError("PDO mapping entry " + format_address(e.index, e.subindex) + " has " +
+                         std::to_string(e.bits) + " bits; one object maps at most 64");
     }
     offsets_.push_back(off);
     off += e.bits;
@@ -68,7 +94,9 @@ bool PdoPayload::assign(std::span<const std::uint8_t> payload) noexcept {
 }
 
 can::CanFrame PdoPayload::frame(std::uint32_t cob_id) const {
-  return can::CanFrame::classic(cob_id, bytes(), false);
+  if (!format_.fd) return can::CanFrame::classic(cob_id, bytes(), false);
+  // bytes_ holds zeros past the mapped bytes: the FD padding.
+  return can::CanFrame::fd_frame(cob_id, {bytes_.data(), frame_length()}, false, format_.bitrate_switch);
 }
 
 }  // namespace hil::canopen

@@ -5,6 +5,14 @@
 //
 // Mapped objects are packed LSB first in mapping order (CiA 301, 7.4.7.1);
 // bit lengths need not be multiples of 8 (BOOLEAN maps as 1 bit).
+//
+// Frame format (PdoFrameFormat): classic CAN by default, a PDO of at most
+// 8 bytes in a classic frame of exactly its mapped bytes. On a CAN FD bus
+// (CiA 1301, CANopen FD) a PDO may map up to 64 bytes and goes in an FD
+// frame; FD lengths are 0..8, 12, 16, 20, 24, 32, 48, 64, so a mapping of
+// another byte count is sent in the next FD length, the mapped bytes first
+// and zero bytes after them (our choice of padding value; a receiver reads
+// only the mapped bytes and ignores the rest, whatever their value).
 #pragma once
 
 #include <algorithm>
@@ -43,6 +51,37 @@ using PdoMapping = std::vector<PdoMapEntry>;
 
 /// Max payload of a classic-CAN PDO.
 inline constexpr std::size_t kMaxPdoBits = 64;
+/// Max payload of a CAN FD PDO (CiA 1301: 64 bytes).
+inline constexpr std::size_t kMaxFdPdoBits = 8 * can::kMaxFdLength;
+
+/// How a node's PDOs go on the wire (file comment). Received PDOs are
+/// accepted in either format; only the sender's format is set here.
+struct PdoFrameFormat {
+  bool fd = false;              ///< CAN FD frames (CiA 1301); false: classic CAN
+  bool bitrate_switch = false;  ///< FD only: BRS, the data phase at the data bit rate
+
+  /// Classic CAN frames (the default).
+  static constexpr PdoFrameFormat classic() noexcept { return {}; }
+  /// CAN FD frames with bit-rate switching.
+  static constexpr PdoFrameFormat fd_brs() noexcept { return {true, true}; }
+
+  /// Most bits a mapping may hold: 64 classic, 512 CAN FD.
+  constexpr std::size_t max_bits() const noexcept { return fd ? kMaxFdPdoBits : kMaxPdoBits; }
+  /// Length on the wire of a PDO of `mapped_bytes`: the same on classic
+  /// CAN; on CAN FD the smallest FD length >= it (64 for anything above).
+  /// Never throws.
+  std::size_t frame_length(std::size_t mapped_bytes) const noexcept;
+  /// "classic CAN" or "CAN FD" (for messages).
+  const char* name() const noexcept { return fd ? "CAN FD" : "classic CAN"; }
+  friend constexpr bool operator==(const PdoFrameFormat&, const PdoFrameFormat&) = default;
+};
+
+/// The PDO frame of `mapped` bytes with `cob_id` in `format`: classic, or
+/// FD (BRS as set) padded with zeros to format.frame_length(). Does not
+/// check the COB-ID or the length (the frame is then invalid and a bus
+/// refuses it). Never throws, never allocates; cycle-safe.
+can::CanFrame make_pdo_frame(std::uint32_t cob_id, std::span<const std::uint8_t> mapped,
+                             const PdoFrameFormat& format) noexcept;
 
 /// Total bits of a mapping.
 std::size_t total_bits(std::span<const PdoMapEntry> mapping) noexcept;
@@ -63,11 +102,17 @@ void copy_bits(std::uint8_t* dst, std::size_t dst_bit, const std::uint8_t* src, 
 ///   bus.send(rpdo.frame(cob::rpdo(1, node)));
 class PdoPayload {
  public:
-  /// Throws CanopenError if the mapping exceeds 64 bits. Setup path.
-  explicit PdoPayload(PdoMapping mapping);
+  /// Throws CanopenError if the mapping exceeds format.max_bits() (64
+  /// classic, 512 CAN FD). `format` is how frame() builds the frame.
+  /// Setup path.
+  explicit PdoPayload(PdoMapping mapping, PdoFrameFormat format = {});
 
   const PdoMapping& mapping() const { return mapping_; }
+  const PdoFrameFormat& format() const { return format_; }
+  /// The mapped bytes: ceil(total bits / 8).
   std::size_t size_bytes() const { return size_bytes_; }
+  /// Bytes of frame(): size_bytes() padded to the next FD length on CAN FD.
+  std::size_t frame_length() const { return format_.frame_length(size_bytes_); }
 
   /// True if (index, sub) is in the mapping.
   bool contains(std::uint16_t index, std::uint8_t subindex) const noexcept;
@@ -122,23 +167,27 @@ class PdoPayload {
     }
   }
 
-  /// Takes a received payload. Returns false (and keeps the previous
-  /// values) if it is shorter than the mapping; longer payloads are accepted
-  /// (extra bytes ignored). Never throws; may run in the cycle.
+  /// Takes a received payload (classic or FD). Returns false (and keeps
+  /// the previous values) if it is shorter than the mapping; longer
+  /// payloads are accepted (extra bytes, e.g. FD padding, ignored). Never
+  /// throws; may run in the cycle.
   bool assign(std::span<const std::uint8_t> payload) noexcept;
 
   std::span<const std::uint8_t> bytes() const { return {bytes_.data(), size_bytes_}; }
-  /// A classic frame with this payload. May run in the cycle (a COB-ID
-  /// above 0x7FF throws CanFrameError: check it at setup).
+  /// The frame with this payload in format(): classic, or CAN FD padded to
+  /// frame_length(). May run in the cycle (a COB-ID above 0x7FF gives an
+  /// extended frame and one above 29 bits throws CanFrameError, as
+  /// CanFrame::classic does: check it at setup).
   can::CanFrame frame(std::uint32_t cob_id) const;
 
  private:
   std::size_t position_of(std::uint16_t index, std::uint8_t subindex) const;
 
   PdoMapping mapping_;
+  PdoFrameFormat format_;
   std::vector<std::size_t> offsets_;  // bit offset of each entry
   std::size_t size_bytes_ = 0;
-  std::array<std::uint8_t, 8> bytes_{};
+  std::array<std::uint8_t, can::kMaxFdLength> bytes_{};
 };
 
 }  // namespace hil::canopen

@@ -21,6 +21,7 @@ std::string num(double v) {
 const char* to_string(Encoder e) noexcept {
   switch (e) {
     case Encoder::kMotor: return "motor";
+    case Encoder::kLoad: return "load";
   }
   return "?";
 }

@@ -91,6 +91,12 @@ struct DeviceList {
   std::vector<DriveSpec> drives;   ///< joint order: drives[j] actuates joint j
   ForceSensorSpec sensor;
   std::uint8_t master_node_id = 0x7F;  ///< the controller's node (heartbeat producer)
+  /// The bus is CAN FD (devices.can_fd, docs/bus.md): the drives' PDOs go
+  /// as FD frames with bit-rate switching (CiA 1301), and a drive with a
+  /// load-side encoder reports both encoders in one 16-byte TPDO1 instead
+  /// of TPDO1 + TPDO3. NMT, SYNC, SDO, heartbeat, EMCY and the force
+  /// sensor stay classic frames. The interface must carry FD (MTU 72).
+  bool can_fd = false;
 
   /// Node IDs unique (drives, master and, for a CiA 401 sensor, its
   /// module), at least one drive, each drive valid, the ATI sensor's IDs

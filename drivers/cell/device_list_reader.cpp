@@ -66,7 +66,7 @@ std::vector<DriveSpec> read_drives(const Section& dev, const std::string& source
 }  // namespace
 
 const std::set<std::string>& device_list_keys() {
-  static const std::set<std::string> keys{"drive",           "master_node_id",  "sensor_kind",
+  static const std::set<std::string> keys{"drive",           "master_node_id",  "can_fd",         "sensor_kind",
                                           "sensor_base",     "sensor_streaming", "sensor_node_id",  "drive1_node_id",
                                           "drive2_node_id",  "rated_torque_nm", "torque_limit_nm",
                                           "counts_per_rev"};  // the last five only to refuse them by name
@@ -93,6 +93,7 @@ DeviceList read_device_list(const toml::table& root, const std::string& source, 
   refuse_old_layout(dev);
   d.drives = read_drives(dev, source, d.drives);
   d.master_node_id = static_cast<std::uint8_t>(dev.integer("master_node_id", d.master_node_id, 1, 127));
+  d.can_fd = dev.boolean("can_fd", d.can_fd);
   try {
     d.sensor.kind = force_sensor_kind(dev.text("sensor_kind", to_string(d.sensor.kind), {}));
   } catch (const DeviceListError& e) {

@@ -9,6 +9,7 @@
 //   sensor_kind = "ati_netcanoem"
 //   sensor_base = 0x01           # ATI: IDs 0x010..0x01F
 //   sensor_streaming = false
+//   can_fd = false               # true: the drives' PDOs on CAN FD (docs/bus.md)
 //   [[devices.drive]]            # one per joint, in joint order
 //   node_id = 1
 //   name = "base"

@@ -35,6 +35,7 @@ canopen::LocalNodeConfig node_config(const DriveParameters& p) {
   c.emcy_in_stopped = true;             // report the fault caused by NMT stop
   c.emcy_on_heartbeat_timeout = false;  // the drive's fault path sends 0x8130
   c.emcy_on_sync_loss = false;          // the drive's fault path sends 0x8100
+  c.pdo_frames = p.can_fd ? canopen::PdoFrameFormat::fd_brs() : canopen::PdoFrameFormat::classic();
   return c;
 }
 

@@ -31,6 +31,22 @@ canopen::PdoMapping or_default(const canopen::PdoMapping& m, canopen::PdoMapping
   return m.empty() ? def() : m;
 }
 
+canopen::PdoFrameFormat frames_of(const DriveMasterConfig& c) {
+  return c.can_fd ? canopen::PdoFrameFormat::fd_brs() : canopen::PdoFrameFormat::classic();
+}
+
+// TPDO1's default: on CAN FD with a load-side encoder both encoders in one PDO.
+canopen::PdoMapping tpdo1_default(const DriveMasterConfig& c) {
+  if (!c.tpdo1_mapping.empty()) return c.tpdo1_mapping;
+  return c.can_fd && c.load_counts_per_rev > 0 ? default_tpdo1_fd_load_mapping() : default_tpdo1_mapping();
+}
+
+// TPDO3 carries the load-side encoder unless TPDO1 already does (CAN FD).
+canopen::PdoMapping tpdo3_default(const DriveMasterConfig& c, const PdoPayload& tpdo1) {
+  if (c.load_counts_per_rev == 0 || tpdo1.contains(obj::kAdditionalPositionActual, 1)) return {};
+  return default_tpdo3_load_mapping();
+}
+
 }  // namespace
 
 DriveError::DriveError(canopen::NodeId node, std::optional<PowerState> state,
@@ -63,10 +79,10 @@ void DriveMasterConfig::validate() const {
 Cia402Master::Cia402Master(can::CanBus& bus, DriveMasterConfig config)
     : bus_(bus),
       config_((config.validate(), std::move(config))),
-      rpdo1_(or_default(config_.rpdo1_mapping, default_rpdo1_mapping)),
-      tpdo1_(or_default(config_.tpdo1_mapping, default_tpdo1_mapping)),
-      tpdo2_(or_default(config_.tpdo2_mapping, default_tpdo2_mapping)),
-      tpdo3_(config_.load_counts_per_rev > 0 ? default_tpdo3_load_mapping() : canopen::PdoMapping{}) {
+      rpdo1_(or_default(config_.rpdo1_mapping, default_rpdo1_mapping), frames_of(config_)),
+      tpdo1_(tpdo1_default(config_), frames_of(config_)),
+      tpdo2_(or_default(config_.tpdo2_mapping, default_tpdo2_mapping), frames_of(config_)),
+      tpdo3_(tpdo3_default(config_, tpdo1_), frames_of(config_)) {
   load_scaling_.encoder_increments = config_.load_counts_per_rev > 0 ? config_.load_counts_per_rev : 1;
   if (!rpdo1_.contains(obj::kControlword, 0) || !rpdo1_.contains(obj::kTargetTorque, 0)) {
     throw DriveError(config_.node_id, std::nullopt,
@@ -83,10 +99,35 @@ Cia402Master::Cia402Master(can::CanBus& bus, DriveMasterConfig config)
 
 // ------------------------------------------------------------------ setup
 
-// TPDO3 {0x60E4:01, 0x60E5:01} every SYNC for a load-side encoder, else
-// disabled (a drive without TPDO3 at all is fine then).
+canopen::PdoFrameFormat Cia402Master::pdo_frames() const { return frames_of(config_); }
+
+// TPDO1 as configured; a drive that refuses the CAN FD load-encoder layout
+// is named with the reason.
+void Cia402Master::configure_tpdo1(canopen::SdoClient& sdo) {
+  const canopen::PdoConfiguration c{.number = 1, .transmission_type = config_.tpdo1_transmission_type,
+                                    .mapping = tpdo1_.mapping(), .frames = pdo_frames()};
+  if (!config_.can_fd || !tpdo1_.contains(obj::kAdditionalPositionActual, 1)) {
+    canopen::configure_tpdo(sdo, c);
+    return;
+  }
+  try {
+    canopen::configure_tpdo(sdo, c);
+  } catch (const SdoAbort& e) {
+    const std::string why =
+        e.code() == SdoAbortCode::kPdoLengthExceeded
+            ? "the drive is not on CAN FD (a classic drive maps at most 8 bytes): put it on CAN FD, or set "
+              "devices.can_fd = false"
+            : "does this drive have a second encoder (devices.drive encoders = [\"motor\", \"load\"])?";
+    throw DriveError(config_.node_id, std::nullopt,
+                     std::string("cannot map the 16-byte CAN FD TPDO1 {0x6064, 0x606C, 0x60E4:01, 0x60E5:01}: ") +
+                         e.what() + "; " + why);
+  }
+}
+
+// TPDO3 {0x60E4:01, 0x60E5:01} every SYNC for a load-side encoder on
+// classic CAN, else disabled (a drive without TPDO3 at all is fine then).
 void Cia402Master::configure_load_tpdo(canopen::SdoClient& sdo) {
-  if (config_.load_counts_per_rev == 0) {
+  if (tpdo3_.mapping().empty()) {
     try {
       canopen::disable_tpdo(sdo, 3);
     } catch (const SdoAbort& e) {
@@ -95,7 +136,8 @@ void Cia402Master::configure_load_tpdo(canopen::SdoClient& sdo) {
     return;
   }
   try {
-    canopen::configure_tpdo(sdo, {.number = 3, .transmission_type = 1, .mapping = tpdo3_.mapping()});
+    canopen::configure_tpdo(sdo, {.number = 3, .transmission_type = 1, .mapping = tpdo3_.mapping(),
+                                  .frames = pdo_frames()});
   } catch (const SdoAbort& e) {
     throw DriveError(config_.node_id, std::nullopt,
                      std::string("cannot map the load-side encoder (0x60E4:01, 0x60E5:01) to TPDO3: ") + e.what() +
@@ -137,14 +179,12 @@ void Cia402Master::configure(const FrameSink& other_frames) {
 
   if (config_.configure_pdos) {
     canopen::configure_rpdo(sdo, {.number = 1, .transmission_type = 1,
-                                  .mapping = rpdo1_.mapping()});
-    canopen::configure_tpdo(sdo, {.number = 1,
-                                  .transmission_type = config_.tpdo1_transmission_type,
-                                  .mapping = tpdo1_.mapping()});
+                                  .mapping = rpdo1_.mapping(), .frames = pdo_frames()});
+    configure_tpdo1(sdo);
     canopen::configure_tpdo(sdo, {.number = 2,
                                   .transmission_type = config_.tpdo2_transmission_type,
                                   .inhibit_time_100us = config_.tpdo2_inhibit_time_100us,
-                                  .mapping = tpdo2_.mapping()});
+                                  .mapping = tpdo2_.mapping(), .frames = pdo_frames()});
     auto tolerate_missing = [](auto&& f) {
       try {
         f();
@@ -199,7 +239,7 @@ void Cia402Master::read_statusword(const FrameSink& other_frames) {
 bool Cia402Master::handle(const can::CanFrame& f, std::uint64_t now_us) {
   if (f.rtr || f.extended) return false;
   const canopen::NodeId node = config_.node_id;
-  if (config_.load_counts_per_rev > 0 && f.id == canopen::cob::tpdo(3, node)) {
+  if (!tpdo3_.mapping().empty() && f.id == canopen::cob::tpdo(3, node)) {
     if (!tpdo3_.assign(f.payload())) return true;  // short TPDO: ignored
     state_.has_load = true;
     state_.load_position_rad = load_scaling_.counts_to_position(tpdo3_.get<std::int32_t>(obj::kAdditionalPositionActual, 1));
@@ -261,6 +301,13 @@ void Cia402Master::apply_tpdo(const PdoPayload& p) {
   if (p.contains(obj::kTorqueActual, 0)) {
     state_.torque_actual_nm = scaling_.permille_to_torque(p.get<std::int16_t>(obj::kTorqueActual, 0));
   }
+  if (p.contains(obj::kAdditionalPositionActual, 1) && p.contains(obj::kAdditionalVelocityActual, 1)) {
+    // The CAN FD TPDO1 with the load-side encoder (TPDO3 has its own path).
+    state_.has_load = true;
+    state_.load_position_rad = load_scaling_.counts_to_position(p.get<std::int32_t>(obj::kAdditionalPositionActual, 1));
+    state_.load_velocity_rad_s =
+        load_scaling_.counts_to_velocity(p.get<std::int32_t>(obj::kAdditionalVelocityActual, 1));
+  }
   update_fault_flag();
 }
 
@@ -295,7 +342,7 @@ void Cia402Master::end_cycle_wait() {
 
 bool Cia402Master::cycle_complete() const {
   return (!tpdo_is_synchronous(1) || tpdo1_seen_) && (!tpdo_is_synchronous(2) || tpdo2_seen_) &&
-         (config_.load_counts_per_rev == 0 || tpdo3_seen_);
+         (tpdo3_.mapping().empty() || tpdo3_seen_);
 }
 
 can::CanFrame Cia402Master::rpdo_frame(const DriveCommand& command) const {

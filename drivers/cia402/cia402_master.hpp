@@ -10,7 +10,8 @@
 //   2. check 0x1000 (low 16 bits 0x0192 = CiA 402) and 0x6502 bit 0x200 (CST);
 //   3. write the PDO mapping (standard procedure, pdo_config.hpp): RPDO1,
 //      TPDO1, TPDO2 as configured (default: the CST mapping of
-//      drive_object_dictionary.hpp), RPDO2..4 and TPDO3..4 disabled;
+//      drive_object_dictionary.hpp), RPDO2..4 and TPDO3..4 disabled; a
+//      load-side encoder in TPDO3, or on CAN FD in a 16-byte TPDO1;
 //   4. 0x6060 = 10 and check 0x6061; 0x1006 = cycle period;
 //   5. heartbeat: 0x1017 (drive produces) and 0x1016:01 = master<<16 | ms
 //      (drive watches the master);
@@ -90,6 +91,12 @@ struct DriveMasterConfig {
   /// TPDO3 {0x60E4:01, 0x60E5:01} every SYNC and fills DriveState's load_*
   /// fields; 0 (default): none, TPDO3 disabled.
   std::uint32_t load_counts_per_rev = 0;
+  /// The bus is CAN FD (CiA 1301): RPDO1 goes as an FD frame with BRS, the
+  /// drive's mappings may hold 64 bytes, and a load-side encoder is mapped
+  /// into TPDO1 with the motor encoder (default_tpdo1_fd_load_mapping: 16
+  /// bytes every SYNC) instead of TPDO3, which is disabled. The drive must
+  /// be on CAN FD too (it refuses the mapping with 0x06040042 otherwise).
+  bool can_fd = false;
 
   /// Throws DriveError naming the field for an invalid node ID, zero period
   /// or timeouts.
@@ -108,7 +115,7 @@ struct DriveState {
   std::uint8_t fault_detail = 0;   ///< its manufacturer byte 0 (CommFaultReason for 0x8100)
   bool heartbeat_lost = false;     ///< the drive's heartbeat timed out
   std::optional<canopen::NmtState> nmt_state;  ///< from the drive's heartbeat
-  bool has_load = false;           ///< the drive reports a load-side encoder (TPDO3)
+  bool has_load = false;           ///< the drive reports a load-side encoder (TPDO3, or TPDO1 on CAN FD)
   double load_position_rad = 0.0;  ///< 0x60E4:01 converted (load side)
   double load_velocity_rad_s = 0.0;  ///< 0x60E5:01 converted (load side)
   bool fresh = false;              ///< every synchronous TPDO of this cycle arrived
@@ -195,7 +202,9 @@ class Cia402Master {
  private:
   void wait_for_boot_up(const FrameSink& sink);
   void apply_tpdo(const canopen::PdoPayload& payload);
+  void configure_tpdo1(canopen::SdoClient& sdo);
   void configure_load_tpdo(canopen::SdoClient& sdo);
+  canopen::PdoFrameFormat pdo_frames() const;
   void update_fault_flag();
 
   can::CanBus& bus_;
@@ -205,7 +214,7 @@ class Cia402Master {
   mutable canopen::PdoPayload rpdo1_;  // scratch for rpdo_frame (no allocation in the cycle)
   canopen::PdoPayload tpdo1_;
   canopen::PdoPayload tpdo2_;
-  canopen::PdoPayload tpdo3_;  // the load-side encoder (empty mapping when none)
+  canopen::PdoPayload tpdo3_;  // the load-side encoder (empty mapping when none, or in TPDO1 on CAN FD)
   DriveScaling load_scaling_;  // load_counts_per_rev per revolution
   std::uint16_t controlword_ = 0;
   DriveState state_;

@@ -24,6 +24,12 @@ canopen::PdoMapping default_tpdo2_mapping() {
 canopen::PdoMapping default_tpdo3_load_mapping() {
   return {{obj::kAdditionalPositionActual, 1, 32}, {obj::kAdditionalVelocityActual, 1, 32}};
 }
+canopen::PdoMapping default_tpdo1_fd_load_mapping() {
+  canopen::PdoMapping m = default_tpdo1_mapping();
+  const canopen::PdoMapping load = default_tpdo3_load_mapping();
+  m.insert(m.end(), load.begin(), load.end());
+  return m;
+}
 
 void DriveParameters::validate() const {
   canopen::validate_node_id(node_id, "drive node ID");
@@ -65,14 +71,17 @@ canopen::ObjectDictionary make_drive_object_dictionary(const DriveParameters& p)
   comm.rpdos = {{.number = 1,
                  .transmission_type = canopen::transmission::kSynchronousEvery,
                  .mapping = default_rpdo1_mapping()}};
+  // CAN FD: both encoders in the one TPDO1 (file comment of the header).
+  const bool fd_load_tpdo1 = p.can_fd && p.load_encoder_increments > 0;
+  comm.pdo_frames = p.can_fd ? canopen::PdoFrameFormat::fd_brs() : canopen::PdoFrameFormat::classic();
   comm.tpdos = {{.number = 1,
                  .transmission_type = canopen::transmission::kSynchronousEvery,
-                 .mapping = default_tpdo1_mapping()},
+                 .mapping = fd_load_tpdo1 ? default_tpdo1_fd_load_mapping() : default_tpdo1_mapping()},
                 {.number = 2,
                  .transmission_type = canopen::transmission::kEventProfile,
                  .inhibit_time_100us = p.tpdo2_inhibit_time_100us,
                  .mapping = default_tpdo2_mapping()}};
-  if (p.load_encoder_increments > 0)
+  if (p.load_encoder_increments > 0 && !fd_load_tpdo1)
     comm.tpdos.push_back({.number = 3,
                           .transmission_type = canopen::transmission::kSynchronousEvery,
                           .mapping = default_tpdo3_load_mapping()});

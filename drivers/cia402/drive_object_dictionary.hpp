@@ -29,6 +29,11 @@
 //   TPDO1 0x180+id {0x6064, 0x606C} 8 bytes, type 1 (every SYNC)
 //   TPDO2 0x280+id {0x6041, 0x6077} 4 bytes, type 0xFF (on statusword change), inhibit time
 //   TPDO3 0x380+id {0x60E4:01, 0x60E5:01} 8 bytes, type 1 (with a load-side encoder; else unused)
+// On a CAN FD bus (DriveParameters::can_fd, CiA 1301) every PDO goes as an
+// FD frame with BRS, and a drive with a load-side encoder reports both
+// encoders in one TPDO instead of TPDO1 + TPDO3 (docs/bus.md):
+//   TPDO1 0x180+id {0x6064, 0x606C, 0x60E4:01, 0x60E5:01} 16 bytes, type 1; TPDO3 unused
+// The committed drive.eds is the classic drive without a load encoder.
 #pragma once
 
 #include <cstdint>
@@ -74,6 +79,9 @@ canopen::PdoMapping default_rpdo1_mapping();  ///< {0x6040:00/16, 0x6071:00/16}
 canopen::PdoMapping default_tpdo1_mapping();  ///< {0x6064:00/32, 0x606C:00/32}
 canopen::PdoMapping default_tpdo2_mapping();  ///< {0x6041:00/16, 0x6077:00/16}
 canopen::PdoMapping default_tpdo3_load_mapping();  ///< {0x60E4:01/32, 0x60E5:01/32}
+/// TPDO1 of a drive with a load-side encoder on CAN FD: both encoders in
+/// one 16-byte PDO {0x6064:00/32, 0x606C:00/32, 0x60E4:01/32, 0x60E5:01/32}.
+canopen::PdoMapping default_tpdo1_fd_load_mapping();
 
 /// Parameters of one emulated drive's OD (defaults are those written in
 /// drive.eds, for node ID 1).
@@ -91,6 +99,10 @@ struct DriveParameters {
   /// Load-side (second) encoder, increments per revolution of the load
   /// shaft: 0x60E4:01 / 0x60E5:01 and TPDO3 exist when > 0 (0: none).
   std::uint32_t load_encoder_increments = 0;
+  /// The drive is on a CAN FD bus (CiA 1301): its TPDOs go as FD frames
+  /// with BRS and a mapping may hold 64 bytes; with a load-side encoder
+  /// TPDO1 defaults to default_tpdo1_fd_load_mapping() and TPDO3 is unused.
+  bool can_fd = false;
   std::uint32_t communication_cycle_period_us = 4000;  ///< 0x1006 default
   std::uint8_t sync_timeout_factor = 3;         ///< 0x2000: SYNC loss after this × 0x1006 (0 = off)
   std::uint16_t producer_heartbeat_ms = 0;      ///< 0x1017 default (master sets it)

@@ -34,6 +34,7 @@ CellHardwareConfig hardware_config(const ControllerProgramConfig& cfg) {
     d.master_heartbeat_timeout_ms = cfg.devices.heartbeat_consumer_ms;
     d.step_timeout = std::chrono::milliseconds(std::lround(cfg.pacing.enable_step_timeout_s * 1e3));
     if (drive.has_load_encoder()) d.load_counts_per_rev = static_cast<std::uint32_t>(std::lround(drive.load_counts_per_rev));
+    d.can_fd = cfg.devices.list.can_fd;  // FD PDOs; with a load encoder the 16-byte TPDO1
     s.drives.push_back(d);
   }
   s.group.master_node_id = cfg.devices.list.master_node_id;

@@ -11,7 +11,8 @@ namespace hil::controller {
 
 /// 0x1006 = the period; in lockstep the drives' SYNC-loss supervision
 /// (0x2000 × 0x1006) is widened to the lockstep deadline, in realtime it is
-/// pacing.drive_sync_timeout_periods (0: the drive's own). Never throws.
+/// pacing.drive_sync_timeout_periods (0: the drive's own); devices.can_fd
+/// puts the drives' PDOs on CAN FD (DriveMasterConfig::can_fd). Never throws.
 CellHardwareConfig hardware_config(const ControllerProgramConfig& cfg);
 
 }  // namespace hil::controller

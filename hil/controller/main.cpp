@@ -14,7 +14,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "drivers/can/bus_factory.hpp"
+#include "drivers/cell/cell_bus.hpp"
 #include "hil/controller/controller_config.hpp"
 #include "hil/controller/controller_session.hpp"
 
@@ -61,7 +61,7 @@ int run(const Options& opt) {
   }
   std::unique_ptr<hil::can::CanBus> bus;
   try {
-    bus = hil::can::open_bus(opt.interface);
+    bus = hil::cell::open_cell_bus(opt.interface, cfg.devices.list.can_fd);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;

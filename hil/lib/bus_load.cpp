@@ -11,19 +11,44 @@ std::size_t worst_case_frame_bits(const hil::can::CanFrame& f) {
   return 8 * n + 47 + (34 + 8 * n - 1) / 4;
 }
 
-double worst_case_frame_time_s(const hil::can::CanFrame& f, const FdBitRates& r) {
-  if (!f.fd) return static_cast<double>(worst_case_frame_bits(f)) / r.nominal_bps;
+namespace {
+
+// The two phases of an FD frame in bits (formula in the header).
+struct FdFrameBits {
+  std::size_t nominal = 0, data = 0;
+};
+
+FdFrameBits fd_frame_bits(const hil::can::CanFrame& f) {
   const std::size_t n = f.length;
   const std::size_t arbitration = f.extended ? 37 : 17;
-  const std::size_t nominal_bits = arbitration + (arbitration - 1) / 4 + 13;
   const std::size_t crc = n <= 16 ? 17 : 21;
-  const std::size_t data_bits = 1 + 4 + 8 * n + (5 + 8 * n) / 4 + 4 + crc + (4 + crc + 3) / 4;
-  const double data_bps = f.bitrate_switch ? r.data_bps : r.nominal_bps;
-  return static_cast<double>(nominal_bits) / r.nominal_bps + static_cast<double>(data_bits) / data_bps;
+  return {arbitration + (arbitration - 1) / 4 + 13, 1 + 4 + 8 * n + (5 + 8 * n) / 4 + 4 + crc + (4 + crc + 3) / 4};
 }
 
-BusLoad compute_bus_load(std::span<const hil::can::CanFrame> frames, double period_s,
-                         double bitrate_bps, double max_utilisation) {
+}  // namespace
+
+double worst_case_frame_time_s(const hil::can::CanFrame& f, const FdBitRates& r) {
+  if (!f.fd) return static_cast<double>(worst_case_frame_bits(f)) / r.nominal_bps;
+  const FdFrameBits b = fd_frame_bits(f);
+  const double data_bps = f.bitrate_switch ? r.data_bps : r.nominal_bps;
+  return static_cast<double>(b.nominal) / r.nominal_bps + static_cast<double>(b.data) / data_bps;
+}
+
+double worst_case_frame_nominal_bits(const hil::can::CanFrame& f, const FdBitRates& r) {
+  if (!f.fd) return static_cast<double>(worst_case_frame_bits(f));
+  const FdFrameBits b = fd_frame_bits(f);
+  const double data_bps = f.bitrate_switch ? r.data_bps : r.nominal_bps;
+  return static_cast<double>(b.nominal) + static_cast<double>(b.data) * (r.nominal_bps / data_bps);
+}
+
+BusLoad compute_bus_load(std::span<const hil::can::CanFrame> frames, double period_s, double bitrate_bps,
+                         double max_utilisation) {
+  return compute_bus_load(frames, period_s, FdBitRates{bitrate_bps, FdBitRates{}.data_bps}, max_utilisation);
+}
+
+BusLoad compute_bus_load(std::span<const hil::can::CanFrame> frames, double period_s, const FdBitRates& rates,
+                         double max_utilisation) {
+  const double bitrate_bps = rates.nominal_bps;
   BusLoad load;
   double current = 0.0, total = 0.0;
   std::vector<double> per_cycle;
@@ -42,7 +67,7 @@ BusLoad compute_bus_load(std::span<const hil::can::CanFrame> frames, double peri
       in_cycle = true;
       current = 0.0;
     }
-    if (in_cycle) current += static_cast<double>(worst_case_frame_bits(f));
+    if (in_cycle) current += worst_case_frame_nominal_bits(f, rates);
   }
   // The last cycle may be cut short by the end of the recording: count it
   // only if it is the only one.

@@ -4,8 +4,10 @@
 //   standard (11-bit) data frame, n bytes:  8n + 47 + floor((34 + 8n − 1) / 4)
 //   extended (29-bit) data frame, n bytes:  8n + 67 + floor((54 + 8n − 1) / 4)
 // e.g. SYNC (n = 0) 55 bits, a 4-byte RPDO 95, an 8-byte TPDO 135.
-// CAN FD frames are counted at the nominal rate with the same formula over
-// their payload (a conservative upper bound without bit-rate switching).
+// CAN FD frames (worst_case_frame_time_s) count their arbitration phase at
+// the nominal rate and, with BRS, their data phase at the data rate; a
+// cycle's load is given in nominal bit times (µs at 1 Mbit/s), so classic
+// frames count their bits and an FD frame its time × the nominal rate.
 #pragma once
 
 #include <cstddef>
@@ -36,9 +38,14 @@ struct FdBitRates {
 /// An FD frame without BRS counts both phases at the nominal rate.
 double worst_case_frame_time_s(const hil::can::CanFrame& frame, const FdBitRates& rates);
 
+/// The same length in nominal bit times: worst_case_frame_bits exactly for
+/// a classic frame, worst_case_frame_time_s × rates.nominal_bps for an FD
+/// frame (e.g. 16 bytes with BRS at 1/5 Mbit/s: 34 + 193/5 = 72.6).
+double worst_case_frame_nominal_bits(const hil::can::CanFrame& frame, const FdBitRates& rates);
+
 struct BusLoad {
   std::size_t cycles = 0;               ///< control cycles (SYNC frames) seen
-  double bits_per_cycle_worst = 0.0;    ///< largest sum over one cycle
+  double bits_per_cycle_worst = 0.0;    ///< largest sum over one cycle (nominal bit times)
   double bits_per_cycle_mean = 0.0;
   double bits_per_cycle_median = 0.0;   ///< the typical cycle (heartbeats and bring-up aside)
   double max_rate_hz = 0.0;             ///< highest cycle rate under `max_utilisation`
@@ -47,7 +54,11 @@ struct BusLoad {
 
 /// Bus load of a recorded run: frames are grouped into cycles that start at
 /// each SYNC (COB-ID 0x080); frames before the first SYNC (bring-up) are not
-/// counted. `period_s` is the control period, `bitrate_bps` the nominal rate.
+/// counted; each frame counts worst_case_frame_nominal_bits. `period_s` is
+/// the control period, `rates` the nominal and CAN FD data bit rates.
+BusLoad compute_bus_load(std::span<const hil::can::CanFrame> frames, double period_s, const FdBitRates& rates,
+                         double max_utilisation = 0.7);
+/// The same with `bitrate_bps` nominal and FD data phases at 5 Mbit/s.
 BusLoad compute_bus_load(std::span<const hil::can::CanFrame> frames, double period_s,
                          double bitrate_bps = 1e6, double max_utilisation = 0.7);
 

@@ -67,12 +67,13 @@ void Scenario::check_and_extract() {
   read_torque_limits(table, path);
 }
 
-// The motors' limits for the summary, from the cell's device list (the
-// same reader as the plant's and the controller's).
+// The motors' limits for the summary and whether the bus is CAN FD, from
+// the cell's device list (the same reader as the plant's and the controller's).
 void Scenario::read_torque_limits(const toml::table& table, const std::string& path) {
   const Section robot(table, "robot", path, false);
   try {
     const auto devices = hil::cell::read_device_list(table, path, robot.text("model", hil::cell::kDefaultRobotModel, {}));
+    can_fd = devices.can_fd;
     measure.torque_limit_nm.clear();
     // Joint side, as controller.csv logs the torques: the motor's limit
     // times the reduction.

@@ -31,6 +31,7 @@ struct Scenario {
   double period_s = 0.004;          ///< [pacing] period_s
   double timeout_s = 600.0;         ///< [scenario] timeout_s: wall-clock limit of a run
   MeasureConfig measure;
+  bool can_fd = false;              ///< devices.can_fd: the bus carries CAN FD PDOs (the recorder opens it for FD)
   toml::table table;
 
   /// Reads and checks a scenario; throws ScenarioError naming the file and

@@ -27,7 +27,7 @@ RunOutcome run_on_bus(const RunOptions& opt, const Scenario& scenario, const std
                scenario.period_s * 1e3, out.string());
   if (loopback) return run_in_process(opt, scenario, config, out, deadline);
   VcanRun run;
-  outcome.status = start_vcan_run(opt, config, out, run);
+  outcome.status = start_vcan_run(opt, scenario, config, out, run);
   if (outcome.status != 0) return outcome;
   return supervise_vcan_run(opt, scenario, run, deadline);
 }

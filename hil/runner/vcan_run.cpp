@@ -8,6 +8,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "drivers/cell/cell_bus.hpp"
 #include "drivers/process/shell_quote.hpp"
 #include "hil/runner/progress_display.hpp"
 
@@ -105,9 +106,11 @@ int check_configs_with_programs(const RunOptions& opt, const std::string& config
   return 0;
 }
 
-int start_vcan_run(const RunOptions& opt, const std::string& config, const fs::path& out, VcanRun& run) {
+int start_vcan_run(const RunOptions& opt, const Scenario& scenario, const std::string& config, const fs::path& out,
+                   VcanRun& run) {
   try {
-    run.recorder = std::make_unique<BusRecorder>(opt.interface, (out / "bus.log").string());
+    run.recorder = std::make_unique<BusRecorder>(hil::cell::open_cell_bus(opt.interface, scenario.can_fd),
+                                                 opt.interface, (out / "bus.log").string());
     run.plant = std::make_unique<ChildProcess>(
         "plant",
         std::vector<std::string>{bin(opt, "plant"), "--can", opt.interface, "--config", config, "--truth",

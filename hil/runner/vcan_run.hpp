@@ -31,11 +31,14 @@ struct VcanRun {
   std::unique_ptr<ChildProcess> plant, controller;
 };
 
-/// Starts the recorder and the plant, waits (30 s at most) for the drives'
-/// boot-up messages, then starts the controller. Returns the exit status
-/// to end with (1 failed, 130 stopped) or 0 with `run` started. Never throws.
-int start_vcan_run(const RunOptions& options, const std::string& config, const std::filesystem::path& out,
-                   VcanRun& run);
+/// Starts the recorder (for CAN FD frames when the scenario's
+/// devices.can_fd is set: hil::cell::open_cell_bus, which refuses an
+/// interface without FD naming the fix), and the plant, waits (30 s at most)
+/// for the drives' boot-up messages, then starts the controller. Returns
+/// the exit status to end with (1 failed, 130 stopped) or 0 with `run`
+/// started. Never throws.
+int start_vcan_run(const RunOptions& options, const Scenario& scenario, const std::string& config,
+                   const std::filesystem::path& out, VcanRun& run);
 
 /// Shows the progress until the controller ends, a child dies, a stop is
 /// requested or `deadline` passes; then stops the controller and the plant

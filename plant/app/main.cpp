@@ -17,6 +17,7 @@
 #include <spdlog/spdlog.h>
 
 #include "drivers/can/bus_factory.hpp"
+#include "drivers/cell/cell_bus.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/plant_session.hpp"
 
@@ -70,7 +71,7 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<can::CanBus> bus;
   try {
-    bus = can::open_bus(can_spec);
+    bus = hil::cell::open_cell_bus(can_spec, config.devices.list.can_fd);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "plant: %s\n", e.what());
     return 1;

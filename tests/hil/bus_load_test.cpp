@@ -104,3 +104,34 @@ TEST(BusLoad, ElasticCellCycleClassicAndFd) {
                 period_s * 1e3, t_classic * 1e6, 100 * t_classic / period_s, t_fd * 1e6, 100 * t_fd / period_s,
                 t_all_fd * 1e6, 100 * t_all_fd / period_s);
 }
+
+// compute_bus_load counts an FD frame in nominal bit times (its data phase
+// at the data rate); classic frames keep their whole bits. By hand at
+// 1/5 Mbit/s: 16-byte FD TPDO 34 + 193/5 = 72.6, 4-byte FD RPDO 34 + 73/5 =
+// 48.6; SYNC 55 and the sensor's classic 135 + 115: 547.4 per cycle (the
+// figure of ElasticCellCycleClassicAndFd, in µs at 1 Mbit/s).
+TEST(BusLoad, FdCyclesAreCountedInNominalBitTimes) {
+  const std::vector<std::uint8_t> p4(4), p6(6), p8(8), p16(16);
+  const FdBitRates r{1e6, 5e6};
+  EXPECT_NEAR(worst_case_frame_nominal_bits(CanFrame::fd_frame(0x181, p16, false, true), r), 72.6, 1e-9);
+  EXPECT_NEAR(worst_case_frame_nominal_bits(CanFrame::fd_frame(0x201, p4, false, true), r), 48.6, 1e-9);
+  EXPECT_EQ(worst_case_frame_nominal_bits(CanFrame::fd_frame(0x181, p8), r), 34.0 + 113.0);  // no BRS
+  EXPECT_EQ(worst_case_frame_nominal_bits(CanFrame::classic(0x181, p8), r), 135.0);
+  std::vector<CanFrame> frames;
+  for (int cycle = 0; cycle < 3; ++cycle) {
+    frames.push_back(CanFrame::classic(0x080, {}));
+    for (std::uint32_t node : {1u, 2u}) {
+      frames.push_back(CanFrame::fd_frame(0x180 + node, p16, false, true));
+      frames.push_back(CanFrame::fd_frame(0x200 + node, p4, false, true));
+    }
+    frames.push_back(CanFrame::classic(0x010, p8));
+    frames.push_back(CanFrame::classic(0x011, p6));
+  }
+  const auto load = compute_bus_load(frames, 0.001, r);
+  EXPECT_EQ(load.cycles, 2u);
+  EXPECT_NEAR(load.bits_per_cycle_worst, 547.4, 1e-9);
+  EXPECT_NEAR(load.bits_per_cycle_median, 547.4, 1e-9);
+  EXPECT_NEAR(load.utilisation_at_period, 0.5474, 1e-12);
+  // The bit-rate overload counts the data phase at 5 Mbit/s as well.
+  EXPECT_NEAR(compute_bus_load(frames, 0.001, 1e6).bits_per_cycle_worst, 547.4, 1e-9);
+}

@@ -36,5 +36,19 @@ TEST(BusSetup, LockstepSyncSupervisionOutlastsTheDeadlineOrIsOff) {
   EXPECT_EQ(rt.drives[0].tpdo2_transmission_type, 0xFF);
 }
 
+// devices.can_fd reaches every drive's master configuration; off by default.
+TEST(BusSetup, CanFdIsPassedToEveryDrive) {
+  const auto classic = hardware_config(config_of("bs_classic", "[robot]\nmodel = \"elastic2link\"\n"));
+  const auto fd = hardware_config(
+      config_of("bs_fd", "[robot]\nmodel = \"elastic2link\"\n[devices]\ncan_fd = true\n"));
+  ASSERT_EQ(fd.drives.size(), 2u);
+  for (std::size_t j = 0; j < 2; ++j) {
+    EXPECT_FALSE(classic.drives[j].can_fd);
+    EXPECT_TRUE(fd.drives[j].can_fd);
+    EXPECT_GT(fd.drives[j].load_counts_per_rev, 0u);
+  }
+  EXPECT_TRUE(fd.devices.can_fd);
+}
+
 }  // namespace
 }  // namespace hil::controller

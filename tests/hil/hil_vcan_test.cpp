@@ -7,6 +7,7 @@
 #include "drivers/process/shell_quote.hpp"
 
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -408,4 +409,105 @@ TEST(ElasticRun, LockstepOverVcanEqualsTheLoopbackRunAndCutsTheBead) {
   EXPECT_NE(read_file(vcan / "bus.log").find(" vcan2 381#"), std::string::npos);
   std::printf("elastic lockstep 0.5 ms: vcan %.2f s wall, loopback %.2f s wall for %.2f s simulated\n",
               number(jv, "wall_s"), number(read_file(loop / "summary.json"), "wall_s"), number(jv, "sim_s"));
+}
+
+namespace {
+
+// A vcan interface with `mtu` (72: CAN FD) for one test: created (and
+// deleted) when root, as in tools/vcan-vm; otherwise `fallback` if it
+// already has that MTU. problem() says why it cannot be used.
+class VcanWithMtu {
+ public:
+  VcanWithMtu(int mtu, std::string fallback) : mtu_(mtu) {
+    if (::geteuid() != 0) {
+      name_ = std::move(fallback);
+      return;
+    }
+    name_ = "vcanm" + std::to_string(mtu) + "x" + std::to_string(::getpid() % 10000);
+    const auto r = run("ip link add dev " + name_ + " mtu " + std::to_string(mtu) + " type vcan && ip link set dev " +
+                       name_ + " up");
+    created_ = r.status == 0;
+    if (!created_) problem_ = "cannot create " + name_ + ": " + r.output;
+  }
+  ~VcanWithMtu() {
+    if (created_) run("ip link delete dev " + name_);
+  }
+  const std::string& name() const { return name_; }
+  /// Empty when usable.
+  std::string problem() const {
+    if (!problem_.empty()) return problem_;
+    std::ifstream in("/sys/class/net/" + name_ + "/mtu");
+    int have = -1;
+    in >> have;
+    if (have == mtu_) return {};
+    return name_ + " has MTU " + std::to_string(have) + ", this test needs " + std::to_string(mtu_) +
+           " (run it as root, e.g. in tools/vcan-vm, or `sudo ip link set " + name_ + " down && sudo ip link set " +
+           name_ + " mtu " + std::to_string(mtu_) + " && sudo ip link set " + name_ + " up`)";
+  }
+
+ private:
+  int mtu_;
+  std::string name_, problem_;
+  bool created_ = false;
+};
+
+// The data bytes of every `ID##F<data>` line of `id` (e.g. "181") in a bus log.
+std::vector<std::size_t> fd_lengths(const std::string& log, const std::string& id) {
+  std::vector<std::size_t> out;
+  const std::string key = " " + id + "##";
+  for (auto at = log.find(key); at != std::string::npos; at = log.find(key, at + 1)) {
+    const auto data = at + key.size() + 1;  // past the flags nibble
+    out.push_back((log.find('\n', data) - data) / 2);
+  }
+  return out;
+}
+
+}  // namespace
+
+// The elastic cell on CAN FD (devices.can_fd, docs/bus.md), a shorter pass
+// (the first 5 cm of the bead): over a vcan interface with MTU 72 the two
+// processes give the in-process FD run's figures and truth.csv, and the
+// recorded bus holds each drive's 16-byte FD TPDO1 and no TPDO3.
+TEST(ElasticRun, FdLockstepOverVcanEqualsTheLoopbackFdRun) {
+  const VcanWithMtu iface(72, "vcan2");
+  if (const auto why = iface.problem(); !why.empty()) GTEST_SKIP() << why;
+  const std::string scenario = kSrc + "/hil/scenarios/elastic_ic.toml";
+  const std::vector<std::string> fd = {"--set", "devices.can_fd=true", "--set", "trajectory.path_end_m=[0.20, 0.0]"};
+  const auto vcan = out_dir("elastic_fd_vcan"), loop = out_dir("elastic_fd_loopback");
+  const auto rv = run(hil_run(scenario, iface.name(), vcan, fd));
+  ASSERT_EQ(rv.status, 0) << rv.output;
+  std::vector<std::string> in_process = fd;
+  in_process.insert(in_process.end(), {"--bus", "loopback"});
+  const auto rl = run(hil_run(scenario, iface.name(), loop, in_process));
+  ASSERT_EQ(rl.status, 0) << rl.output;
+  const auto jv = read_file(vcan / "summary.json");
+  EXPECT_EQ(physics_only(jv), physics_only(read_file(loop / "summary.json")));
+  EXPECT_TRUE(read_file(vcan / "truth.csv") == read_file(loop / "truth.csv")) << "truth.csv differs";
+  const std::string bus = read_file(vcan / "bus.log");
+  for (const char* id : {"181", "182"}) {
+    const auto lengths = fd_lengths(bus, id);
+    ASSERT_FALSE(lengths.empty()) << "no FD frame on 0x" << id;
+    EXPECT_TRUE(std::all_of(lengths.begin(), lengths.end(), [](std::size_t n) { return n == 16; })) << id;
+  }
+  EXPECT_EQ(bus.find(" " + iface.name() + " 381#"), std::string::npos);
+  EXPECT_EQ(bus.find(" " + iface.name() + " 382#"), std::string::npos);
+  EXPECT_EQ(bus.find(" " + iface.name() + " 181#"), std::string::npos) << "a classic TPDO1";
+  std::printf("elastic FD lockstep 0.5 ms (short pass): vcan %.2f s wall, loopback %.2f s wall for %.2f s simulated; "
+              "bits per cycle median %.1f\n",
+              number(jv, "wall_s"), number(read_file(loop / "summary.json"), "wall_s"), number(jv, "sim_s"),
+              number(jv, "bits_per_cycle_median"));
+}
+
+// An FD cell on an interface without FD support is refused before the
+// plant starts, naming the interface and the fix.
+TEST(ElasticRun, FdOnAClassicInterfaceIsRefusedNamingTheFix) {
+  const VcanWithMtu iface(16, "vcan2");
+  if (const auto why = iface.problem(); !why.empty()) GTEST_SKIP() << why;
+  const auto out = out_dir("elastic_fd_refused");
+  const auto r = run(hil_run(kSrc + "/hil/scenarios/elastic_ic.toml", iface.name(), out,
+                             {"--set", "devices.can_fd=true"}));
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("devices.can_fd = true"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(iface.name() + " has MTU 16"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("mtu 72"), std::string::npos) << r.output;
 }

@@ -182,3 +182,40 @@ TEST(LoopbackRun, TheElasticCellCutsTheBeadDownToOneMillimetre) {
   EXPECT_NE(bus.find(" 381#"), std::string::npos);
   EXPECT_NE(bus.find(" 382#"), std::string::npos);
 }
+
+// CAN FD (devices.can_fd) changes the bus, not the physics: the elastic
+// cell's shortened pass (the first 5 cm of the bead) on FD has the classic
+// run's truth.csv and summary (wall time and the bus load aside), and its
+// bus carries each drive's 16-byte FD TPDO1 and no TPDO3.
+TEST(LoopbackRun, TheElasticCellOnCanFdHasTheSamePhysicsAsOnClassicCan) {
+  spdlog::set_level(spdlog::level::warn);
+  const auto classic = out_dir("elastic_short_classic"), fd = out_dir("elastic_short_fd");
+  for (const auto& out : {classic, fd}) {
+    RunOptions opt = loopback_run(out);
+    opt.scenario_path = std::string(HIL_SOURCE_DIR) + "/hil/scenarios/elastic_ic.toml";
+    opt.overrides = {"trajectory.path_end_m=[0.20, 0.0]"};
+    if (out == fd) opt.overrides.push_back("devices.can_fd=true");
+    ASSERT_EQ(run_scenario(opt), 0) << read_file(out / "controller.log");
+  }
+  EXPECT_TRUE(read_file(classic / "truth.csv") == read_file(fd / "truth.csv")) << "truth.csv differs";
+  auto physics = [](std::string json) {
+    for (const char* key : {"wall_s", "max_cycle_compute_us", "overruns", "bus_load_worst_case"})
+      json = std::regex_replace(json, std::regex(std::string("\"") + key + "\": [^\n]*\n"), "");
+    return json;
+  };
+  const std::string jc = read_file(classic / "summary.json"), jf = read_file(fd / "summary.json");
+  EXPECT_EQ(physics(jc), physics(jf));
+  EXPECT_GT(number(jc, "removed_volume_m3"), 0.0) << jc;  // the short pass cuts
+  const std::string bus = read_file(fd / "bus.log");
+  for (const char* id : {" 181##1", " 182##1"}) {
+    const auto at = bus.find(id);
+    ASSERT_NE(at, std::string::npos) << id;
+    const auto end = bus.find('\n', at);
+    EXPECT_EQ(end - (at + std::string(id).size()), 32u) << "16 bytes: " << bus.substr(at, end - at);
+  }
+  EXPECT_EQ(bus.find(" 381#"), std::string::npos);
+  EXPECT_EQ(bus.find(" 382#"), std::string::npos);
+  EXPECT_NE(read_file(classic / "bus.log").find(" 381#"), std::string::npos);
+  // The FD cycle is shorter on the wire than the classic one.
+  EXPECT_LT(number(jf, "bits_per_cycle_median"), number(jc, "bits_per_cycle_median"));
+}

@@ -178,11 +178,61 @@ TEST(BusLoadReport, WritesSyntheticLogsForTheDocs) {
   }
 }
 
+// The elastic cell on CAN FD (docs/bus.md): per cycle SYNC 55, two 16-byte
+// TPDO1 and two 4-byte RPDO1 as FD frames with BRS, the sensor's classic
+// replies 135 + 115. By hand at 1/5 Mbit/s, in nominal bit times: a 16-byte
+// FD frame 34 + (1 + 4 + 128 + 33 + 4 + 17 + 6)/5 = 34 + 193/5 = 72.6, a
+// 4-byte one 34 + (1 + 4 + 32 + 9 + 4 + 17 + 6)/5 = 34 + 73/5 = 48.6:
+// 55 + 2·72.6 + 2·48.6 + 250 = 547.4 per cycle.
+TEST(BusLoadReport, FdPdosCountTheirDataPhaseAtTheDataRate) {
+  std::vector<CanFrame> frames;
+  const std::vector<std::uint8_t> p4(4), p6(6), p8(8), p16(16);
+  for (int cycle = 0; cycle < 11; ++cycle) {
+    frames.push_back(CanFrame::classic(cob::kSync, std::initializer_list<std::uint8_t>{}));
+    frames.push_back(CanFrame::fd_frame(0x181, p16, false, true));
+    frames.push_back(CanFrame::fd_frame(0x182, p16, false, true));
+    frames.push_back(CanFrame::classic(0x010, p8));
+    frames.push_back(CanFrame::classic(0x011, p6));
+    frames.push_back(CanFrame::fd_frame(0x201, p4, false, true));
+    frames.push_back(CanFrame::fd_frame(0x202, p4, false, true));
+  }
+  hil::tools::FrameDecoder d{hil::tools::CellBus{}};
+  const auto r = hil::tools::make_bus_load_report(frames, d, 0.001, hil::runner::FdBitRates{1e6, 5e6});
+  EXPECT_EQ(r.load.cycles, 10u);
+  EXPECT_NEAR(r.load.bits_per_cycle_worst, 547.4, 1e-9);
+  EXPECT_NEAR(r.typical_bits, 547.4, 1e-9);
+  EXPECT_NEAR(r.load.utilisation_at_period, 0.5474, 1e-12);  // 55 % at 1 ms
+  ASSERT_EQ(r.shares.size(), 7u);
+  EXPECT_NEAR(r.shares[1].bits, 72.6, 1e-9);
+  EXPECT_TRUE(r.shares[1].fd);
+  EXPECT_NEAR(r.shares[5].bits, 48.6, 1e-9);
+  EXPECT_FALSE(r.shares[0].fd);
+  EXPECT_TRUE(r.has_fd);
+  const std::string text = hil::tools::format_bus_load_report(r);
+  EXPECT_NE(text.find("data phase at 5000000 bit/s"), std::string::npos) << text;
+  EXPECT_NE(text.find("worst 547.4"), std::string::npos) << text;
+  EXPECT_NE(text.find(" 72.6 bits (CAN FD)"), std::string::npos) << text;
+  // A slower data phase costs more: 2 Mbit/s gives 34 + 193/2 = 130.5 per TPDO.
+  const auto slow = hil::tools::make_bus_load_report(frames, d, 0.001, hil::runner::FdBitRates{1e6, 2e6});
+  EXPECT_NEAR(slow.shares[1].bits, 130.5, 1e-9);
+}
+
+TEST(BusLoadReport, ClassicReportTextKeepsWholeBits) {
+  const auto r = report_of(synthetic_log({.polled = false, .cycles = 10}), 0.004);
+  const std::string text = hil::tools::format_bus_load_report(r);
+  EXPECT_NE(text.find("mean 765.0, worst 765\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("most frequent cycle:   765 bits (10 of 10 cycles)"), std::string::npos) << text;
+  EXPECT_NE(text.find("x 135 bits\n"), std::string::npos) << text;
+  EXPECT_EQ(text.find("CAN FD"), std::string::npos) << text;
+}
+
 TEST(BusLoadReport, BadPeriodOrBitrateIsRefused) {
   hil::tools::FrameDecoder d{hil::tools::CellBus{}};
   std::vector<CanFrame> none;
   EXPECT_THROW(hil::tools::make_bus_load_report(none, d, 0.0, 1e6), hil::tools::DecodeConfigError);
   EXPECT_THROW(hil::tools::make_bus_load_report(none, d, 0.004, -1.0), hil::tools::DecodeConfigError);
+  EXPECT_THROW(hil::tools::make_bus_load_report(none, d, 0.004, hil::runner::FdBitRates{1e6, 0.0}),
+               hil::tools::DecodeConfigError);
   const auto r = hil::tools::make_bus_load_report(none, d, 0.004, 1e6);
   EXPECT_EQ(r.load.cycles, 0u);
   EXPECT_NE(hil::tools::format_bus_load_report(r).find("no SYNC"), std::string::npos);

@@ -319,3 +319,39 @@ TEST(FrameDecoder, Tpdo3IsTheLoadSideEncoder) {
   FrameDecoder counts_only{CellBus{}};
   EXPECT_CONTAINS(decode(counts_only, "381#0000040000F0FFFF").text, "load-side position 262144 counts");
 }
+
+// The CAN FD TPDO1 of a drive with a load-side encoder (devices.can_fd,
+// docs/bus.md): {0x6064, 0x606C, 0x60E4:01, 0x60E5:01}, 16 bytes. By hand:
+// 39100 counts (0x000098BC) of 156400 = π/2 rad; 24892 counts/s
+// (0x0000613C) = 1.000007 rad/s; load 262144 of 2^20 = π/2 rad; -4096
+// counts/s (0xFFFFF000) = -0.024544 rad/s.
+TEST(FrameDecoder, FdTpdo1CarriesBothEncoders) {
+  CellBus bus;
+  bus.load_counts_per_rev = 1u << 20;
+  FrameDecoder d{bus};
+  const auto f = decode(d, "181##1BC9800003C6100000000040000F0FFFF");
+  EXPECT_EQ(f.name, "TPDO1 node 1");
+  EXPECT_CONTAINS(f.text, "position 1.570796 rad (39100 counts), velocity 1.000007 rad/s (24892 counts/s)");
+  EXPECT_CONTAINS(f.text, "; load-side position 1.570796 rad (262144 counts), velocity -0.024544 rad/s (-4096 counts/s)");
+  EXPECT_FALSE(contains(f.text, "beyond")) << f.text;
+  // An 8-byte FD TPDO1 is the motor encoder alone; the FD RPDO1 as the classic one.
+  const auto eight = decode(d, "181##1BC9800003C610000");
+  EXPECT_CONTAINS(eight.text, "position 1.570796 rad (39100 counts)");
+  EXPECT_FALSE(contains(eight.text, "load-side")) << eight.text;
+  EXPECT_CONTAINS(decode(d, "201##10F003200").text, "target torque 12.250 N·m (50 ‰)");
+}
+
+// The cell's mappings (4, 8, 16 bytes) are FD lengths, so none needs
+// padding: a 12-byte TPDO1 is the 8-byte layout and 4 bytes beyond it, a
+// 24-byte one the 16-byte layout and 8 beyond. Other frames of the cell are
+// never FD.
+TEST(FrameDecoder, FdBytesPastTheLayoutAreNamedAndNonPdoFdFramesAreNotTheCells) {
+  FrameDecoder d{CellBus{}};
+  EXPECT_CONTAINS(decode(d, "181##1BC9800003C61000000000000").text, "(+4 bytes beyond the mapping)");
+  const std::string beyond = "181##1" + std::string(48, '0');
+  EXPECT_CONTAINS(decode(d, beyond).text, "load-side position 0 counts");
+  EXPECT_CONTAINS(decode(d, beyond).text, "(+8 bytes beyond the mapping)");
+  const auto sync = decode(d, "080##1");
+  EXPECT_CONTAINS(sync.text, "not a frame of the cell (CAN FD)");
+  EXPECT_CONTAINS(decode(d, "010##1" + std::string(24, '0')).text, "not a frame of the cell (CAN FD)");
+}

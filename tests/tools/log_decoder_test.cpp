@@ -78,3 +78,25 @@ TEST(LogDecoder, MalformedLinesAreReportedWithNumberAndSkipped) {
 }
 
 }  // namespace
+
+// candump -l writes an FD frame as `ID##F<data>` (F: flags nibble, 1 = BRS).
+TEST(LogDecoder, FdLogLinesAreMarkedAndDecoded) {
+  CellBus bus;
+  bus.load_counts_per_rev = 1u << 20;
+  FrameDecoder d{bus};
+  std::istringstream in("(1436509052.249713) vcan2 182##1BC9800003C6100000000040000F0FFFF\n"
+                        "(1436509052.249800) vcan2 202##00F003200\n");
+  std::ostringstream out, err;
+  const auto s = hil::tools::decode_log(in, out, err, d, true);
+  EXPECT_EQ(s.frames, 2u);
+  EXPECT_EQ(s.malformed, 0u) << err.str();
+  const auto l = lines_of(out.str());
+  ASSERT_EQ(l.size(), 2u);
+  EXPECT_EQ(l[0].rfind("(1436509052.249713) vcan2 182 [16 FD BRS] TPDO1 node 2: position 1.570796 rad", 0), 0u)
+      << l[0];
+  EXPECT_NE(l[0].find("load-side position 1.570796 rad (262144 counts)"), std::string::npos) << l[0];
+  EXPECT_EQ(l[1].rfind("(1436509052.249800) vcan2 202 [4 FD] RPDO1 node 2: controlword 0x000F", 0), 0u) << l[1];
+  ASSERT_EQ(s.recorded.size(), 2u);
+  EXPECT_TRUE(s.recorded[0].fd && s.recorded[0].bitrate_switch);
+  EXPECT_EQ(s.recorded[0].length, 16);
+}

@@ -147,7 +147,12 @@ std::string FrameDecoder::name(const CanFrame& f) const {
 
 DecodedFrame FrameDecoder::decode(const CanFrame& f) {
   DecodedFrame out{name(f), {}};
-  if (f.extended || f.fd) {
+  // CAN FD carries the drives' PDOs (devices.can_fd, docs/bus.md); every
+  // other frame of the cell is classic.
+  const std::uint32_t fd_fn = f.id & 0x780;
+  const bool fd_pdo = f.fd && !f.extended && (f.id & 0x7F) != 0 && fd_fn >= cob::kTpdo1Base && fd_fn <= 0x500 &&
+                      !ati::is_base_frame(f, bus_.sensor_base);
+  if (f.extended || (f.fd && !fd_pdo)) {
     out.text = "not a frame of the cell (" + std::string(f.extended ? "29-bit ID" : "CAN FD") +
                "): [" + hex_bytes(f.payload()) + "]";
     return out;
@@ -262,9 +267,12 @@ DecodedFrame FrameDecoder::decode_pdo(const CanFrame& f, bool transmit, unsigned
   if (bus_.cia401_node && node == *bus_.cia401_node) return decode_analog_pdo(f, transmit, k);
   const DriveNode* drive = bus_.drive(node);
   canopen::PdoMapping mapping;
+  // A TPDO1 of 16 bytes or more can only be the CAN FD layout with the load-side encoder.
+  const bool fd_load_tpdo1 = transmit && k == 1 && f.fd && f.length >= 16;
   if (drive) {
     if (!transmit && k == 1) mapping = cia402::default_rpdo1_mapping();
-    if (transmit && k == 1) mapping = cia402::default_tpdo1_mapping();
+    if (transmit && k == 1)
+      mapping = fd_load_tpdo1 ? cia402::default_tpdo1_fd_load_mapping() : cia402::default_tpdo1_mapping();
     if (transmit && k == 2) mapping = cia402::default_tpdo2_mapping();
     if (transmit && k == 3) mapping = cia402::default_tpdo3_load_mapping();
   }
@@ -273,7 +281,7 @@ DecodedFrame FrameDecoder::decode_pdo(const CanFrame& f, bool transmit, unsigned
                (drive ? "not in the default CST mapping" : "node not in --nodes") + ")";
     return out;
   }
-  canopen::PdoPayload p(mapping);
+  canopen::PdoPayload p(mapping, f.fd ? canopen::PdoFrameFormat::fd_brs() : canopen::PdoFrameFormat::classic());
   if (!p.assign(f.payload())) {
     out.text = malformed(f, "shorter than the " + std::to_string(p.size_bytes()) + "-byte default mapping");
     return out;
@@ -284,29 +292,33 @@ DecodedFrame FrameDecoder::decode_pdo(const CanFrame& f, bool transmit, unsigned
     out.text = controlword_text(p.get<std::uint16_t>(o::kControlword, 0)) + ", " +
                torque_text("target torque", p.get<std::int16_t>(o::kTargetTorque, 0), s);
   } else if (k == 3) {
-    const auto pos = p.get<std::int32_t>(o::kAdditionalPositionActual, 1);
-    const auto vel = p.get<std::int32_t>(o::kAdditionalVelocityActual, 1);
-    if (bus_.load_counts_per_rev > 0) {
-      cia402::DriveScaling load;
-      load.encoder_increments = bus_.load_counts_per_rev;
-      out.text = fmt("load-side position %.6f rad (%d counts), velocity %.6f rad/s (%d counts/s)",
-                     load.counts_to_position(pos), pos, load.counts_to_velocity(vel), vel);
-    } else {
-      out.text = fmt("load-side position %d counts, velocity %d counts/s (give --load-counts-per-rev for rad)", pos,
-                     vel);
-    }
+    out.text = load_text(p);
   } else if (k == 1) {
     const auto pos = p.get<std::int32_t>(o::kPositionActual, 0);
     const auto vel = p.get<std::int32_t>(o::kVelocityActual, 0);
     out.text = fmt("position %.6f rad (%d counts), velocity %.6f rad/s (%d counts/s)",
                    s.counts_to_position(pos), pos, s.counts_to_velocity(vel), vel);
+    if (fd_load_tpdo1) out.text += "; " + load_text(p);
   } else {
     out.text = statusword_text(p.get<std::uint16_t>(o::kStatusword, 0)) + ", " +
                torque_text("torque actual", p.get<std::int16_t>(o::kTorqueActual, 0), s);
   }
+  // The cell's mappings (4, 8, 16 bytes) are FD lengths: an FD frame of them has no padding.
   if (f.length > p.size_bytes())
     out.text += " (+" + std::to_string(f.length - p.size_bytes()) + " bytes beyond the mapping)";
   return out;
+}
+
+std::string FrameDecoder::load_text(const canopen::PdoPayload& p) const {
+  namespace o = cia402::obj;
+  const auto pos = p.get<std::int32_t>(o::kAdditionalPositionActual, 1);
+  const auto vel = p.get<std::int32_t>(o::kAdditionalVelocityActual, 1);
+  if (bus_.load_counts_per_rev == 0)
+    return fmt("load-side position %d counts, velocity %d counts/s (give --load-counts-per-rev for rad)", pos, vel);
+  cia402::DriveScaling load;
+  load.encoder_increments = bus_.load_counts_per_rev;
+  return fmt("load-side position %.6f rad (%d counts), velocity %.6f rad/s (%d counts/s)",
+             load.counts_to_position(pos), pos, load.counts_to_velocity(vel), vel);
 }
 
 std::string FrameDecoder::object_label(std::uint16_t index, std::uint8_t sub) const {

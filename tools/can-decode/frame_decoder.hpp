@@ -2,7 +2,9 @@
 // units, for can-decode. The layouts come from the protocol libraries:
 //   NMT, SYNC, EMCY, heartbeat, COB-IDs    hil::canopen (nmt, sync, emcy, heartbeat, common)
 //   PDO payloads                           hil::canopen::PdoPayload with the default CST
-//                                          mappings of hil::cia402 (drive_object_dictionary)
+//                                          mappings of hil::cia402 (drive_object_dictionary);
+//                                          a CAN FD TPDO1 of 16+ bytes: the FD layout with
+//                                          the load-side encoder (docs/bus.md)
 //   wire units -> rad, rad/s, N·m          hil::cia402::DriveScaling
 //   controlword / statusword               hil::cia402 power_state_machine
 //   SDO object names and types             the drive's object dictionary
@@ -27,6 +29,7 @@
 #include "drivers/ati/protocol.hpp"
 #include "drivers/can/can_frame.hpp"
 #include "drivers/canopen/object_dictionary.hpp"
+#include "drivers/canopen/pdo_mapping.hpp"
 #include "tools/can-decode/cell_bus.hpp"
 
 namespace hil::tools {
@@ -72,6 +75,7 @@ class FrameDecoder {
   DecodedFrame decode_analog_pdo(const can::CanFrame& f, bool transmit, unsigned k) const;
   DecodedFrame decode_sdo(const can::CanFrame& f, bool request, std::uint8_t node);
   DecodedFrame decode_heartbeat(const can::CanFrame& f, std::uint8_t node) const;
+  std::string load_text(const canopen::PdoPayload& p) const;  // 0x60E4:01 / 0x60E5:01 in SI
   DecodedFrame decode_sensor(const can::CanFrame& f);
 
   std::string object_label(std::uint16_t index, std::uint8_t sub) const;

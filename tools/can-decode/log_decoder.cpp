@@ -36,7 +36,8 @@ LogDecodeSummary decode_log(std::istream& in, std::ostream& out, std::ostream& e
     char id[24];
     std::snprintf(id, sizeof id, entry->frame.extended ? "%08X" : "%03X", entry->frame.id);
     head += id;
-    head += " [" + std::to_string(entry->frame.length) + "] ";
+    head += " [" + std::to_string(entry->frame.length) +
+            (entry->frame.fd ? (entry->frame.bitrate_switch ? " FD BRS" : " FD") : "") + "] ";
     out << head << d.name;
     if (!d.text.empty()) out << ": " << d.text;
     out << '\n';

@@ -3,7 +3,10 @@
 // line and writes one decoded line per frame:
 //
 //   (1436509052.249713) vcan0 181 [8] TPDO1 node 1: position 1.570796 rad (39100 counts), ...
+//   (1436509052.250713) vcan0 181 [16 FD BRS] TPDO1 node 1: ...; load-side position ...
 //
+// CAN FD frames (candump `ID##F<data>`, F the flags nibble) are marked
+// "FD" (and "BRS" with bit-rate switching) beside their length.
 // The timestamp is kept when the input had one. A line that is not a frame
 // is reported on the error stream as "line N: ..." and skipped; decoding
 // goes on.

@@ -66,12 +66,19 @@ int main(int argc, char** argv) {
                  "{0x6401:01..03}, EMCY, SDO and heartbeat; none by default");
   app.add_flag("--bus-load", bus_load,
                "after decoding, print the bits per control cycle (worst-case stuffing, SFF "
-               "8n+47+floor((34+8n-1)/4) incl. 3-bit IFS; a cycle starts at each SYNC), mean and worst, the "
+               "8n+47+floor((34+8n-1)/4) incl. 3-bit IFS; CAN FD frames in nominal bit times, see "
+               "--data-bitrate; a cycle starts at each SYNC), mean and worst, the "
                "highest cycle rate keeping the bus under 70 %, and the utilisation at --period-s");
   app.add_option("--period-s", period_s, "control period in s for the --bus-load utilisation")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--bitrate", bitrate, "nominal CAN bit rate in bit/s for --bus-load")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  double data_bitrate = hil::runner::FdBitRates{}.data_bps;
+  app.add_option("--data-bitrate", data_bitrate,
+                 "CAN FD data-phase bit rate in bit/s for --bus-load: an FD frame with BRS counts its arbitration "
+                 "at --bitrate and its data phase at this rate, in nominal bit times (hil/lib/bus_load.hpp)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_flag("--dbc", dbc,
@@ -119,7 +126,8 @@ int main(int argc, char** argv) {
       std::cerr << "can-decode: " << summary.malformed << " of " << summary.lines
                 << " lines were not frames and were skipped\n";
     if (bus_load) {
-      const auto report = hil::tools::make_bus_load_report(summary.recorded, decoder, period_s, bitrate);
+      const auto report = hil::tools::make_bus_load_report(summary.recorded, decoder, period_s,
+                                                           hil::runner::FdBitRates{bitrate, data_bitrate});
       std::cout << hil::tools::format_bus_load_report(report);
     }
     return 0;

@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   double initial_position_rad = 0.0;
   std::string log_level = "info";
   bool print_eds = false;
+  bool can_fd = false;
 
   app.add_option("--can", can_spec,
                  "CAN bus: a SocketCAN interface (vcan0, can0; options as vcan0,own) or "
@@ -97,6 +98,9 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
       ->capture_default_str();
+  app.add_flag("--fd", can_fd,
+               "CAN FD (CiA 1301): open the bus with CAN FD frames (the interface needs MTU 72) and send the "
+               "PDOs as FD frames with bit-rate switching; mappings may then hold up to 64 bytes");
   app.add_flag("--print-eds", print_eds,
                "print the EDS of the drive with these parameters to stdout and exit (with the "
                "defaults this is drivers/cia402/drive.eds)");
@@ -110,6 +114,7 @@ int main(int argc, char** argv) {
   params.encoder_increments = counts_per_rev;
   params.sync_timeout_factor = static_cast<std::uint8_t>(sync_timeout_factor);
   params.producer_heartbeat_ms = static_cast<std::uint16_t>(heartbeat_ms);
+  params.can_fd = can_fd;
 
   try {
     if (print_eds) {
@@ -127,7 +132,9 @@ int main(int argc, char** argv) {
     load.validate();
     drive_emu::LoadState x{initial_position_rad, 0.0};
 
-    std::unique_ptr<can::CanBus> bus = can::open_bus(can_spec);
+    can::BusSpec spec = can::parse_bus_spec(can_spec);
+    if (can_fd && spec.kind == can::BusSpec::Kind::kSocketCan) spec.socketcan.fd = true;
+    std::unique_ptr<can::CanBus> bus = can::open_bus(spec);
     cia402::Cia402Drive drive(*bus, params);
     drive.set_state_callback([](cia402::PowerState from, cia402::PowerState to, int transition) {
       spdlog::info("power state {} -> {} (transition {})", cia402::to_string(from),

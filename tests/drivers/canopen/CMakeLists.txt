@@ -3,6 +3,7 @@ add_executable(canopen_unit_tests
   eds_test.cpp
   nmt_heartbeat_test.cpp
   object_dictionary_test.cpp
+  pdo_fd_test.cpp
   pdo_mapping_test.cpp
   pdo_test.cpp
   sdo_test.cpp

@@ -1,5 +1,6 @@
 # tests for drivers/cell
 add_executable(cell_unit_tests
+  cell_bus_test.cpp
   device_list_test.cpp
 )
 target_link_libraries(cell_unit_tests PRIVATE hil::cell tomlplusplus::tomlplusplus GTest::gtest_main)

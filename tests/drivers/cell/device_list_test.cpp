@@ -100,6 +100,24 @@ TEST(DeviceListReader, ReadsTheSensorNodeIdAndKind) {
   }
 }
 
+TEST(DeviceListReader, CanFdIsOffUnlessTheScenarioTurnsItOn) {
+  for (const char* model : {"pagilla", "fivebar", "elastic2link"})
+    EXPECT_FALSE(read_device_list(toml::parse(""), "none.toml", model).can_fd) << model;
+  EXPECT_TRUE(read_device_list(toml::parse("[devices]\ncan_fd = true\n"), "fd.toml", "elastic2link").can_fd);
+  EXPECT_TRUE(device_list_keys().count("can_fd"));
+  try {
+    read_device_list(toml::parse("[devices]\ncan_fd = 1\n"), "fd.toml", "elastic2link");
+    FAIL() << "an integer taken for can_fd";
+  } catch (const DeviceListError& e) {
+    EXPECT_NE(std::string(e.what()).find("devices.can_fd"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Encoder, BothKindsHaveTheirNames) {
+  EXPECT_STREQ(to_string(Encoder::kMotor), "motor");
+  EXPECT_STREQ(to_string(Encoder::kLoad), "load");
+}
+
 TEST(RobotDevices, Elastic2linkHasTwoGearedDrivesInMotorUnits) {
   const DeviceList d = robot_devices("elastic2link");
   ASSERT_EQ(d.drives.size(), 2u);

@@ -363,5 +363,103 @@ TEST(Cia402Group, ALoadEncoderTheDriveLacksIsNamed) {
   group.shutdown();
 }
 
+// CAN FD (devices.can_fd, docs/bus.md): a drive with a load-side encoder
+// sends one 16-byte TPDO1 {0x6064, 0x606C, 0x60E4:01, 0x60E5:01} instead of
+// TPDO1 + TPDO3; the master maps it over SDO (the standard procedure, as any
+// master could) and decodes both encoders from it; its RPDO goes as a 4-byte
+// FD frame with BRS. Expected values: the set feedback rounded to whole
+// increments of each encoder.
+TEST(Cia402Group, OnCanFdBothEncodersComeInOneSixteenByteTpdo1) {
+  DriveBench b;
+  b.net->set_history_limit(1 << 20);
+  for (std::uint8_t node : {1, 2}) {
+    auto p = drive_params(node);
+    p.load_encoder_increments = 1u << 20;
+    p.can_fd = true;
+    b.add_drive(p);
+  }
+  const double q_motor = 31.4, qd_motor = 2.5, q_load = 0.314, qd_load = -0.25;
+  for (std::size_t i = 0; i < 2; ++i)
+    b.drive(i).set_cycle_callback([&](Cia402Drive& d, const canopen::SyncEvent&) {
+      d.set_feedback(q_motor, qd_motor, 0.0);
+      d.set_load_feedback(q_load, qd_load);
+    });
+  RealtimeDrives rt(b);
+  std::vector<DriveMasterConfig> mcs;
+  for (std::uint8_t node : {1, 2}) {
+    auto mc = master_config(node);
+    mc.load_counts_per_rev = 1u << 20;
+    mc.can_fd = true;
+    mcs.push_back(mc);
+  }
+  Cia402Group group(*b.master_bus, mcs, group_config());
+  group.bring_up();
+  const std::size_t cyclic_from = b.net->history().size();
+  const DriveCommand cmd[2] = {{1.0}, {-1.0}};
+  run_cycle(group, cmd);
+  const auto st = run_cycle(group, cmd);
+  ASSERT_TRUE(st.complete);
+  const double load_counts_per_rad = double(1u << 20) / (2.0 * M_PI);
+  const double motor_counts_per_rad = 156400.0 / (2.0 * M_PI);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const DriveState& s = group.state(i);
+    EXPECT_TRUE(s.has_load);
+    EXPECT_NEAR(s.load_position_rad, std::round(q_load * load_counts_per_rad) / load_counts_per_rad, 1e-12);
+    EXPECT_NEAR(s.load_velocity_rad_s, std::round(qd_load * load_counts_per_rad) / load_counts_per_rad, 1e-12);
+    EXPECT_NEAR(s.position_rad, std::round(q_motor * motor_counts_per_rad) / motor_counts_per_rad, 1e-12);
+    EXPECT_NEAR(s.velocity_rad_s, std::round(qd_motor * motor_counts_per_rad) / motor_counts_per_rad, 1e-12);
+  }
+  const auto frames = b.net->history();
+  int tpdo1 = 0, tpdo3 = 0, rpdo1 = 0;
+  for (std::size_t k = cyclic_from; k < frames.size(); ++k) {
+    const auto& f = frames[k];
+    if (f.id == 0x181 || f.id == 0x182) {
+      ++tpdo1;
+      EXPECT_TRUE(f.fd && f.bitrate_switch);
+      EXPECT_EQ(f.length, 16);
+    }
+    if (f.id == 0x381 || f.id == 0x382) ++tpdo3;
+    if (f.id == 0x201 || f.id == 0x202) {
+      ++rpdo1;
+      EXPECT_TRUE(f.fd && f.bitrate_switch);
+      EXPECT_EQ(f.length, 4);
+    }
+    if (f.id == 0x080) {
+      EXPECT_FALSE(f.fd);  // SYNC stays classic
+    }
+  }
+  EXPECT_GE(tpdo1, 4);
+  EXPECT_GE(rpdo1, 4);
+  EXPECT_EQ(tpdo3, 0);
+  // The drive holds the mapping the master wrote.
+  EXPECT_EQ(b.drive(0).node().pdo().tpdo_mapping(1), default_tpdo1_fd_load_mapping());
+  EXPECT_TRUE(b.drive(0).node().pdo().tpdo_mapping(3).empty());
+  group.shutdown();
+}
+
+// An FD master against a classic drive: the drive refuses the 16-byte
+// mapping (0x06040042) and the error says why and what to change.
+TEST(Cia402Group, AClassicDriveRefusingTheFdMappingIsNamed) {
+  DriveBench b;
+  auto p = drive_params(1);
+  p.load_encoder_increments = 4096;
+  b.add_drive(p);
+  RealtimeDrives rt(b);
+  auto mc = master_config(1);
+  mc.load_counts_per_rev = 4096;
+  mc.can_fd = true;
+  Cia402Group group(*b.master_bus, {mc}, group_config());
+  try {
+    group.bring_up();
+    FAIL() << "no error";
+  } catch (const DriveError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("16-byte CAN FD TPDO1"), std::string::npos) << what;
+    EXPECT_NE(what.find("not on CAN FD"), std::string::npos) << what;
+    EXPECT_NE(what.find("devices.can_fd = false"), std::string::npos) << what;
+  }
+  group.shutdown();
+}
+
 }  // namespace
 }  // namespace hil::cia402

@@ -53,5 +53,23 @@ TEST(DriveEds, MissingModeOrMappingIsDetectedAsADifference) {
   EXPECT_FALSE(canopen::compare_eds(od, text).empty());
 }
 
+// The drive's own defaults on CAN FD (what a master that keeps them sees).
+TEST(DriveObjectDictionary, OnCanFdALoadEncoderDriveDefaultsToTheSixteenByteTpdo1) {
+  DriveParameters p;
+  p.load_encoder_increments = 4096;
+  p.can_fd = true;
+  const auto od = make_drive_object_dictionary(p);
+  EXPECT_EQ(od.get<std::uint8_t>(0x1A00, 0), 4);
+  EXPECT_EQ(od.get<std::uint32_t>(0x1A00, 1), 0x60640020u);
+  EXPECT_EQ(od.get<std::uint32_t>(0x1A00, 2), 0x606C0020u);
+  EXPECT_EQ(od.get<std::uint32_t>(0x1A00, 3), 0x60E40120u);
+  EXPECT_EQ(od.get<std::uint32_t>(0x1A00, 4), 0x60E50120u);
+  EXPECT_NE(od.get<std::uint32_t>(0x1802, 1) & 0x80000000u, 0u);  // TPDO3 invalid
+  p.can_fd = false;  // classic: TPDO1 8 bytes, TPDO3 the load encoder
+  const auto classic = make_drive_object_dictionary(p);
+  EXPECT_EQ(classic.get<std::uint8_t>(0x1A00, 0), 2);
+  EXPECT_EQ(classic.get<std::uint32_t>(0x1802, 1), 0x381u);
+}
+
 }  // namespace
 }  // namespace hil::cia402
