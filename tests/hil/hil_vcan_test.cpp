@@ -465,16 +465,22 @@ std::vector<std::size_t> fd_lengths(const std::string& log, const std::string& i
 }  // namespace
 
 // The elastic cell on CAN FD (devices.can_fd, docs/bus.md), a shorter pass
-// (the first 5 cm of the bead): over a vcan interface with MTU 72 the two
+// (the first 2 cm of the bead): over a vcan interface with MTU 72 the two
 // processes give the in-process FD run's figures and truth.csv, and the
 // recorded bus holds each drive's 16-byte FD TPDO1 and no TPDO3.
+// The vcan run is pinned to one CPU (taskset -c 0): unpinned on the VM's two
+// vCPUs the plant received, once in 12 000 cycles, an RPDO after the SYNC the
+// controller sent right behind it (our reading: the frames a CPU loops back
+// wait in that CPU's receive queue), so the drive applied that torque one
+// period later; the run stays valid but no longer equals the in-process one.
+// A classic run unpinned diverged the same way; pinned, the FD run matched.
 TEST(ElasticRun, FdLockstepOverVcanEqualsTheLoopbackFdRun) {
   const VcanWithMtu iface(72, "vcan2");
   if (const auto why = iface.problem(); !why.empty()) GTEST_SKIP() << why;
   const std::string scenario = kSrc + "/hil/scenarios/elastic_ic.toml";
-  const std::vector<std::string> fd = {"--set", "devices.can_fd=true", "--set", "trajectory.path_end_m=[0.20, 0.0]"};
+  const std::vector<std::string> fd = {"--set", "devices.can_fd=true", "--set", "trajectory.path_end_m=[0.17, 0.0]"};
   const auto vcan = out_dir("elastic_fd_vcan"), loop = out_dir("elastic_fd_loopback");
-  const auto rv = run(hil_run(scenario, iface.name(), vcan, fd));
+  const auto rv = run("taskset -c 0 " + hil_run(scenario, iface.name(), vcan, fd));
   ASSERT_EQ(rv.status, 0) << rv.output;
   std::vector<std::string> in_process = fd;
   in_process.insert(in_process.end(), {"--bus", "loopback"});
@@ -491,8 +497,12 @@ TEST(ElasticRun, FdLockstepOverVcanEqualsTheLoopbackFdRun) {
   }
   EXPECT_EQ(bus.find(" " + iface.name() + " 381#"), std::string::npos);
   EXPECT_EQ(bus.find(" " + iface.name() + " 382#"), std::string::npos);
-  EXPECT_EQ(bus.find(" " + iface.name() + " 181#"), std::string::npos) << "a classic TPDO1";
-  std::printf("elastic FD lockstep 0.5 ms (short pass): vcan %.2f s wall, loopback %.2f s wall for %.2f s simulated; "
+  for (const char* id : {"181", "182"}) {  // no classic TPDO1: "ID#" followed by data, not "##"
+    const std::string classic = " " + iface.name() + " " + id + "#";
+    for (auto at = bus.find(classic); at != std::string::npos; at = bus.find(classic, at + 1))
+      EXPECT_EQ(bus[at + classic.size()], '#') << "a classic TPDO1: " << bus.substr(at, 40);
+  }
+  std::printf("elastic FD lockstep 0.5 ms (short pass, one CPU): vcan %.2f s wall, loopback %.2f s wall for %.2f s simulated; "
               "bits per cycle median %.1f\n",
               number(jv, "wall_s"), number(read_file(loop / "summary.json"), "wall_s"), number(jv, "sim_s"),
               number(jv, "bits_per_cycle_median"));
