@@ -6,8 +6,10 @@
 //   q̈_r = Q_φ [q̈_d − Λ_p ė] + Q̇_φ [q̇_d − Λ_p e] + β_f v̄(q) e_fn + β_f v̄̇(q) e_vfn
 //   e_v = q̇ − q̇_r,  v̄ = v/‖v‖²,  e_fn = f_n − f_nd,  e_vfn = ∫₀ᵗ e_fn dω
 // (the text after Eq. 32). M and C use the inertial parameters estimated in
-// free motion (β̂ passed in). Grinding-coefficient adaptation (Eq. 33 as
-// re-derived from Eq. 34–39, see docs/control.md):
+// free motion (β̂ passed in). ξ̂ is the constant grinding coefficient of the
+// paper's experiments by default (adapt_xi false, Sec. 6); optionally it is
+// adapted on line (beyond the paper: Eq. 33 as re-derived from Eq. 34–39,
+// see docs/control.md):
 //   ξ̂̇ = Γ_f⁻¹ v'ᵀ(q) e_v f_n
 // Deviations from the printed text (docs/control.md §Deviations):
 //  * q̈_r: the printed term "β_f v̄'(q) e_vfn" is read as β_f v̄ e_fn, the time
@@ -38,7 +40,11 @@ struct ConstrainedGains {
   /// the free-motion estimates (docs/control.md).
   double Gamma_f = 5.0;
   double xi_hat_0 = 0.0;   ///< ξ̂ at the start of the first constrained phase
-  bool adapt_xi = true;    ///< false: ξ̂ stays at xi_hat_0
+  /// false (default): ξ̂ stays at xi_hat_0, the paper's experiments ("a
+  /// constant coefficient of grinding friction has been used in the
+  /// experiments", Sec. 6); true: Eq. 33 adapts ξ̂ on line, which the paper
+  /// leaves to future work (beyond the paper, docs/control.md).
+  bool adapt_xi = false;
   /// |e_vfn| is clamped to this [N·s] (anti-windup while not in contact);
   /// large enough to be inactive in normal operation.
   double e_vfn_limit_n_s = 200.0;

@@ -56,9 +56,25 @@ void read_gains(const Section& ctl, hil::control::ControllerConfig& c) {
   c.constrained.f_nd_n = ctl.number("f_nd_n", c.constrained.f_nd_n);
   c.f_nd_ramp_s = ctl.number("f_nd_ramp_s", c.f_nd_ramp_s);
   c.constrained.Gamma_f = ctl.number("gamma_f", c.constrained.Gamma_f);
-  c.constrained.xi_hat_0 = ctl.number("xi_hat0", c.constrained.xi_hat_0);
+  c.constrained.xi_hat_0 = ctl.number("xi_hat0", c.constrained.xi_hat_0);  // default: process.xi (read_known_xi)
   c.constrained.adapt_xi = ctl.boolean("adapt_xi", c.constrained.adapt_xi);
   c.torque_limit_nm = ctl.vector<2>("torque_limit_nm", c.torque_limit_nm);
+}
+
+// The grinding coefficient ξ the controller knows, as the paper's did (a
+// constant, Sec. 5.2 and 6): the scenario's process.xi, the default of
+// controller.xi_hat0 (0 without a grinding process). A grinding process
+// without process.xi (the plant's default then) and without xi_hat0 is
+// refused, so the two cannot disagree silently.
+void read_known_xi(const toml::table& root, const std::string& source, const Section& ctl,
+                   hil::control::ControllerConfig& c) {
+  Section process(root, "process", source, false);
+  if (process.has("xi")) {
+    c.constrained.xi_hat_0 = process.number("xi", c.constrained.xi_hat_0);
+  } else if (process.text("model", "", {}) == "grinding" && !ctl.has("xi_hat0")) {
+    process.fail("xi", "give the grinding coefficient: the controller takes it as its constant xi_hat "
+                       "(or set controller.xi_hat0)");
+  }
 }
 
 void read_supervisor(const Section& ctl, hil::control::ControllerConfig& c) {
@@ -88,6 +104,7 @@ hil::control::PagillaLawConfig read_pagilla_law_config(const toml::table& root, 
   read_control_model(root, source, p);
   read_trajectory(root, source, p.controller.trajectory);
   read_supervisor(ctl, p.controller);
+  read_known_xi(root, source, ctl, p.controller);
   read_gains(ctl, p.controller);
   return p;
 }

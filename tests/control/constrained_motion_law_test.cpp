@@ -20,6 +20,7 @@ TEST(ConstrainedMotionLaw, TorqueIsEq32AndXiUpdateIsTheRederivedEq33) {
   const StraightConstraint c(kin);
   ConstrainedGains g;
   g.xi_hat_0 = 0.3;
+  g.adapt_xi = true;  // the option beyond the paper
   ConstrainedMotionLaw law(g);
   Measurement m;
   m.period_s = 0.004;
@@ -67,6 +68,28 @@ TEST(ConstrainedMotionLaw, TorqueIsEq32AndXiUpdateIsTheRederivedEq33) {
   EXPECT_NEAR(law.xi_hat(), 0.3 + 0.004 / 5.0 * vp.dot(out.e_v_rad_s) * 40.0, 1e-14);
 }
 
+// The paper's experiments used a constant grinding coefficient (Sec. 6):
+// by default ξ̂ stays at ξ̂_0 whatever e_v and f_n are.
+TEST(ConstrainedMotionLaw, ByDefaultXiHatIsTheConstantOfThePapersExperiments) {
+  const Arm2LinkKinematics kin;
+  const StraightConstraint c(kin);
+  ConstrainedGains g;
+  g.xi_hat_0 = 1.5;
+  ConstrainedMotionLaw law(g);
+  Measurement m;
+  m.period_s = 0.004;
+  ASSERT_TRUE(kin.inverse({-0.1, 0.5503}, Elbow::kPositive, m.q_rad));
+  m.qdot_rad_s = Vector2(0.1, -0.2);
+  m.f_n_n = 40.0;
+  JointReference r;
+  ASSERT_TRUE(kin.joint_reference({-0.1, 0.55}, {0.07, 0.0}, {0, 0}, Elbow::kPositive, r));
+  for (int k = 0; k < 10; ++k) {
+    const LawOutput out = law.compute(m, r, kTrueBeta, c);
+    ASSERT_GT(std::fabs(c.v_prime(m.q_rad).dot(out.e_v_rad_s)), 1e-3);  // Eq. 33 would move ξ̂
+  }
+  EXPECT_EQ(law.xi_hat(), 1.5);
+}
+
 TEST(ConstrainedMotionLaw, ForceIntegralResetKeepsXiHat) {
   const Arm2LinkKinematics kin;
   const StraightConstraint c(kin);
@@ -108,6 +131,7 @@ TEST_P(ConstrainedClosedLoop, RegulatesNormalForceAndLearnsGrindingCoefficient) 
   cfg.trajectory.t_AB_s = 8.0;
   cfg.trajectory.start_A_x_m = -0.50;  // same end point x_B = 0.06 m as the 4 s default feed
   cfg.constrained.f_nd_n = fc.f_nd_n;
+  cfg.constrained.adapt_xi = true;  // the option beyond the paper: ξ̂ learnt from 0
   cfg.tangent_sign = -1.0;
   SurfaceFinishingController ctl(cfg);
   testing::ContactModel cm;
