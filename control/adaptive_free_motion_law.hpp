@@ -6,11 +6,9 @@
 //   e_v = q̇ − q̇_r.
 // Eq. 23 is integrated by explicit Euler with the period of the measurement:
 //   β̂_{k+1} = β̂_k − T R Yᵀ e_v   (the torque of cycle k uses β̂_k),
-// with the rate R = Γ (default, Gamma_is_rate) or R = Γ⁻ᵀ (as printed).
-// Deviation (docs/control.md): the paper's Γ = diag(2.0, 0.2, 0.2) is used as
-// the rate R. With R = Γ⁻¹ = diag(0.5, 5, 5) the loop with the one-period bus
-// delay diverges (p̂2, p̂3 → ∞ in the in-test model), and p̂1 could not move
-// from 1.0 to the paper's 2.8 within the free-motion phase.
+// with the rate R = Γ⁻ᵀ (default, as printed: with the paper's
+// Γ = diag(2.0, 0.2, 0.2), R = diag(0.5, 5, 5)) or, as an option
+// (Gamma_is_rate), R = Γ (docs/control.md, "Deviations").
 
 #include "control/arm2link_dynamics.hpp"
 #include "control/types.hpp"
@@ -22,9 +20,9 @@ struct FreeMotionGains {
   Matrix2 F_v = Vector2(10.0, 10.0).asDiagonal();        ///< [N·m·s/rad]
   Matrix2 Lambda_p = Vector2(20.0, 15.0).asDiagonal();   ///< [1/s]
   Matrix3 Gamma = Vector3(2.0, 0.2, 0.2).asDiagonal();   ///< adaptation gain Γ (paper 5.1)
-  /// true (default): Γ is the adaptation rate, β̂̇ = −Γ Yᵀ e_v;
-  /// false: Eq. 23 literally, β̂̇ = −Γ⁻ᵀ Yᵀ e_v.
-  bool Gamma_is_rate = true;
+  /// false (default): Eq. 23 as printed, β̂̇ = −Γ⁻ᵀ Yᵀ e_v;
+  /// true: Γ is the adaptation rate, β̂̇ = −Γ Yᵀ e_v (not the paper's).
+  bool Gamma_is_rate = false;
   Vector3 beta_0 = Vector3(1.0, 0.1, 0.1);               ///< p̂(0) [kg·m²]
   bool adapt = true;   ///< false: β̂ stays at beta_0 (pure computed-torque-like law)
   CoriolisForm coriolis = CoriolisForm::kPaperEq42;

@@ -55,7 +55,9 @@ PagillaLaw::PagillaLaw(const PagillaLawConfig& config) : config_(config), contro
 
 std::span<const LawSignal> PagillaLaw::signals() const noexcept { return kSignals; }
 
-double PagillaLaw::task_duration_s() const noexcept { return controller_.trajectory().total_duration_s(); }
+double PagillaLaw::task_duration_s() const noexcept {
+  return controller_.config().laps_duration_s() + controller_.trajectory().total_duration_s();
+}
 
 CellCommand PagillaLaw::step(const CellMeasurement& cm) noexcept {
   Measurement m;
@@ -72,7 +74,7 @@ CellCommand PagillaLaw::step(const CellMeasurement& cm) noexcept {
   c.torque_nm[0] = out.tau_nm[0];
   c.torque_nm[1] = out.tau_nm[1];
   c.phase = to_string(out.phase);
-  c.segment = to_string(out.segment);
+  c.segment = out.lap > 0 ? "free_motion_lap" : to_string(out.segment);
   fill_signals(out, f_W, m.f_n_n, m.f_t_n, c.signals);
   if (out.event) {
     LawEvent e;

@@ -7,7 +7,9 @@
 //                                              its x axis θ_mount from the link)
 //   f_n = nᵀ f_W, f_t = tᵀ f_W               (n, t of the constraint, Sec. 2)
 // Signals logged per cycle (controller.csv): q_d, q̇_d, x, x_d, the
-// tangential/normal position errors, f_n, f_t, f_W, p̂, ξ̂.
+// tangential/normal position errors, f_n, f_t, f_W, p̂, ξ̂. The segment is
+// the task's (to_string(Segment)) or "free_motion_lap" during the free-motion
+// laps before it (ControllerConfig::free_motion_laps).
 
 #include <memory>
 

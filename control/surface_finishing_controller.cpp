@@ -47,6 +47,9 @@ void ControllerConfig::validate() const {
   detail::require_positive("ControllerConfig.f_nd_ramp_s", f_nd_ramp_s, "s", true);
   detail::require_positive("ControllerConfig.transition_approach_speed_m_s", transition_approach_speed_m_s, "m/s",
                            true);
+  if (free_motion_laps < 0 || free_motion_laps > 100)
+    throw ConfigError("ControllerConfig.free_motion_laps = " + std::to_string(free_motion_laps) +
+                      " is invalid: it must be in [0, 100]");
   for (int i = 0; i < 2; ++i) {
     if (!std::isfinite(torque_limit_nm(i)) || torque_limit_nm(i) <= 0.0) {
       throw ConfigError("ControllerConfig.torque_limit_nm[" + std::to_string(i) +
@@ -117,6 +120,24 @@ TaskSample SurfaceFinishingController::adjusted_sample(const TaskSample& s) cons
   return out;
 }
 
+TaskSample SurfaceFinishingController::nominal_sample(double t_s, int& lap) const noexcept {
+  const double laps_s = config_.laps_duration_s();
+  lap = 0;
+  if (!(t_s < laps_s)) return trajectory_.sample(t_s - laps_s);
+  // A lap: C→D of the task, then the same path back (time reversed: the
+  // velocity changes sign, the acceleration does not), rest to rest at C.
+  const double T = config_.trajectory.t_CD_s;
+  const double u = std::max(0.0, t_s);
+  lap = 1 + static_cast<int>(u / (2.0 * T));
+  const double s = u - (lap - 1) * 2.0 * T;
+  if (s < T) return trajectory_.sample(s);
+  TaskSample back = trajectory_.sample(std::max(0.0, 2.0 * T - s));
+  back.segment = Segment::kHomeToD;
+  back.segment_time_s = s;
+  back.xdot_d_m_s = -back.xdot_d_m_s;
+  return back;
+}
+
 Output SurfaceFinishingController::step(const Measurement& m) noexcept {
   Output out;
   out.phase = supervisor_.phase();
@@ -130,7 +151,8 @@ Output SurfaceFinishingController::step(const Measurement& m) noexcept {
 
   const Vector2 x = kin_.forward(m.q_rad);
   const double v_n = constraint_.normal_velocity(m.q_rad, m.qdot_rad_s);
-  const TaskSample nominal = trajectory_.sample(m.t_s);
+  int lap = 0;
+  const TaskSample nominal = nominal_sample(m.t_s, lap);
 
   // Phase logic, with the entry actions of each switch.
   out.event = supervisor_.update({m.t_s, m.f_n_n, v_n, nominal.segment});
@@ -207,6 +229,7 @@ Output SurfaceFinishingController::step(const Measurement& m) noexcept {
   out.tau_nm = tau;
   out.phase = phase;
   out.segment = nominal.segment;
+  out.lap = lap;
   out.q_d_rad = ref.q_d_rad;
   out.qdot_d_rad_s = ref.qdot_d_rad_s;
   out.x_d_m = s.x_d_m;

@@ -55,6 +55,12 @@ struct ControllerConfig {
   /// control starts in stable contact instead of closing a gap under force
   /// control [m/s] (0 = the paper's fixed reference). Capped at 5 mm depth.
   double transition_approach_speed_m_s = 0.0015;
+  /// Free-motion laps C→D→C (C→D as in the task, then back along the same
+  /// path) run before the task, each 2·t_CD long, so that p̂ (Eq. 23) can
+  /// converge before the first impact; the paper's Fig. 4 shows three task
+  /// cycles. Task time t = 0 (home C) then comes after the laps. 0 = the
+  /// task alone.
+  int free_motion_laps = 0;
   /// Sign s of the surface tangent t = s·(1, 0) along which f_t and the
   /// grinding relation f_t = ξ f_n are taken. Default −1: Pagilla & Yu's t_P
   /// points against the feed (Sec. 5.2: with ξ = 1.5 the grinding force
@@ -64,6 +70,8 @@ struct ControllerConfig {
 
   /// Validates every member; throws ConfigError naming the first bad value.
   void validate() const;
+  /// free_motion_laps · 2 t_CD [s]: when the task's C–D–A–B–C starts.
+  double laps_duration_s() const noexcept { return free_motion_laps * 2.0 * trajectory.t_CD_s; }
 };
 
 enum class StepStatus {
@@ -80,7 +88,8 @@ struct Output {
   Vector2 tau_nm = Vector2::Zero();  ///< torque to command (clamped)
   bool tau_saturated = false;        ///< the law asked for more than the limit
   Phase phase = Phase::kFree;        ///< phase whose law produced tau_nm
-  Segment segment = Segment::kDone;  ///< trajectory segment at t_s
+  Segment segment = Segment::kDone;  ///< trajectory segment at t_s (kHomeToD during a lap)
+  int lap = 0;                       ///< free-motion lap running (1, 2, ...), 0: the task
   Vector2 q_d_rad = Vector2::Zero();
   Vector2 qdot_d_rad_s = Vector2::Zero();
   Vector2 x_d_m = Vector2::Zero();       ///< desired tool position (possibly projected)
@@ -104,8 +113,8 @@ class SurfaceFinishingController {
   /// Validates config and builds the trajectory; throws ConfigError.
   explicit SurfaceFinishingController(const ControllerConfig& config = {});
 
-  /// One control cycle at m.t_s (task time, 0 at home C). Cycle-safe,
-  /// noexcept, no allocation, no clock.
+  /// One control cycle at m.t_s (0 at home C: the first lap's start, or the
+  /// task's without laps). Cycle-safe, noexcept, no allocation, no clock.
   Output step(const Measurement& m) noexcept;
 
   /// Back to the start of the task (phase free, β̂ = β_0, ξ̂ = ξ̂_0, nominal
@@ -127,6 +136,8 @@ class SurfaceFinishingController {
 
  private:
   TaskSample adjusted_sample(const TaskSample& nominal) const noexcept;
+  /// The nominal sample at t_s: a lap's (lap > 0) or the task's.
+  TaskSample nominal_sample(double t_s, int& lap) const noexcept;
 
   ControllerConfig config_;
   Arm2LinkKinematics kin_;

@@ -23,8 +23,10 @@ void read_control_model(const toml::table& root, const std::string& source, hil:
   c.trajectory.surface_y_m = workpiece.number("surface_y_m", c.trajectory.surface_y_m);
 }
 
-void read_trajectory(const toml::table& root, const std::string& source, hil::control::TrajectoryParams& t) {
+void read_trajectory(const toml::table& root, const std::string& source, hil::control::ControllerConfig& c) {
+  hil::control::TrajectoryParams& t = c.trajectory;
   Section traj(root, "trajectory", source, true);
+  c.free_motion_laps = static_cast<int>(traj.integer("free_motion_laps", c.free_motion_laps, 0, 100));
   t.home_C_m = traj.vector<2>("home_m", t.home_C_m);
   t.start_A_x_m = traj.number("start_x_m", t.start_A_x_m);
   t.standoff_D_m = traj.number("standoff_m", t.standoff_D_m);
@@ -47,6 +49,7 @@ void read_gains(const Section& ctl, hil::control::ControllerConfig& c) {
   c.free_motion.F_v = c.transition.F_v = c.constrained.F_v = F_v.asDiagonal();
   c.free_motion.Lambda_p = c.constrained.Lambda_p = Lambda_p.asDiagonal();
   c.free_motion.Gamma = ctl.vector<3>("gamma", c.free_motion.Gamma.diagonal()).asDiagonal();
+  c.free_motion.Gamma_is_rate = ctl.boolean("gamma_is_rate", c.free_motion.Gamma_is_rate);
   c.free_motion.beta_0 = ctl.vector<3>("p_hat0_kgm2", c.free_motion.beta_0);
   c.free_motion.adapt = ctl.boolean("adapt_parameters", c.free_motion.adapt);
   c.transition.lambda_in = ctl.number("lambda_in_nm", c.transition.lambda_in);
@@ -102,7 +105,7 @@ hil::control::PagillaLawConfig read_pagilla_law_config(const toml::table& root, 
                                                        const ConfigSection& ctl) {
   hil::control::PagillaLawConfig p;
   read_control_model(root, source, p);
-  read_trajectory(root, source, p.controller.trajectory);
+  read_trajectory(root, source, p.controller);
   read_supervisor(ctl, p.controller);
   read_known_xi(root, source, ctl, p.controller);
   read_gains(ctl, p.controller);

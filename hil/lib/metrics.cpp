@@ -270,7 +270,27 @@ double chamfer_width(std::span<const double> initial_height_m, std::span<const d
   return n ? sum / static_cast<double>(n) : 0.0;
 }
 
+std::array<double, 3> p_hat_at_a(std::span<const std::string> segment,
+                                 const std::array<std::span<const double>, 3>& p_hat) {
+  std::size_t rows = segment.size();
+  for (const auto& c : p_hat) rows = std::min(rows, c.size());
+  if (rows == 0) return {0.0, 0.0, 0.0};
+  std::size_t k = rows - 1;
+  for (std::size_t i = 0; i < rows; ++i)
+    if (segment[i] == "feed_ab") {
+      k = i;
+      break;
+    }
+  return {p_hat[0][k], p_hat[1][k], p_hat[2][k]};
+}
+
 namespace {
+
+/// Pagilla's p̂ at A (p_hat_at_a()), when the log has the segment and p̂ columns.
+void add_p_hat_at_a(const CsvTable& ctl, Summary& s) {
+  if (!(ctl.has("segment") && ctl.has("p1_hat") && ctl.has("p2_hat") && ctl.has("p3_hat"))) return;
+  s.p_hat_at_a = p_hat_at_a(ctl.text("segment"), {ctl.numbers("p1_hat"), ctl.numbers("p2_hat"), ctl.numbers("p3_hat")});
+}
 
 /// Largest |τ| per joint, final ξ̂ and p̂, overruns and the longest compute.
 void add_controller_totals(const CsvTable& ctl, Summary& s) {
@@ -384,6 +404,7 @@ Summary compute_summary(const CsvTable& ctl, const CsvTable& truth,
   if (phases.constrained_start_s >= 0)
     add_cut_split(ctl, truth, phase, steady_window(phases, cfg), s);
   add_controller_totals(ctl, s);
+  add_p_hat_at_a(ctl, s);
   if (profile && profile->rows() > 0) add_profile(*profile, s);
   return s;
 }
@@ -408,6 +429,7 @@ std::string Summary::to_json() const {
   o << "  \"torque_limit_nm\": " << num_list(torque_limit_nm) << ",\n";
   o << "  \"xi_estimate\": " << num(xi_estimate) << ",\n";
   o << "  \"p_hat_final\": [" << num(p_hat_final[0]) << ", " << num(p_hat_final[1]) << ", " << num(p_hat_final[2]) << "],\n";
+  o << "  \"p_hat_at_a\": [" << num(p_hat_at_a[0]) << ", " << num(p_hat_at_a[1]) << ", " << num(p_hat_at_a[2]) << "],\n";
   o << "  \"removed_volume_m3\": " << num(removed_volume_m3) << ",\n";
   o << "  \"profile_max_deviation_m\": " << num(profile_max_deviation_m) << ",\n";
   o << "  \"profile_rms_deviation_m\": " << num(profile_rms_deviation_m) << ",\n";

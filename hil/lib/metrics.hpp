@@ -46,6 +46,8 @@ struct Summary {
   std::vector<double> torque_limit_nm;    ///< per joint, from the device list
   double xi_estimate = 0.0;
   std::array<double, 3> p_hat_final{0.0, 0.0, 0.0};
+  /// Pagilla: p̂ when the trajectory reaches A (p_hat_at_a()).
+  std::array<double, 3> p_hat_at_a{0.0, 0.0, 0.0};
   double removed_volume_m3 = 0.0;
   double profile_max_deviation_m = 0.0;   ///< max |final height − target height| on the worked length
   double profile_rms_deviation_m = 0.0;
@@ -195,6 +197,14 @@ double mean_force_ratio(std::span<const double> t_s, std::span<const std::string
 /// nothing was removed.
 double chamfer_width(std::span<const double> initial_height_m, std::span<const double> final_height_m,
                      double min_removed_m = 1e-6);
+
+/// Pagilla & Yu's "estimated values after the free motion phase" (Sec. 5.1):
+/// p̂ (`p_hat[i]`, one entry per cycle) in the first cycle whose `segment` is
+/// "feed_ab", where the trajectory reaches A (p̂ adapts in free motion only,
+/// so after an earlier first impact this is p̂ at that impact); the last
+/// cycle's when none is. {0, 0, 0} for no cycles.
+std::array<double, 3> p_hat_at_a(std::span<const std::string> segment,
+                                 const std::array<std::span<const double>, 3>& p_hat);
 
 /// Computes the summary from the controller's per-cycle CSV, the plant's
 /// ground-truth CSV and (optional) finished profile CSV. Throws

@@ -51,15 +51,15 @@ TEST(AdaptiveFreeMotionLaw, TorqueAndUpdateAreEq22And23) {
                       coriolis_matrix(m.q_rad, m.qdot_rad_s, b0) * qdr - 10.0 * ev;
   EXPECT_LT((out.tau_nm - tau).norm(), 1e-12);
   EXPECT_LT((out.e_v_rad_s - ev).norm(), 1e-15);
-  // β̂ after one Euler step with rate Γ = diag(2, 0.2, 0.2).
+  // β̂ after one Euler step of Eq. 23 as printed: rate Γ⁻ᵀ = diag(1/2, 1/0.2, 1/0.2).
   const Matrix23 Y = regressor(m.q_rad, m.qdot_rad_s, qdr, qddr);
-  const Vector3 expected = b0 - 0.004 * (Vector3(2.0, 0.2, 0.2).asDiagonal() * (Y.transpose() * ev));
-  EXPECT_LT((law.beta_hat() - expected).norm(), 1e-15);
+  const Vector3 expected = b0 - 0.004 * (Vector3(0.5, 5.0, 5.0).asDiagonal() * (Y.transpose() * ev));
+  EXPECT_LT((law.beta_hat() - expected).norm(), 1e-14);
 }
 
-TEST(AdaptiveFreeMotionLaw, LiteralEq23UsesTheInverseOfGamma) {
+TEST(AdaptiveFreeMotionLaw, GammaAsTheRateIsAnOption) {
   FreeMotionGains g;
-  g.Gamma_is_rate = false;
+  g.Gamma_is_rate = true;
   AdaptiveFreeMotionLaw law(g);
   Measurement m;
   m.q_rad = Vector2(0.7, 1.4);
@@ -69,7 +69,7 @@ TEST(AdaptiveFreeMotionLaw, LiteralEq23UsesTheInverseOfGamma) {
   const LawOutput out = law.compute(m, r);
   const Matrix23 Y = regressor(m.q_rad, m.qdot_rad_s, out.qdot_r_rad_s, out.qddot_r_rad_s2);
   const Vector3 expected =
-      g.beta_0 - m.period_s * (Vector3(0.5, 5.0, 5.0).asDiagonal() * (Y.transpose() * out.e_v_rad_s));
+      g.beta_0 - m.period_s * (Vector3(2.0, 0.2, 0.2).asDiagonal() * (Y.transpose() * out.e_v_rad_s));
   EXPECT_LT((law.beta_hat() - expected).norm(), 1e-14);
 }
 
@@ -93,28 +93,67 @@ TEST(AdaptiveFreeMotionLaw, NonPositiveDefiniteGainThrowsNamingIt) {
   }
 }
 
-// Closed loop against the rigid model, 4 ms period with one period of
-// torque delay, starting from the paper's p̂0 = (1.0, 0.1, 0.1).
-TEST(AdaptiveFreeMotionLaw, TracksExcitingTrajectoryWithBusDelayAndEstimatesApproachTruth) {
-  AdaptiveFreeMotionLaw law;
+// Closed loop against the rigid model at 4 ms on the exciting trajectory,
+// from the paper's p̂0 = (1.0, 0.1, 0.1); p̂ after 40 s, RMS joint error
+// over the last 5 s.
+struct ExcitingRun {
+  Vector3 p_hat;
+  double rms_e_rad;
+};
+ExcitingRun run_exciting(const FreeMotionGains& g, bool one_period_delay) {
+  AdaptiveFreeMotionLaw law(g);
   testing::RigidArmSim sim(kTrueBeta, {});
   sim.q = exciting_reference(0).q_d_rad;
   sim.qdot = exciting_reference(0).qdot_d_rad_s;
   const double T = 0.004, duration = 40.0;
   double se = 0.0;
   int n = 0;
-  testing::run_closed_loop(sim, T, static_cast<int>(duration / T), [&](const Measurement& m) {
-    const LawOutput o = law.compute(m, exciting_reference(m.t_s));
-    if (m.t_s > duration - 5.0) {
-      se += o.e_rad.squaredNorm();
-      ++n;
-    }
-    return o.tau_nm;
-  });
-  const double rms_e = std::sqrt(se / n);
-  const Vector3 p = law.beta_hat();
-  std::printf("[ measured ] p_hat final = (%.4f, %.4f, %.4f), |p_hat - p| = %.4f (from %.4f), "
+  testing::run_closed_loop(
+      sim, T, static_cast<int>(duration / T),
+      [&](const Measurement& m) {
+        const LawOutput o = law.compute(m, exciting_reference(m.t_s));
+        if (m.t_s > duration - 5.0) {
+          se += o.e_rad.squaredNorm();
+          ++n;
+        }
+        return o.tau_nm;
+      },
+      {}, one_period_delay);
+  return {law.beta_hat(), std::sqrt(se / n)};
+}
+
+// Eq. 23 as printed (rate Γ⁻ᵀ = diag(0.5, 5, 5)) with the torque applied in
+// the cycle it was computed in, as on the paper's servo DSP.
+TEST(AdaptiveFreeMotionLaw, PrintedEq23EstimatesApproachTruthWithoutBusDelay) {
+  const ExcitingRun r = run_exciting(FreeMotionGains{}, false);
+  const Vector3& p = r.p_hat;
+  std::printf("[ measured ] Eq. 23 as printed, no delay: p_hat final = (%.4f, %.4f, %.4f), |p_hat - p| = %.4f, "
               "rms joint error last 5 s = %.2e rad\n",
+              p(0), p(1), p(2), (p - kTrueBeta).norm(), r.rms_e_rad);
+  EXPECT_LT(r.rms_e_rad, 5e-3);
+  EXPECT_LT((p - kTrueBeta).norm(), 0.2 * (Vector3(1.0, 0.1, 0.1) - kTrueBeta).norm());
+}
+
+// With one period of bus delay (the torque of sample k applied from SYNC
+// k+1) the rate 5 of Eq. 23 on p̂2, p̂3 is too fast: the estimates run away
+// (docs/control.md, "Eq. 23"). Measured, not a requirement: this documents
+// why Gamma_is_rate exists.
+TEST(AdaptiveFreeMotionLaw, PrintedEq23RunsAwayWithTheBusDelay) {
+  const ExcitingRun r = run_exciting(FreeMotionGains{}, true);
+  std::printf("[ measured ] Eq. 23 as printed, one period delay: p_hat final = (%.4g, %.4g, %.4g)\n", r.p_hat(0),
+              r.p_hat(1), r.p_hat(2));
+  EXPECT_GT((r.p_hat - kTrueBeta).norm(), 10.0 * (Vector3(1.0, 0.1, 0.1) - kTrueBeta).norm());
+}
+
+// The option: Γ as the rate, with the bus delay.
+TEST(AdaptiveFreeMotionLaw, TracksExcitingTrajectoryWithBusDelayAndEstimatesApproachTruth) {
+  FreeMotionGains g;
+  g.Gamma_is_rate = true;
+  const ExcitingRun run = run_exciting(g, true);
+  const double rms_e = run.rms_e_rad;
+  const Vector3 p = run.p_hat;
+  std::printf("[ measured ] Gamma as the rate, one period delay: p_hat final = (%.4f, %.4f, %.4f), "
+              "|p_hat - p| = %.4f (from %.4f), rms joint error last 5 s = %.2e rad\n",
               p(0), p(1), p(2), (p - kTrueBeta).norm(), (Vector3(1.0, 0.1, 0.1) - kTrueBeta).norm(),
               rms_e);
   EXPECT_LT(rms_e, 5e-3);

@@ -87,6 +87,21 @@ TEST(PagillaLaw, AStartAwayFromHomeIsRefusedWithTheDistance) {
   EXPECT_NE(why.find("trajectory.home_m"), std::string::npos) << why;
 }
 
+// Free-motion laps come before the task: the run is longer by 2·t_CD each,
+// and the log names them apart from the task's C→D.
+TEST(PagillaLaw, FreeMotionLapsLengthenTheRunAndAreNamedInTheLog) {
+  PagillaLawConfig cfg;
+  EXPECT_DOUBLE_EQ(PagillaLaw(cfg).task_duration_s(), 12.0);  // 3 + 3 + 4 + 2 s
+  cfg.controller.free_motion_laps = 3;
+  PagillaLaw law(cfg);
+  EXPECT_DOUBLE_EQ(law.task_duration_s(), 3 * 2 * 3.0 + 12.0);
+  CellMeasurement m = at_home(law);
+  m.t_s = 17.9;  // the third lap's way back
+  EXPECT_STREQ(law.step(m).segment, "free_motion_lap");
+  m.t_s = 18.1;  // the task's C→D
+  EXPECT_STREQ(law.step(m).segment, "home_to_d");
+}
+
 TEST(PagillaLaw, ReportsAPhaseSwitchAsAnEventWithItsCause) {
   PagillaLaw law(PagillaLawConfig{});
   bool seen = false;

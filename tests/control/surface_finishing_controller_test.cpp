@@ -26,7 +26,7 @@ struct TaskRun {
 };
 
 TaskRun run_task(const ControllerConfig& cfg, double zeta_m, double duration_s = 13.0,
-                 double period_s = 0.004) {
+                 double period_s = 0.004, bool one_period_delay = true) {
   SurfaceFinishingController ctl(cfg);
   testing::ContactModel cm;
   cm.enabled = true;
@@ -35,8 +35,8 @@ TaskRun run_task(const ControllerConfig& cfg, double zeta_m, double duration_s =
   sim.q = ctl.home_joint_position_rad();
   TaskRun run;
   bool in_contact = false, touched = false;
-  const double t_A = ctl.trajectory().segment_start_s(Segment::kFeedAB);
-  const double t_B = ctl.trajectory().segment_start_s(Segment::kRetreatBC);
+  const double t_A = cfg.laps_duration_s() + ctl.trajectory().segment_start_s(Segment::kFeedAB);
+  const double t_B = cfg.laps_duration_s() + ctl.trajectory().segment_start_s(Segment::kRetreatBC);
   testing::run_closed_loop(sim, period_s, static_cast<int>(std::lround(duration_s / period_s)), [&](const Measurement& m) {
     const Output o = ctl.step(m);
     EXPECT_EQ(o.status, StepStatus::kOk) << m.t_s;
@@ -50,7 +50,7 @@ TaskRun run_task(const ControllerConfig& cfg, double zeta_m, double duration_s =
     if (m.t_s < t_A - 0.5) run.max_free_error_m = std::max(run.max_free_error_m, (o.x_m - o.x_d_m).norm());
     if (std::fabs(m.t_s - t_A) < 1e-6) run.beta_hat_at_A = o.beta_hat;
     return o.tau_nm;
-  });
+  }, {}, one_period_delay);
   run.final_x = sim.kinematics().forward(sim.q);
   return run;
 }
@@ -93,6 +93,64 @@ TEST(SurfaceFinishingController, FullTaskAtZetaZeroLandsAtRestRegulatesTheForceA
   for (const auto& e : run.events) {
     std::printf("[ measured ]   %.3f s %s -> %s: %s\n", e.t_s, to_string(e.from), to_string(e.to),
                 std::string(e.cause()).c_str());
+  }
+}
+
+// Free-motion laps C→D→C before the task: C→D as in the task, then the
+// same path back in reverse time, rest to rest, and then the task.
+TEST(SurfaceFinishingController, FreeMotionLapsRetraceCToDAndThenTheTaskStarts) {
+  ControllerConfig cfg = testing::cell_md_config();
+  cfg.free_motion_laps = 2;
+  const double T = cfg.trajectory.t_CD_s;  // 3 s
+  EXPECT_DOUBLE_EQ(cfg.laps_duration_s(), 2 * 2 * 3.0);
+  SurfaceFinishingController ctl(cfg);
+  const Vector2 C = ctl.trajectory().point_C(), D = ctl.trajectory().point_D();
+  auto at = [&](double t_s) {
+    Measurement m;
+    m.t_s = t_s;
+    m.q_rad = ctl.home_joint_position_rad();
+    return ctl.step(m);
+  };
+  const Output o0 = at(0.0), oD = at(T), oC = at(2 * T), oD2 = at(3 * T), task0 = at(4 * T);
+  EXPECT_EQ(o0.lap, 1);
+  EXPECT_LT((o0.x_d_m - C).norm(), 1e-9);
+  EXPECT_EQ(oD.lap, 1);
+  EXPECT_LT((oD.x_d_m - D).norm(), 1e-9);
+  EXPECT_EQ(oC.lap, 2);
+  EXPECT_LT((oC.x_d_m - C).norm(), 1e-9);
+  EXPECT_EQ(oD2.lap, 2);
+  EXPECT_LT((oD2.x_d_m - D).norm(), 1e-9);
+  EXPECT_EQ(task0.lap, 0);
+  EXPECT_EQ(task0.segment, Segment::kHomeToD);
+  EXPECT_LT((task0.x_d_m - C).norm(), 1e-9);
+  EXPECT_LT(task0.xdot_d_m_s.norm(), 1e-9);
+  // The way back is the way out reversed: same point, opposite velocity.
+  const Output out = at(T - 0.7), back = at(T + 0.7);
+  EXPECT_EQ(back.segment, Segment::kHomeToD);
+  EXPECT_LT((back.x_d_m - out.x_d_m).norm(), 1e-12);
+  EXPECT_LT((back.xdot_d_m_s + out.xdot_d_m_s).norm(), 1e-12);
+  EXPECT_GT(out.xdot_d_m_s.norm(), 0.01);
+  // A is reached t_CD + t_DA after the laps.
+  EXPECT_EQ(at(4 * T + 3.0 + 3.0 + 0.01).segment, Segment::kFeedAB);
+  EXPECT_EQ(at(4 * T + 3.0 + 3.0 - 0.01).segment, Segment::kApproachDA);
+}
+
+// p̂ at A on the task with Eq. 23 as printed (the library default), against
+// the paper's (2.8, 0.15, 0.19), with and without free-motion laps and the
+// bus delay. Measured and printed; the task must still be completed.
+TEST(SurfaceFinishingController, PrintedEq23EstimatesAtAWithAndWithoutLapsAndDelay) {
+  for (const int laps : {0, 3}) {
+    for (const bool delay : {true, false}) {
+      ControllerConfig cfg = testing::cell_md_config();
+      cfg.free_motion.Gamma_is_rate = false;
+      cfg.free_motion_laps = laps;
+      const TaskRun run = run_task(cfg, 0.0, cfg.laps_duration_s() + 13.0, 0.004, delay);
+      std::printf("[ measured ] Eq. 23 as printed, %d laps, %s: p_hat at A (%.3f, %.3f, %.3f), peak f_n %.1f N, "
+                  "contact losses %d\n",
+                  laps, delay ? "one period delay" : "no delay", run.beta_hat_at_A(0), run.beta_hat_at_A(1),
+                  run.beta_hat_at_A(2), run.peak_f_n, run.contact_losses);
+      EXPECT_LT((run.final_x - Vector2(0.20, 0.35)).norm(), 2e-3);
+    }
   }
 }
 

@@ -55,6 +55,19 @@ TEST(PagillaLawConfig, AdaptingXiIsAnOptionFromItsOwnStart) {
   EXPECT_TRUE(c.constrained.adapt_xi);
 }
 
+// Eq. 23 as printed (rate Γ⁻ᵀ) unless the scenario asks for Γ as the rate;
+// the task alone unless it asks for free-motion laps before it.
+TEST(PagillaLawConfig, PrintedEq23AndNoLapsByDefault) {
+  const auto d = law_of("eq23_default.toml", "");
+  EXPECT_FALSE(d.free_motion.Gamma_is_rate);
+  EXPECT_EQ(d.free_motion_laps, 0);
+  const auto c = law_of("eq23_rate.toml", "[controller]\ngamma_is_rate = true\n[trajectory]\nfree_motion_laps = 3\n");
+  EXPECT_TRUE(c.free_motion.Gamma_is_rate);
+  EXPECT_EQ(c.free_motion_laps, 3);
+  const auto e = error_of("[trajectory]\nfree_motion_laps = -1\n");
+  EXPECT_NE(e.find("trajectory.free_motion_laps: must be in [0, 100]"), std::string::npos) << e;
+}
+
 TEST(PagillaLawConfig, AGrindingProcessWithoutItsCoefficientIsRefusedNamingTheKey) {
   const auto e = error_of("[process]\nmodel = \"grinding\"\n");
   EXPECT_NE(e.find("process.xi: give the grinding coefficient"), std::string::npos) << e;
