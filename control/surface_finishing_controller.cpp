@@ -44,7 +44,7 @@ void ControllerConfig::validate() const {
   constrained.validate();
   supervisor.validate();
   nominal_surface(*this).validate();
-  detail::require_positive("ControllerConfig.f_nd_ramp_s", f_nd_ramp_s, "s", true);
+  if (f_nd_ramp_s) detail::require_positive("ControllerConfig.f_nd_ramp_s", *f_nd_ramp_s, "s", true);
   detail::require_positive("ControllerConfig.transition_approach_speed_m_s", transition_approach_speed_m_s, "m/s",
                            true);
   if (free_motion_laps < 0 || free_motion_laps > 100)
@@ -206,8 +206,9 @@ Output SurfaceFinishingController::step(const Measurement& m) noexcept {
       break;
     case Phase::kConstrained: {
       double w = 1.0;
-      if (config_.f_nd_ramp_s > 0.0) {
-        const double tau_r = std::clamp((m.t_s - constrained_since_s_) / config_.f_nd_ramp_s, 0.0, 1.0);
+      const double ramp_s = config_.f_nd_ramp_s_for_strategy();
+      if (ramp_s > 0.0) {
+        const double tau_r = std::clamp((m.t_s - constrained_since_s_) / ramp_s, 0.0, 1.0);
         w = tau_r * tau_r * (3.0 - 2.0 * tau_r);  // smoothstep
       }
       constrained_law_.set_f_nd_n(f_nd_ramp_start_n_ + w * (f_nd_target_n_ - f_nd_ramp_start_n_));

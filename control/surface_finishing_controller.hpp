@@ -46,8 +46,14 @@ struct ControllerConfig {
   /// On entering constrained motion the desired force ramps from the
   /// measured f_n (>= 0) to f_nd over this time with a smooth (C¹) step, so
   /// the integral force term does not drive the tool into the part at speed
-  /// (0 = a step to f_nd, the paper's form) [s].
-  double f_nd_ramp_s = 0.3;
+  /// (0 = a step to f_nd, the paper's form) [s]. Unset (default): the
+  /// strategy's, f_nd_ramp_s_for_strategy().
+  std::optional<double> f_nd_ramp_s;
+  /// The ramp of transition control when f_nd_ramp_s is unset [s].
+  static constexpr double kTransitionFndRamp_s = 0.3;
+  /// The ramp of direct switching when f_nd_ramp_s is unset [s]: a step to
+  /// f_nd, as the paper's baseline does.
+  static constexpr double kDirectSwitchFndRamp_s = 0.0;
   /// Transition control only: once the impacts have died down (filtered
   /// |v_n| inside the supervisor's band) but the tool rests off the part
   /// (f_n below supervisor.contact_force_n), the transition reference moves
@@ -70,6 +76,12 @@ struct ControllerConfig {
 
   /// Validates every member; throws ConfigError naming the first bad value.
   void validate() const;
+  /// f_nd_ramp_s if set, else the strategy's default (0.3 s transition
+  /// control, 0 direct switching) [s].
+  double f_nd_ramp_s_for_strategy() const noexcept {
+    if (f_nd_ramp_s) return *f_nd_ramp_s;
+    return supervisor.strategy == SwitchingStrategy::kDirectSwitch ? kDirectSwitchFndRamp_s : kTransitionFndRamp_s;
+  }
   /// free_motion_laps · 2 t_CD [s]: when the task's C–D–A–B–C starts.
   double laps_duration_s() const noexcept { return free_motion_laps * 2.0 * trajectory.t_CD_s; }
 };

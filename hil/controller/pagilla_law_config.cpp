@@ -57,7 +57,7 @@ void read_gains(const Section& ctl, hil::control::ControllerConfig& c) {
   c.transition.sgn_boundary_rad_s = ctl.number("sgn_boundary_rad_s", c.transition.sgn_boundary_rad_s);
   c.constrained.beta_f = ctl.number("beta_f", c.constrained.beta_f);
   c.constrained.f_nd_n = ctl.number("f_nd_n", c.constrained.f_nd_n);
-  c.f_nd_ramp_s = ctl.number("f_nd_ramp_s", c.f_nd_ramp_s);
+  if (ctl.has("f_nd_ramp_s")) c.f_nd_ramp_s = ctl.non_negative("f_nd_ramp_s", 0.0);  // unset: the strategy's
   c.constrained.Gamma_f = ctl.number("gamma_f", c.constrained.Gamma_f);
   c.constrained.xi_hat_0 = ctl.number("xi_hat0", c.constrained.xi_hat_0);  // default: process.xi (read_known_xi)
   c.constrained.adapt_xi = ctl.boolean("adapt_xi", c.constrained.adapt_xi);

@@ -154,6 +154,39 @@ TEST(SurfaceFinishingController, PrintedEq23EstimatesAtAWithAndWithoutLapsAndDel
   }
 }
 
+// The first constrained cycle after an impact of 10 N measured: its e_fn =
+// f_n − f_nd of the constrained law, with f_nd = 45 N.
+double first_constrained_e_fn(ControllerConfig cfg) {
+  SurfaceFinishingController ctl(cfg);
+  Measurement m;
+  m.q_rad = ctl.home_joint_position_rad();
+  for (int k = 0; k < 2000; ++k) {
+    m.t_s = 0.004 * k;
+    m.f_n_n = k < 100 ? 0.0 : 10.0;  // the impact at 0.4 s, tool at rest
+    const Output o = ctl.step(m);
+    if (o.phase == Phase::kConstrained) return o.e_fn_n;
+  }
+  ADD_FAILURE() << "never constrained";
+  return 0.0;
+}
+
+// Direct switching, the paper's baseline, steps to f_nd; transition control
+// ramps from the measured f_n (0.3 s); either can be set.
+TEST(SurfaceFinishingController, DirectSwitchingStepsToTheDesiredForceAndTransitionControlRamps) {
+  ControllerConfig direct;
+  direct.supervisor.strategy = SwitchingStrategy::kDirectSwitch;
+  EXPECT_DOUBLE_EQ(direct.f_nd_ramp_s_for_strategy(), 0.0);
+  EXPECT_NEAR(first_constrained_e_fn(direct), 10.0 - 45.0, 1e-12);
+  ControllerConfig transition;
+  EXPECT_DOUBLE_EQ(transition.f_nd_ramp_s_for_strategy(), 0.3);
+  // At rest when the force rises: straight to constrained, at the ramp's start.
+  EXPECT_NEAR(first_constrained_e_fn(transition), 0.0, 1e-12);
+  direct.f_nd_ramp_s = 0.3;
+  EXPECT_NEAR(first_constrained_e_fn(direct), 0.0, 1e-12);
+  transition.f_nd_ramp_s = 0.0;
+  EXPECT_NEAR(first_constrained_e_fn(transition), 10.0 - 45.0, 1e-12);
+}
+
 TEST(SurfaceFinishingController, FullTaskAlsoWorksAtOneMillisecondPeriod) {
   const TaskRun run = run_task(testing::cell_md_config(), 0.0, 13.0, 0.001);
   ASSERT_EQ(run.events.size(), 2u);

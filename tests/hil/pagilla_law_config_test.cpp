@@ -68,6 +68,16 @@ TEST(PagillaLawConfig, PrintedEq23AndNoLapsByDefault) {
   EXPECT_NE(e.find("trajectory.free_motion_laps: must be in [0, 100]"), std::string::npos) << e;
 }
 
+// The desired-force ramp is the strategy's unless the scenario sets it.
+TEST(PagillaLawConfig, DirectSwitchingStepsToTheDesiredForceUnlessARampIsSet) {
+  EXPECT_DOUBLE_EQ(law_of("ramp_d.toml", "[controller]\nlaw = \"direct\"\n").f_nd_ramp_s_for_strategy(), 0.0);
+  EXPECT_DOUBLE_EQ(law_of("ramp_t.toml", "[controller]\nlaw = \"transition\"\n").f_nd_ramp_s_for_strategy(), 0.3);
+  EXPECT_DOUBLE_EQ(
+      law_of("ramp_set.toml", "[controller]\nlaw = \"direct\"\nf_nd_ramp_s = 0.2\n").f_nd_ramp_s_for_strategy(), 0.2);
+  const auto e = error_of("[controller]\nf_nd_ramp_s = -0.1\n");
+  EXPECT_NE(e.find("controller.f_nd_ramp_s: must be >= 0"), std::string::npos) << e;
+}
+
 TEST(PagillaLawConfig, AGrindingProcessWithoutItsCoefficientIsRefusedNamingTheKey) {
   const auto e = error_of("[process]\nmodel = \"grinding\"\n");
   EXPECT_NE(e.find("process.xi: give the grinding coefficient"), std::string::npos) << e;
