@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <optional>
+#include <set>
 
 namespace hil::runner {
 namespace {
@@ -54,6 +55,28 @@ std::optional<std::string> find(const std::vector<CellResult>& cells, double zet
   return std::nullopt;
 }
 
+// The paper's grid: the keys every Pagilla table cell is found by.
+bool grid_key(const std::string& key) {
+  return key == "workpiece.zeta_m" || key == "trajectory.feed_speed_m_s" || key == "workpiece.rigidity" ||
+         key == "controller.law";
+}
+
+// "key = value" of every setting of the cells beyond the paper's grid (e.g. a
+// one-valued axis controller.sgn_boundary_rad_s = [0.0]), each once.
+std::string extra_settings(const std::vector<CellResult>& cells) {
+  std::map<std::string, std::set<std::string>> seen;
+  for (const auto& c : cells)
+    for (const auto& [k, v] : c.settings)
+      if (!grid_key(k)) seen[k].insert(v);
+  std::string out;
+  for (const auto& [k, values] : seen) {
+    std::string list;
+    for (const auto& v : values) list += (list.empty() ? "" : ", ") + v;
+    out += (out.empty() ? "" : "; ") + ("`" + k + "` = " + list);
+  }
+  return out;
+}
+
 std::string fmt_value(const std::optional<std::string>& v, bool integer) {
   if (!v) return "not run";
   if (*v == "failed" || *v == "?" || v->empty()) return *v;
@@ -69,6 +92,8 @@ void write_table(const std::vector<CellResult>& cells, const std::string& path, 
      << "Each cell: **ours** direct switch / transition control, then (paper: direct / transition).\n"
      << "Ours are measured by `hil sweep` with the plant's ground truth and the controller's log; "
         "the paper's are from Pagilla & Yu (2001). \"–\" means the paper reports no value.\n\n";
+  if (const std::string extra = extra_settings(cells); !extra.empty())
+    md << "Run with settings beyond the defaults: " << extra << ".\n\n";
   md << "| ζ [mm] |";
   for (const auto& c : kColumns) md << " " << c.label << " |";
   md << "\n|---|---|---|---|\n";

@@ -50,6 +50,30 @@ TEST(TransitionLaw, TorqueIsEq25) {
   EXPECT_LT((out.tau_nm - tau).norm(), 1e-12);
 }
 
+// The boundary layer (default ε = 0.1 rad/s, a deviation, docs/control.md):
+// sgn(e_vn) of Eq. 25 becomes sat(e_vn/ε); ε = 0 is the paper's sgn. The two
+// torques differ by −λ_in P_φ (sat(e_vn/ε) − sgn(e_vn)).
+TEST(TransitionLaw, BoundaryLayerSaturatesAndZeroIsThePapersSgn) {
+  const Arm2LinkKinematics kin;
+  const StraightConstraint c(kin);
+  EXPECT_DOUBLE_EQ(TransitionGains{}.sgn_boundary_rad_s, 0.1);
+  const TransitionLaw layer{TransitionGains{}}, relay(paper_gains());
+  Measurement m;
+  ASSERT_TRUE(kin.inverse({-0.2, 0.5499}, Elbow::kPositive, m.q_rad));
+  m.qdot_rad_s = Vector2(0.02, -0.01);  // slow: e_vn inside the layer
+  JointReference r;
+  ASSERT_TRUE(kin.joint_reference({-0.2, 0.55}, {0.01, 0.0}, {0, 0}, Elbow::kPositive, r));
+  const LawOutput a = layer.compute(m, r, kTrueBeta, c), b = relay.compute(m, r, kTrueBeta, c);
+  const Vector2 g = kin.jacobian(m.q_rad).transpose() * Vector2(0, 1);
+  const Matrix2 P = g * g.transpose() / g.squaredNorm();
+  const Vector2 evn = P * b.e_v_rad_s;
+  ASSERT_LT(std::fabs(evn(0)), 0.1);  // at least one component inside the layer
+  auto sat = [](double x) { return std::clamp(x / 0.1, -1.0, 1.0); };
+  const Vector2 diff = -0.6 * P * (Vector2(sat(evn(0)), sat(evn(1))) - Vector2(sgn(evn(0)), sgn(evn(1))));
+  EXPECT_GT(diff.norm(), 1e-3);
+  EXPECT_LT(((a.tau_nm - b.tau_nm) - diff).norm(), 1e-12);
+}
+
 // Between impacts (tool off the surface, rebounding after an impact) with the
 // parameters known, V = ½ e_vᵀ M e_v decreases (Eq. 27–28). Returns V at
 // every control sample.
