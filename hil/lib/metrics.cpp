@@ -270,6 +270,14 @@ double chamfer_width(std::span<const double> initial_height_m, std::span<const d
   return n ? sum / static_cast<double>(n) : 0.0;
 }
 
+SensorFigures sensor_figures(std::span<const double> t_s, std::span<const double> f_n_n, double from_s, double to_s,
+                             double bounce_end_s, const MeasureConfig& cfg) {
+  SensorFigures f;
+  f.peak_normal_force_n = peak_in_window(t_s, f_n_n, from_s, to_s);
+  f.bounces = count_bounces(detect_contacts(t_s, f_n_n, {}, cfg).loss_times_s, bounce_end_s);
+  return f;
+}
+
 std::array<double, 3> p_hat_at_a(std::span<const std::string> segment,
                                  const std::array<std::span<const double>, 3>& p_hat) {
   std::size_t rows = segment.size();
@@ -388,6 +396,13 @@ Summary compute_summary(const CsvTable& ctl, const CsvTable& truth,
   }
   s.bounces = count_bounces(contacts.loss_times_s,
                             phases.constrained_end_s >= 0 ? phases.constrained_end_s : s.sim_s);
+  if (contacts.first_contact_s >= 0) {
+    const SensorFigures sensor =
+        sensor_figures(t, fn, contacts.first_contact_s, impact_window_end_s(phases, contacts.first_contact_s, cfg),
+                       phases.constrained_end_s >= 0 ? phases.constrained_end_s : s.sim_s, cfg);
+    s.peak_sensor_normal_force_n = sensor.peak_normal_force_n;
+    s.bounces_sensor = sensor.bounces;
+  }
 
   if (phases.constrained_start_s >= 0) {
     const SteadyStatistics st = steady_statistics(t, phase, fn, ctl.numbers(kEt), ctl.numbers(kEn),
@@ -419,7 +434,9 @@ std::string Summary::to_json() const {
   o << "  \"first_contact_s\": " << num(first_contact_s) << ",\n";
   o << "  \"peak_normal_force_n\": " << num(peak_normal_force_n) << ",\n";
   o << "  \"peak_measured_normal_force_n\": " << num(peak_measured_normal_force_n) << ",\n";
+  o << "  \"peak_sensor_normal_force_n\": " << num(peak_sensor_normal_force_n) << ",\n";
   o << "  \"bounces\": " << bounces << ",\n";
+  o << "  \"bounces_sensor\": " << bounces_sensor << ",\n";
   o << "  \"force_rms_error_n\": " << num(force_rms_error_n) << ",\n";
   o << "  \"force_mean_n\": " << num(force_mean_n) << ",\n";
   o << "  \"force_std_n\": " << num(force_std_n) << ",\n";

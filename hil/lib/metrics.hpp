@@ -36,7 +36,12 @@ struct Summary {
   std::string scenario;
   double peak_normal_force_n = 0.0;           ///< true contact force peak (ground truth)
   double peak_measured_normal_force_n = 0.0;  ///< peak of the f_n the controller received
+  /// The same figure under the name Tables 1–2 compare with the paper: the
+  /// sensor's output as the controller read it (sensor_figures()) [N].
+  double peak_sensor_normal_force_n = 0.0;
   int bounces = 0;
+  /// Bounces as the sensor shows them (sensor_figures()).
+  int bounces_sensor = 0;
   double force_rms_error_n = 0.0;
   double force_mean_n = 0.0;
   double force_std_n = 0.0;
@@ -197,6 +202,23 @@ double mean_force_ratio(std::span<const double> t_s, std::span<const std::string
 /// nothing was removed.
 double chamfer_width(std::span<const double> initial_height_m, std::span<const double> final_height_m,
                      double min_removed_m = 1e-6);
+
+/// What the F/T sensor shows, as the paper could measure its Tables 1–2.
+struct SensorFigures {
+  double peak_normal_force_n = 0.0;  ///< largest sampled f_n in [from_s, to_s] (peak_in_window())
+  int bounces = 0;                   ///< contact losses in the samples strictly before bounce_end_s
+};
+
+/// From the controller's f_n samples (the sensor's filtered output, one per
+/// cycle at `t_s`): the peak in the impact window [`from_s`, `to_s`] (the
+/// same window as the truth's peak), and the bounces: contact when f_n
+/// rises above `contact_on_n`, lost when it falls below `contact_off_n`
+/// (detect_contacts() without a penetration column), the losses after the
+/// first contact strictly before `bounce_end_s` (count_bounces()). A loss
+/// shorter than a cycle, or one in which the filtered force stays above
+/// contact_off_n, is not seen.
+SensorFigures sensor_figures(std::span<const double> t_s, std::span<const double> f_n_n, double from_s, double to_s,
+                             double bounce_end_s, const MeasureConfig& config);
 
 /// Pagilla & Yu's "estimated values after the free motion phase" (Sec. 5.1):
 /// p̂ (`p_hat[i]`, one entry per cycle) in the first cycle whose `segment` is

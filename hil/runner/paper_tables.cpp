@@ -5,6 +5,7 @@
 #include <fstream>
 #include <optional>
 #include <set>
+#include <stdexcept>
 
 namespace hil::runner {
 namespace {
@@ -85,15 +86,22 @@ std::string fmt_value(const std::optional<std::string>& v, bool integer) {
   return b;
 }
 
-void write_table(const std::vector<CellResult>& cells, const std::string& path, const char* title,
-                 const char* table[4][3][2], const std::string& metric, bool integer) {
-  std::ofstream md(path);
-  md << "# " << title << "\n\n"
-     << "Each cell: **ours** direct switch / transition control, then (paper: direct / transition).\n"
-     << "Ours are measured by `hil sweep` with the plant's ground truth and the controller's log; "
-        "the paper's are from Pagilla & Yu (2001). \"–\" means the paper reports no value.\n\n";
-  if (const std::string extra = extra_settings(cells); !extra.empty())
-    md << "Run with settings beyond the defaults: " << extra << ".\n\n";
+// One table of the paper: what our sensor-visible figure is, and the
+// plant's truth shown after it for reference.
+struct TableSpec {
+  const char* file;
+  const char* title;
+  const char* (*paper)[3][2];
+  const char* sensor_metric;  // compared with the paper
+  const char* truth_metric;   // for reference
+  const char* sensor_what;    // the sensor metric's definition, for the heading
+  bool integer;
+};
+
+// The grid of `metric`, ours (direct / transition) then the paper's; returns
+// the cells with ζ >= 2.5 mm where transition control is not lower.
+std::string write_grid(std::ofstream& md, const std::vector<CellResult>& cells, const TableSpec& spec,
+                       const std::string& metric) {
   md << "| ζ [mm] |";
   for (const auto& c : kColumns) md << " " << c.label << " |";
   md << "\n|---|---|---|---|\n";
@@ -105,34 +113,61 @@ void write_table(const std::vector<CellResult>& cells, const std::string& path, 
     for (int c = 0; c < 3; ++c) {
       const auto d = find(cells, kZeta[z], kColumns[c], "direct", metric);
       const auto t = find(cells, kZeta[z], kColumns[c], "transition", metric);
-      auto paper = [&](int law) { return std::string(*table[z][c][law] ? table[z][c][law] : "–"); };
-      md << " **" << fmt_value(d, integer) << " / " << fmt_value(t, integer) << "** (" << paper(0)
+      auto paper = [&](int law) { return std::string(*spec.paper[z][c][law] ? spec.paper[z][c][law] : "–"); };
+      md << " **" << fmt_value(d, spec.integer) << " / " << fmt_value(t, spec.integer) << "** (" << paper(0)
          << " / " << paper(1) << ") |";
       // Name the qualitative differences: the paper's claim is transition < direct for ζ >= 2.5 mm.
-      if (d && t && *d != "failed" && *t != "failed" && !d->empty() && !t->empty() && kZeta[z] >= 0.0025) {
+      if (d && t && *d != "failed" && *t != "failed" && *d != "?" && *t != "?" && !d->empty() && !t->empty() &&
+          kZeta[z] >= 0.0025) {
         const double dv = std::stod(*d), tv = std::stod(*t);
-        if (!(tv < dv) && !(integer && dv == 0 && tv == 0))
+        if (!(tv < dv) && !(spec.integer && dv == 0 && tv == 0))
           notes += std::string("- ζ = ") + zs + " mm, " + kColumns[c].label +
-                   ": transition control does not lower " + metric + " here (" +
-                   fmt_value(d, integer) + " vs " + fmt_value(t, integer) + "), unlike the paper.\n";
+                   ": transition control does not lower " + metric + " here (" + fmt_value(d, spec.integer) +
+                   " vs " + fmt_value(t, spec.integer) + "), unlike the paper.\n";
       }
     }
     md << "\n";
   }
-  md << "\n## Differences from the paper\n\n"
+  return notes;
+}
+
+void write_table(const std::vector<CellResult>& cells, const std::string& out_dir, const TableSpec& spec) {
+  const std::string path = out_dir + "/" + spec.file;
+  std::ofstream md(path);
+  if (!md) throw std::runtime_error("cannot write " + path + ": is the sweep's output folder writable?");
+  md << "# " << spec.title << ", as the sensor shows it\n\n"
+     << "Each cell: **ours** direct switch / transition control, then (paper: direct / transition).\n"
+     << "The paper's figures are sensor readings, so ours are what the F/T sensor shows: `" << spec.sensor_metric
+     << "`, " << spec.sensor_what << ". The plant's ground truth (`" << spec.truth_metric
+     << "`) follows for reference. Measured by `hil sweep`; the paper's are from Pagilla & Yu (2001). "
+        "\"–\" means the paper reports no value.\n\n";
+  if (const std::string extra = extra_settings(cells); !extra.empty())
+    md << "Run with settings beyond the defaults: " << extra << ".\n\n";
+  const std::string notes = write_grid(md, cells, spec, spec.sensor_metric);
+  md << "\n## Differences from the paper (as the sensor shows them)\n\n"
      << (notes.empty() ? "- In every cell with ζ ≥ 2.5 mm transition control gives a lower value "
                          "than direct switching, as in the paper.\n"
                        : notes)
      << "- Absolute values differ: the plant's contact stiffness and restitution are calibrated once "
         "(docs/plant.md) against the direct-switch column, not fitted cell by cell.\n";
+  md << "\n## Ground truth (plant), for reference\n\n";
+  write_grid(md, cells, spec, spec.truth_metric);
 }
 
 }  // namespace
 
 void write_pagilla_tables(const std::vector<CellResult>& cells, const std::string& out_dir) {
-  write_table(cells, out_dir + "/table1.md", "Table 1: peak normal force [N]", kTable1,
-              "peak_normal_force_n", false);
-  write_table(cells, out_dir + "/table2.md", "Table 2: bounces", kTable2, "bounces", true);
+  write_table(cells, out_dir,
+              {"table1.md", "Table 1: peak normal force [N]", kTable1, "peak_sensor_normal_force_n",
+               "peak_normal_force_n",
+               "the largest f_n the controller read from the sensor (4 ms samples of its 0.5 ms filtered "
+               "output) from the first true contact to 1 s into the steady constrained phase",
+               false});
+  write_table(cells, out_dir,
+              {"table2.md", "Table 2: bounces", kTable2, "bounces_sensor", "bounces",
+               "contact losses in those samples (contact above 2 N, lost below 0.5 N) until the end of the "
+               "constrained phase",
+               true});
 }
 
 }  // namespace hil::runner

@@ -16,7 +16,12 @@ struct CellResult {
 
 /// Writes OUT/table1.md and OUT/table2.md. Grid keys used:
 /// workpiece.zeta_m, trajectory.feed_speed_m_s, workpiece.rigidity,
-/// controller.law ("direct" | "transition").
+/// controller.law ("direct" | "transition"); any other setting of the cells
+/// is named in the heading. Each table compares the sensor-visible figure
+/// (peak_sensor_normal_force_n, bounces_sensor: the paper's are sensor
+/// readings) with the paper and says so, then shows the plant's truth
+/// (peak_normal_force_n, bounces). A metric not in a cell shows "?".
+/// Throws std::runtime_error naming a file that cannot be written.
 void write_pagilla_tables(const std::vector<CellResult>& cells, const std::string& out_dir);
 
 }  // namespace hil::runner

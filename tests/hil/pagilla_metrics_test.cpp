@@ -49,4 +49,60 @@ TEST(PagillaMetrics, PHatAtAIsInTheSummary) {
   EXPECT_NE(s.to_json().find("\"p_hat_at_a\": [2.8, 0.15, 0.19]"), std::string::npos) << s.to_json();
 }
 
+// Sensor samples every 4 ms (t = 0.004 k), hand-made: a 30 N impact sample,
+// a dip to 0.3 N (lost: below 0.5 N), 1.0 N (not back: below 2 N), 3 N
+// (back above 2 N), a dip to 0.2 N (lost), then 45 N; the last loss at
+// 0.048 s comes at the end of the constrained phase and is not a bounce.
+TEST(PagillaMetrics, SensorFiguresAreThePeakAndTheLossesOfTheSampledForce) {
+  const std::vector<double> f = {0.0, 0.1, 30.0, 0.3, 0.1, 1.0, 3.0, 0.2, 6.0, 45.0, 45.0, 45.0, 0.0, 0.0};
+  std::vector<double> t;
+  for (std::size_t k = 0; k < f.size(); ++k) t.push_back(0.004 * static_cast<double>(k));
+  MeasureConfig cfg;  // contact_on_n 2 N, contact_off_n 0.5 N
+  // Losses at 0.012 s and 0.028 s; the one at 0.048 s is not before the end.
+  const SensorFigures s = sensor_figures(t, f, 0.004, 0.040, 0.048, cfg);
+  EXPECT_DOUBLE_EQ(s.peak_normal_force_n, 45.0);
+  EXPECT_EQ(s.bounces, 2);
+  // The impact window alone: the 30 N sample.
+  EXPECT_DOUBLE_EQ(sensor_figures(t, f, 0.004, 0.020, 0.048, cfg).peak_normal_force_n, 30.0);
+  // Past the end of the run all three losses count.
+  EXPECT_EQ(sensor_figures(t, f, 0.0, 1.0, 1.0, cfg).bounces, 3);
+}
+
+// The truth sees an 800 N impact between two sensor samples and a 0.1 ms
+// separation the samples miss; the summary keeps both views.
+TEST(PagillaMetrics, TheSummaryKeepsTheTruthAndWhatTheSensorShows) {
+  std::ofstream c(path_of("ctl_s.csv"));
+  c << "k,t_s,phase,segment,f_n_n,e_t_m,e_n_m,tau1_nm,tau2_nm,p1_hat,p2_hat,p3_hat,xi_hat\n";
+  std::ofstream t(path_of("truth_s.csv"));
+  t << "t_s,contact_normal_force_n,penetration_m\n";
+  for (int k = 0; k < 500; ++k) {
+    const double ts = 0.004 * k;
+    const std::string phase = ts < 0.4 ? "free" : ts <= 1.8 ? "constrained" : "free";
+    const double sensed = ts < 0.4 ? 0.0 : ts <= 1.8 ? (k == 101 ? 46.0 : 45.0) : 0.0;
+    c << k << "," << ts << "," << phase << ",feed_ab," << sensed << ",0,0,0,0,1,0.1,0.1,0\n";
+    // Truth at 1 ms: the impact at 0.4005 s, a 20 µm lift-off at 0.6 s for 1 ms.
+    for (int j = 0; j < 4; ++j) {
+      const double tt = ts + 0.001 * j;
+      double fn = sensed, pen = sensed > 0 ? 4e-7 : -1e-3;
+      if (k == 100 && j == 1) fn = 800.0;
+      if (k == 150 && j == 2) fn = 0.0, pen = -2e-5;
+      t << tt << "," << fn << "," << pen << "\n";
+    }
+  }
+  c.close();
+  t.close();
+  MeasureConfig cfg;
+  cfg.f_nd_n = 45.0;
+  const auto s = compute_summary(CsvTable::read(path_of("ctl_s.csv")), CsvTable::read(path_of("truth_s.csv")),
+                                 std::nullopt, cfg);
+  EXPECT_DOUBLE_EQ(s.peak_normal_force_n, 800.0);
+  EXPECT_EQ(s.bounces, 1);
+  EXPECT_DOUBLE_EQ(s.peak_sensor_normal_force_n, 46.0);
+  EXPECT_DOUBLE_EQ(s.peak_measured_normal_force_n, 46.0);
+  EXPECT_EQ(s.bounces_sensor, 0);
+  const std::string json = s.to_json();
+  EXPECT_NE(json.find("\"peak_sensor_normal_force_n\": 46"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"bounces_sensor\": 0"), std::string::npos) << json;
+}
+
 }  // namespace

@@ -59,5 +59,37 @@ TEST(PaperTables, SettingsBeyondThePapersGridAreNamedInTheHeading) {
   EXPECT_EQ(read(plain + "/table1.md").find("beyond the defaults"), std::string::npos);
 }
 
+// The tables compare the sensor's figures with the paper, and say so; the
+// plant's truth follows for reference.
+TEST(PaperTables, TheSensorsFiguresAreComparedWithThePaperAndTheTruthFollows) {
+  const std::string dir = out_dir("sensor");
+  write_pagilla_tables(
+      {cell("0.005", "direct",
+            {{"peak_sensor_normal_force_n", "46.2"}, {"bounces_sensor", "0"}, {"peak_normal_force_n", "848.4"},
+             {"bounces", "2"}}),
+       cell("0.005", "transition",
+            {{"peak_sensor_normal_force_n", "47.9"}, {"bounces_sensor", "1"}, {"peak_normal_force_n", "390.9"},
+             {"bounces", "1"}})},
+      dir);
+  const std::string t1 = read(dir + "/table1.md"), t2 = read(dir + "/table2.md");
+  EXPECT_NE(t1.find("# Table 1: peak normal force [N], as the sensor shows it"), std::string::npos) << t1;
+  EXPECT_NE(t1.find("ours are what the F/T sensor shows: `peak_sensor_normal_force_n`"), std::string::npos) << t1;
+  // ζ = 5 mm, v = 0.07 normal: ours (sensor), then the paper's 282.8 / 67.9.
+  const auto sensor_row = t1.find("| 5.0 | **not run / not run** (293.8 / 101.3) | **46.2 / 47.9** (282.8 / 67.9) |");
+  const auto truth_head = t1.find("## Ground truth (plant), for reference");
+  const auto truth_row = t1.find("**848.4 / 390.9** (282.8 / 67.9)");
+  ASSERT_NE(sensor_row, std::string::npos) << t1;
+  ASSERT_NE(truth_head, std::string::npos) << t1;
+  ASSERT_NE(truth_row, std::string::npos) << t1;
+  EXPECT_LT(sensor_row, truth_head);
+  EXPECT_LT(truth_head, truth_row);
+  // The sensor shows transition control no lower here: named as a difference.
+  EXPECT_NE(t1.find("transition control does not lower peak_sensor_normal_force_n here (46.2 vs 47.9)"),
+            std::string::npos)
+      << t1;
+  EXPECT_NE(t2.find("| 5.0 | **not run / not run** (4-15 / 1) | **0 / 1** (4 / 0) |"), std::string::npos) << t2;
+  EXPECT_NE(t2.find("**2 / 1** (4 / 0)"), std::string::npos) << t2;
+}
+
 }  // namespace
 }  // namespace hil::runner
