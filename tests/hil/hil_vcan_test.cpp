@@ -202,13 +202,17 @@ TEST(HilRun, LoopbackAndVcanLockstepRunsAgree) {
               number(jl, "wall_s"), number(jv, "sim_s"));
 }
 
-TEST(HilRun, FinishingMode2ConvergesXi) {
+// The paper's finishing run: its constant grinding coefficient (ξ̂ = the
+// scenario's ξ = 1.5, not adapted). Measured in process on 2026-12-21:
+// f_n 15.00 N, RMS error 0.12 N.
+TEST(HilRun, FinishingMode2HoldsTheForceWithThePapersConstantXi) {
   const auto out = out_dir("mode2");
   const auto r = run(hil_run(kSrc + "/hil/scenarios/finishing_mode2.toml", "vcan2", out));
   ASSERT_EQ(r.status, 0) << r.output;
   const auto json = read_file(out / "summary.json");
   EXPECT_NEAR(number(json, "force_mean_n"), 15.0, 2.0) << json;
-  EXPECT_NEAR(number(json, "xi_estimate"), 1.5, 0.3) << json;
+  EXPECT_LT(number(json, "force_rms_error_n"), 0.5) << json;
+  EXPECT_EQ(number(json, "xi_estimate"), 1.5) << json;
   EXPECT_GT(number(json, "removed_volume_m3"), 0.0) << json;
 }
 
