@@ -23,8 +23,10 @@ void read_control_model(const toml::table& root, const std::string& source, hil:
   c.trajectory.surface_y_m = workpiece.number("surface_y_m", c.trajectory.surface_y_m);
 }
 
-void read_trajectory(const toml::table& root, const std::string& source, hil::control::TrajectoryParams& t) {
+void read_trajectory(const toml::table& root, const std::string& source, hil::control::ControllerConfig& c) {
+  hil::control::TrajectoryParams& t = c.trajectory;
   Section traj(root, "trajectory", source, true);
+  c.free_motion_laps = static_cast<int>(traj.integer("free_motion_laps", c.free_motion_laps, 0, 100));
   t.home_C_m = traj.vector<2>("home_m", t.home_C_m);
   t.start_A_x_m = traj.number("start_x_m", t.start_A_x_m);
   t.standoff_D_m = traj.number("standoff_m", t.standoff_D_m);
@@ -47,6 +49,7 @@ void read_gains(const Section& ctl, hil::control::ControllerConfig& c) {
   c.free_motion.F_v = c.transition.F_v = c.constrained.F_v = F_v.asDiagonal();
   c.free_motion.Lambda_p = c.constrained.Lambda_p = Lambda_p.asDiagonal();
   c.free_motion.Gamma = ctl.vector<3>("gamma", c.free_motion.Gamma.diagonal()).asDiagonal();
+  c.free_motion.Gamma_is_rate = ctl.boolean("gamma_is_rate", c.free_motion.Gamma_is_rate);
   c.free_motion.beta_0 = ctl.vector<3>("p_hat0_kgm2", c.free_motion.beta_0);
   c.free_motion.adapt = ctl.boolean("adapt_parameters", c.free_motion.adapt);
   c.transition.lambda_in = ctl.number("lambda_in_nm", c.transition.lambda_in);
@@ -54,11 +57,27 @@ void read_gains(const Section& ctl, hil::control::ControllerConfig& c) {
   c.transition.sgn_boundary_rad_s = ctl.number("sgn_boundary_rad_s", c.transition.sgn_boundary_rad_s);
   c.constrained.beta_f = ctl.number("beta_f", c.constrained.beta_f);
   c.constrained.f_nd_n = ctl.number("f_nd_n", c.constrained.f_nd_n);
-  c.f_nd_ramp_s = ctl.number("f_nd_ramp_s", c.f_nd_ramp_s);
+  if (ctl.has("f_nd_ramp_s")) c.f_nd_ramp_s = ctl.non_negative("f_nd_ramp_s", 0.0);  // unset: the strategy's
   c.constrained.Gamma_f = ctl.number("gamma_f", c.constrained.Gamma_f);
-  c.constrained.xi_hat_0 = ctl.number("xi_hat0", c.constrained.xi_hat_0);
+  c.constrained.xi_hat_0 = ctl.number("xi_hat0", c.constrained.xi_hat_0);  // default: process.xi (read_known_xi)
   c.constrained.adapt_xi = ctl.boolean("adapt_xi", c.constrained.adapt_xi);
   c.torque_limit_nm = ctl.vector<2>("torque_limit_nm", c.torque_limit_nm);
+}
+
+// The grinding coefficient ξ the controller knows, as the paper's did (a
+// constant, Sec. 5.2 and 6): the scenario's process.xi, the default of
+// controller.xi_hat0 (0 without a grinding process). A grinding process
+// without process.xi (the plant's default then) and without xi_hat0 is
+// refused, so the two cannot disagree silently.
+void read_known_xi(const toml::table& root, const std::string& source, const Section& ctl,
+                   hil::control::ControllerConfig& c) {
+  Section process(root, "process", source, false);
+  if (process.has("xi")) {
+    c.constrained.xi_hat_0 = process.number("xi", c.constrained.xi_hat_0);
+  } else if (process.text("model", "", {}) == "grinding" && !ctl.has("xi_hat0")) {
+    process.fail("xi", "give the grinding coefficient: the controller takes it as its constant xi_hat "
+                       "(or set controller.xi_hat0)");
+  }
 }
 
 void read_supervisor(const Section& ctl, hil::control::ControllerConfig& c) {
@@ -86,8 +105,9 @@ hil::control::PagillaLawConfig read_pagilla_law_config(const toml::table& root, 
                                                        const ConfigSection& ctl) {
   hil::control::PagillaLawConfig p;
   read_control_model(root, source, p);
-  read_trajectory(root, source, p.controller.trajectory);
+  read_trajectory(root, source, p.controller);
   read_supervisor(ctl, p.controller);
+  read_known_xi(root, source, ctl, p.controller);
   read_gains(ctl, p.controller);
   return p;
 }

@@ -281,7 +281,35 @@ double chamfer_width(std::span<const double> initial_height_m, std::span<const d
   return n ? sum / static_cast<double>(n) : 0.0;
 }
 
+SensorFigures sensor_figures(std::span<const double> t_s, std::span<const double> f_n_n, double from_s, double to_s,
+                             double bounce_end_s, const MeasureConfig& cfg) {
+  SensorFigures f;
+  f.peak_normal_force_n = peak_in_window(t_s, f_n_n, from_s, to_s);
+  f.bounces = count_bounces(detect_contacts(t_s, f_n_n, {}, cfg).loss_times_s, bounce_end_s);
+  return f;
+}
+
+std::array<double, 3> p_hat_at_a(std::span<const std::string> segment,
+                                 const std::array<std::span<const double>, 3>& p_hat) {
+  std::size_t rows = segment.size();
+  for (const auto& c : p_hat) rows = std::min(rows, c.size());
+  if (rows == 0) return {0.0, 0.0, 0.0};
+  std::size_t k = rows - 1;
+  for (std::size_t i = 0; i < rows; ++i)
+    if (segment[i] == "feed_ab") {
+      k = i;
+      break;
+    }
+  return {p_hat[0][k], p_hat[1][k], p_hat[2][k]};
+}
+
 namespace {
+
+/// Pagilla's p̂ at A (p_hat_at_a()), when the log has the segment and p̂ columns.
+void add_p_hat_at_a(const CsvTable& ctl, Summary& s) {
+  if (!(ctl.has("segment") && ctl.has("p1_hat") && ctl.has("p2_hat") && ctl.has("p3_hat"))) return;
+  s.p_hat_at_a = p_hat_at_a(ctl.text("segment"), {ctl.numbers("p1_hat"), ctl.numbers("p2_hat"), ctl.numbers("p3_hat")});
+}
 
 /// Largest |τ| per joint, final ξ̂ and p̂, overruns and the longest compute.
 void add_controller_totals(const CsvTable& ctl, Summary& s) {
@@ -379,6 +407,13 @@ Summary compute_summary(const CsvTable& ctl, const CsvTable& truth,
   }
   s.bounces = count_bounces(contacts.loss_times_s,
                             phases.constrained_end_s >= 0 ? phases.constrained_end_s : s.sim_s);
+  if (contacts.first_contact_s >= 0) {
+    const SensorFigures sensor =
+        sensor_figures(t, fn, contacts.first_contact_s, impact_window_end_s(phases, contacts.first_contact_s, cfg),
+                       phases.constrained_end_s >= 0 ? phases.constrained_end_s : s.sim_s, cfg);
+    s.peak_sensor_normal_force_n = sensor.peak_normal_force_n;
+    s.bounces_sensor = sensor.bounces;
+  }
 
   if (phases.constrained_start_s >= 0) {
     const SteadyStatistics st = steady_statistics(t, phase, fn, ctl.numbers(kEt), ctl.numbers(kEn),
@@ -395,6 +430,7 @@ Summary compute_summary(const CsvTable& ctl, const CsvTable& truth,
   if (phases.constrained_start_s >= 0)
     add_cut_split(ctl, truth, phase, steady_window(phases, cfg), s);
   add_controller_totals(ctl, s);
+  add_p_hat_at_a(ctl, s);
   if (profile && profile->rows() > 0) add_profile(*profile, s);
   return s;
 }
@@ -409,7 +445,9 @@ std::string Summary::to_json() const {
   o << "  \"first_contact_s\": " << num(first_contact_s) << ",\n";
   o << "  \"peak_normal_force_n\": " << num(peak_normal_force_n) << ",\n";
   o << "  \"peak_measured_normal_force_n\": " << num(peak_measured_normal_force_n) << ",\n";
+  o << "  \"peak_sensor_normal_force_n\": " << num(peak_sensor_normal_force_n) << ",\n";
   o << "  \"bounces\": " << bounces << ",\n";
+  o << "  \"bounces_sensor\": " << bounces_sensor << ",\n";
   o << "  \"force_rms_error_n\": " << num(force_rms_error_n) << ",\n";
   o << "  \"force_mean_n\": " << num(force_mean_n) << ",\n";
   o << "  \"force_std_n\": " << num(force_std_n) << ",\n";
@@ -419,6 +457,7 @@ std::string Summary::to_json() const {
   o << "  \"torque_limit_nm\": " << num_list(torque_limit_nm) << ",\n";
   o << "  \"xi_estimate\": " << num(xi_estimate) << ",\n";
   o << "  \"p_hat_final\": [" << num(p_hat_final[0]) << ", " << num(p_hat_final[1]) << ", " << num(p_hat_final[2]) << "],\n";
+  o << "  \"p_hat_at_a\": [" << num(p_hat_at_a[0]) << ", " << num(p_hat_at_a[1]) << ", " << num(p_hat_at_a[2]) << "],\n";
   o << "  \"removed_volume_m3\": " << num(removed_volume_m3) << ",\n";
   o << "  \"profile_max_deviation_m\": " << num(profile_max_deviation_m) << ",\n";
   o << "  \"profile_rms_deviation_m\": " << num(profile_rms_deviation_m) << ",\n";
