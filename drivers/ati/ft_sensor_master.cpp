@@ -218,6 +218,11 @@ bool FtSensorMaster::request() {
   if (state_ != State::kIdle && !config_.streaming) missing();
   ++counters_.requests;
   if (config_.streaming) {
+    // Results queued now answer earlier SYNCs (a reply that came after its
+    // cycle, or the bring-up's SYNCs): taking one for this SYNC's sample
+    // would run the caller a cycle behind.
+    counters_.stale_results += queue_size_;
+    queue_size_ = 0;
     if (state_ == State::kIdle) state_ = State::kWaitFirst;
     return true;
   }

@@ -8,7 +8,10 @@
 //
 // Cycle (never throws, no clock, no allocation):
 //   request()        after SYNC k: sends READ_SG (streaming mode: sends
-//                    nothing, only arms the wait for the unasked replies)
+//                    nothing, only arms the wait for the unasked replies,
+//                    and drops the results still queued: the caller has
+//                    handled every frame received before it sent SYNC k, so
+//                    they answer earlier SYNCs and are not sample k)
 //   handle(frame)    feed every received frame; collects opcode 0x0 then 0x1.
 //                    After a late reply it resynchronises by itself: a 0x1
 //                    with no 0x0 before it is a stale tail (dropped), a new
@@ -91,6 +94,7 @@ struct FtSensorMasterCounters {
   std::uint64_t unexpected = 0;      ///< well-formed replies nobody waited for (late, duplicate, other opcodes)
   can::SendCounters request_sends;   ///< READ_SG requests sent / failed, last failure's status
   std::uint64_t dropped_results = 0; ///< results overwritten because poll_result() was not called
+  std::uint64_t stale_results = 0;   ///< streaming: results of earlier SYNCs still queued at request(), dropped
 };
 
 class FtSensorMaster {

@@ -183,6 +183,33 @@ TEST(LoopbackRun, TheElasticCellCutsTheBeadDownToOneMillimetre) {
   EXPECT_NE(bus.find(" 382#"), std::string::npos);
 }
 
+// The lab's cell (hil/scenarios/elastic_ic_lab.toml: 1 ms, CAN FD, the
+// sensor streaming, the delay prediction), its first 5 cm of bead run in
+// lockstep: it cuts inside the limits (the remaining height of a pass
+// stopped on the bead is not the cell's: the full pass is in
+// docs/results/barasuol.md), leaves no static error, and its
+// steady cycle is the bits docs/bus.md counts for it: SYNC 55, per drive
+// a 16-byte FD TPDO1 72.6, TPDO2 48.6 (every SYNC in lockstep) and RPDO1
+// 48.6, the sensor's two classic replies 135 + 115, and no READ_SG
+// request: 644.6 bits, 64 % of a 1 ms period at 1 Mbit/s.
+TEST(LoopbackRun, TheLabElasticCellRunsAtOneMillisecondOnCanFd) {
+  spdlog::set_level(spdlog::level::warn);
+  const auto out = out_dir("elastic_lab_short");
+  RunOptions opt = loopback_run(out);
+  opt.scenario_path = std::string(HIL_SOURCE_DIR) + "/hil/scenarios/elastic_ic_lab.toml";
+  opt.pacing = "lockstep";
+  opt.overrides = {"trajectory.path_end_m=[0.20, 0.0]"};
+  ASSERT_EQ(run_scenario(opt), 0) << read_file(out / "controller.log");
+  const std::string json = read_file(out / "summary.json");
+  EXPECT_GT(number(json, "removed_volume_m3"), 0.0) << json;
+  EXPECT_EQ(number(json, "saturated_cycles"), 0) << json;
+  EXPECT_LT(number(json, "static_position_error_m"), 1e-5) << json;
+  EXPECT_NEAR(number(json, "bits_per_cycle_median"), 55 + 2 * (72.6 + 48.6 + 48.6) + 135 + 115, 0.05) << json;
+  const std::string bus = read_file(out / "bus.log");
+  EXPECT_NE(bus.find(" 181##1"), std::string::npos);
+  EXPECT_EQ(bus.find(" 381#"), std::string::npos);
+}
+
 // CAN FD (devices.can_fd) changes the bus, not the physics: the elastic
 // cell's shortened pass (the first 5 cm of the bead) on FD has the classic
 // run's truth.csv and summary (wall time and the bus load aside), and its

@@ -91,6 +91,7 @@ const std::string kCommitted = HIL_SOURCE_DIR "/tools/cell.dbc";
 const std::string kAtiDbc = HIL_SOURCE_DIR "/drivers/ati/ft_sensor.dbc";
 const std::string kFivebar = HIL_SOURCE_DIR "/tools/fivebar.dbc";
 const std::string kElastic = HIL_SOURCE_DIR "/tools/elastic.dbc";
+const std::string kElasticFd = HIL_SOURCE_DIR "/tools/elastic_fd.dbc";
 
 /// The five-bar cell's bus (drivers/cell/robot_devices.cpp: drives 1 and 2
 /// rated 2.0 / 3.9 N·m, 102400 counts/rev, the CiA 401 module at node 3).
@@ -415,13 +416,12 @@ TEST(ElasticDbc, EachDriveHasItsTpdo3WithTheLoadSideEncoder) {
   EXPECT_EQ(pagilla.count(cob::tpdo(3, 1)), 0u);
 }
 
-// Frames an emulated drive of the elastic cell sends (hil::cia402's drive
-// with the device list's parameters, as the plant builds it): its TPDO1 and
-// TPDO3 after one SYNC in NMT Operational, decoded through the DBC's
-// signal layout, give back the motor and link angles it was fed (to one
-// count).
-TEST(ElasticDbc, ADrivesTpdo1AndTpdo3FramesDecodeToItsAngles) {
-  const auto db = parse_dbc(read_file(kElastic));
+// The frames an emulated drive of the elastic cell (node 2, hil::cia402's
+// drive with the device list's parameters, as the plant builds it) sends
+// after one SYNC in NMT Operational, fed these motor and link angles.
+constexpr double kThetaRad = 100.0 * 0.734, kThetaDotRadS = -3.2, kQLoadRad = 0.7331, kQdLoadRadS = -0.032;
+
+std::map<std::uint32_t, hil::can::CanFrame> elastic_drive_frames(bool can_fd) {
   const auto& spec = hil::cell::robot_devices("elastic2link").drives.at(1);
   hil::cia402::DriveParameters p;  // as plant/plant_host.cpp's drive_parameters()
   p.node_id = spec.node_id;
@@ -429,13 +429,13 @@ TEST(ElasticDbc, ADrivesTpdo1AndTpdo3FramesDecodeToItsAngles) {
   p.encoder_increments = static_cast<std::uint32_t>(std::lround(spec.counts_per_rev));
   p.load_encoder_increments = static_cast<std::uint32_t>(std::lround(spec.load_counts_per_rev));
   p.communication_cycle_period_us = 500;
-  auto net = hil::can::LoopbackNetwork::create("elastic-dbc");
+  p.can_fd = can_fd;
+  auto net = hil::can::LoopbackNetwork::create(can_fd ? "elastic-fd-dbc" : "elastic-dbc");
   auto master = net->endpoint(), drive_bus = net->endpoint();
   hil::cia402::Cia402Drive drive(*drive_bus, p);
-  const double theta_rad = 100.0 * 0.734, theta_dot_rad_s = -3.2, q_load_rad = 0.7331, qd_load_rad_s = -0.032;
   drive.set_cycle_callback([&](hil::cia402::Cia402Drive& d, const hil::canopen::SyncEvent&) {
-    d.set_feedback(theta_rad, theta_dot_rad_s, 0.0);
-    d.set_load_feedback(q_load_rad, qd_load_rad_s);
+    d.set_feedback(kThetaRad, kThetaDotRadS, 0.0);
+    d.set_load_feedback(kQLoadRad, kQdLoadRadS);
   });
   std::uint64_t t_us = 1'000'000;
   drive.start(t_us);
@@ -451,19 +451,93 @@ TEST(ElasticDbc, ADrivesTpdo1AndTpdo3FramesDecodeToItsAngles) {
   deliver();
   std::map<std::uint32_t, hil::can::CanFrame> sent;
   while (auto f = master->receive_frame(std::chrono::microseconds(0))) sent[f->frame.id] = f->frame;
+  return sent;
+}
+
+// The drive's TPDO1 and TPDO3, decoded through the DBC's signal layout,
+// give back the motor and link angles it was fed (to one count).
+TEST(ElasticDbc, ADrivesTpdo1AndTpdo3FramesDecodeToItsAngles) {
+  const auto db = parse_dbc(read_file(kElastic));
+  auto sent = elastic_drive_frames(false);
   ASSERT_TRUE(sent.count(cob::tpdo(1, 2))) << "no TPDO1 from node 2";
   ASSERT_TRUE(sent.count(cob::tpdo(3, 2))) << "no TPDO3 from node 2";
   const auto& t1 = db.at(cob::tpdo(1, 2));
   const auto& t3 = db.at(cob::tpdo(3, 2));
   EXPECT_EQ(sent[cob::tpdo(3, 2)].length, t3.dlc);
   const double motor_count = 2.0 * std::numbers::pi / 131072.0, load_count = 2.0 * std::numbers::pi / 1048576.0;
-  EXPECT_NEAR(decode_signal(t1.signals.at("PositionActual"), sent[cob::tpdo(1, 2)].payload()), theta_rad, motor_count);
-  EXPECT_NEAR(decode_signal(t1.signals.at("VelocityActual"), sent[cob::tpdo(1, 2)].payload()), theta_dot_rad_s,
+  EXPECT_NEAR(decode_signal(t1.signals.at("PositionActual"), sent[cob::tpdo(1, 2)].payload()), kThetaRad, motor_count);
+  EXPECT_NEAR(decode_signal(t1.signals.at("VelocityActual"), sent[cob::tpdo(1, 2)].payload()), kThetaDotRadS,
               motor_count);
-  EXPECT_NEAR(decode_signal(t3.signals.at("LoadPositionActual"), sent[cob::tpdo(3, 2)].payload()), q_load_rad,
+  EXPECT_NEAR(decode_signal(t3.signals.at("LoadPositionActual"), sent[cob::tpdo(3, 2)].payload()), kQLoadRad,
               load_count);
-  EXPECT_NEAR(decode_signal(t3.signals.at("LoadVelocityActual"), sent[cob::tpdo(3, 2)].payload()), qd_load_rad_s,
+  EXPECT_NEAR(decode_signal(t3.signals.at("LoadVelocityActual"), sent[cob::tpdo(3, 2)].payload()), kQdLoadRadS,
               load_count);
+}
+
+// ---- tools/elastic_fd.dbc: the elastic cell on CAN FD (devices.can_fd)
+
+hil::tools::CellBus elastic_fd_bus() {
+  auto bus = elastic_bus();
+  bus.can_fd = true;
+  return bus;
+}
+
+TEST(ElasticFdDbc, CommittedFileEqualsGeneratedText) {
+  const std::string committed = read_file(kElasticFd);
+  ASSERT_FALSE(committed.empty()) << kElasticFd << " is missing";
+  const std::string generated = hil::tools::generate_cell_dbc(elastic_fd_bus(), read_file(kAtiDbc));
+  if (committed != generated) std::ofstream("elastic_fd.dbc.generated") << generated;
+  EXPECT_TRUE(committed == generated)
+      << "tools/elastic_fd.dbc is out of date (written: elastic_fd.dbc.generated in the test directory); regenerate "
+         "with `build/bin/can-decode --dbc --fd --nodes 1,2 --rated-torque-nm 1.3,1.3 --counts-per-rev 131072 "
+         "--load-counts-per-rev 1048576 > tools/elastic_fd.dbc`";
+}
+
+// docs/bus.md, "CAN FD PDOs": TPDO1 {0x6064, 0x606C, 0x60E4:01, 0x60E5:01}
+// in 16 bytes at bit offsets 0, 32, 64, 96; no TPDO3; every PDO of the
+// drives marked StandardCAN_FD (VFrameFormat 14), nothing else.
+TEST(ElasticFdDbc, BothEncodersAreInOneSixteenByteFdTpdo1) {
+  const std::string text = read_file(kElasticFd);
+  const auto db = parse_dbc(text);
+  const double load_rad_per_count = 2.0 * std::numbers::pi / 1048576.0;
+  for (std::uint32_t n : {1u, 2u}) {
+    ASSERT_TRUE(db.count(0x180 + n));
+    const auto& t1 = db.at(0x180 + n);
+    EXPECT_EQ(t1.dlc, 16u);
+    ASSERT_EQ(t1.signals.size(), 4u);
+    EXPECT_EQ(t1.signals.at("PositionActual").start, 0u);
+    EXPECT_EQ(t1.signals.at("VelocityActual").start, 32u);
+    EXPECT_EQ(t1.signals.at("LoadPositionActual").start, 64u);
+    EXPECT_EQ(t1.signals.at("LoadVelocityActual").start, 96u);
+    EXPECT_NEAR(t1.signals.at("LoadPositionActual").scale, load_rad_per_count, 1e-18);
+    EXPECT_EQ(db.count(0x380 + n), 0u) << "TPDO3 of node " << n << " on CAN FD";
+    for (std::uint32_t id : {0x180 + n, 0x200 + n, 0x280 + n})
+      EXPECT_NE(text.find("BA_ \"VFrameFormat\" BO_ " + std::to_string(id) + " 14;"), std::string::npos)
+          << "PDO " << std::hex << id << " is not marked CAN FD";
+  }
+  for (std::uint32_t id : {0x000u, 0x080u, 0x010u, 0x011u, 0x581u, 0x601u, 0x701u, 0x081u})
+    EXPECT_EQ(text.find("BA_ \"VFrameFormat\" BO_ " + std::to_string(id) + " "), std::string::npos)
+        << "non-PDO frame " << std::hex << id << " marked CAN FD";
+  EXPECT_EQ(db.size(), 17u + 16u);
+  // The classic files define no FD attribute.
+  EXPECT_EQ(read_file(kElastic).find("VFrameFormat"), std::string::npos);
+  EXPECT_EQ(read_file(kCommitted).find("VFrameFormat"), std::string::npos);
+}
+
+TEST(ElasticFdDbc, AnFdDrivesTpdo1DecodesToBothEncodersAngles) {
+  const auto db = parse_dbc(read_file(kElasticFd));
+  auto sent = elastic_drive_frames(true);
+  ASSERT_TRUE(sent.count(cob::tpdo(1, 2))) << "no TPDO1 from node 2";
+  EXPECT_EQ(sent.count(cob::tpdo(3, 2)), 0u);
+  const auto& frame = sent[cob::tpdo(1, 2)];
+  EXPECT_TRUE(frame.fd);
+  const auto& t1 = db.at(cob::tpdo(1, 2));
+  EXPECT_EQ(frame.length, t1.dlc);
+  const double motor_count = 2.0 * std::numbers::pi / 131072.0, load_count = 2.0 * std::numbers::pi / 1048576.0;
+  EXPECT_NEAR(decode_signal(t1.signals.at("PositionActual"), frame.payload()), kThetaRad, motor_count);
+  EXPECT_NEAR(decode_signal(t1.signals.at("VelocityActual"), frame.payload()), kThetaDotRadS, motor_count);
+  EXPECT_NEAR(decode_signal(t1.signals.at("LoadPositionActual"), frame.payload()), kQLoadRad, load_count);
+  EXPECT_NEAR(decode_signal(t1.signals.at("LoadVelocityActual"), frame.payload()), kQdLoadRadS, load_count);
 }
 
 }  // namespace

@@ -40,6 +40,10 @@ struct CellBus {
   /// Increments per revolution of the drives' load-side encoders (TPDO3
   /// {0x60E4:01, 0x60E5:01}, `--load-counts-per-rev`); 0: shown in counts only.
   std::uint32_t load_counts_per_rev = 0;
+  /// The drives' PDOs are CAN FD frames with BRS (CiA 1301, `--fd`): a drive
+  /// with a load-side encoder then reports both encoders in one 16-byte
+  /// TPDO1 (hil::cia402::default_tpdo1_fd_load_mapping) and has no TPDO3.
+  bool can_fd = false;
   std::uint8_t master_node_id = 0x7F;  ///< produces SYNC and heartbeat 0x77F
   std::uint8_t sensor_base = 0x01;     ///< ATI base: sensor IDs (base << 4) | 0x0..0xF
   /// Node ID of a CiA 401 analogue input module (drivers/cia401), if the

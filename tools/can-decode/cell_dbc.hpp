@@ -21,6 +21,10 @@
 // motor counts/rev, load-side encoders of 2^20 counts/rev in TPDO3; the ATI
 // sensor at base 0x01), `can-decode --dbc --nodes 1,2 --rated-torque-nm
 // 1.3,1.3 --counts-per-rev 131072 --load-counts-per-rev 1048576 > tools/elastic.dbc`.
+// tools/elastic_fd.dbc: the same cell on CAN FD (devices.can_fd, the lab's
+// 1 ms layout, docs/bus.md): every PDO an FD frame with BRS (attributes
+// VFrameFormat = StandardCAN_FD, CANFD_BRS), both encoders in one 16-byte
+// TPDO1, no TPDO3; the same command with `--fd`.
 #pragma once
 
 #include <string>

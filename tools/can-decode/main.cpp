@@ -30,7 +30,9 @@ int main(int argc, char** argv) {
       "  can-decode --dbc --no-ati --cia401-node 3 --nodes 1,2 --rated-torque-nm 2.0,3.9 --counts-per-rev 102400 "
       "> tools/fivebar.dbc\n"
       "  can-decode --dbc --nodes 1,2 --rated-torque-nm 1.3,1.3 --counts-per-rev 131072 --load-counts-per-rev "
-      "1048576 > tools/elastic.dbc"};
+      "1048576 > tools/elastic.dbc\n"
+      "  can-decode --dbc --fd --nodes 1,2 --rated-torque-nm 1.3,1.3 --counts-per-rev 131072 --load-counts-per-rev "
+      "1048576 > tools/elastic_fd.dbc"};
   std::string input = "-";
   std::string base_text = "0x01";
   std::string nodes_text = "1,2";
@@ -84,6 +86,10 @@ int main(int argc, char** argv) {
   app.add_flag("--dbc", dbc,
                "print the cell's DBC file (generated from the code's constants and --nodes/--rated-torque-nm/"
                "--counts-per-rev/--load-counts-per-rev/--base) and exit; tools/cell.dbc is the default output");
+  bool can_fd = false;
+  app.add_flag("--fd", can_fd,
+               "with --dbc: the drives' PDOs as CAN FD frames with BRS (devices.can_fd); with --load-counts-per-rev "
+               "both encoders in one 16-byte TPDO1 and no TPDO3 (tools/elastic_fd.dbc)");
   bool no_ati = false;
   app.add_flag("--no-ati", no_ati,
                "with --dbc: leave out the ATI F/T sensor's messages (a cell without it, e.g. the five-bar: "
@@ -95,6 +101,7 @@ int main(int argc, char** argv) {
     const auto base = static_cast<std::uint8_t>(hil::tools::parse_unsigned(base_text, 0x7F, "--base"));
     hil::tools::CellBus bus = hil::tools::make_cell_bus(nodes_text, torques_text, counts_per_rev, base);
     bus.load_counts_per_rev = load_counts_per_rev;
+    bus.can_fd = can_fd;
     if (!cia401_text.empty()) {
       bus.cia401_node = static_cast<std::uint8_t>(hil::tools::parse_unsigned(cia401_text, 127, "--cia401-node"));
       bus.validate();

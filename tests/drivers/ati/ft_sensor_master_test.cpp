@@ -355,6 +355,31 @@ TEST(AtiFtSensorMaster, StreamingLostSecondFrameRecoversOnNextSample) {
   EXPECT_EQ(s->status, SampleStatus::kOk);
 }
 
+// A streamed reply that arrived before request() (the bus handled before
+// SYNC k was sent) answers an earlier SYNC: it is not sample k, which is
+// the one after request(). Two such replies queued, then SYNC k's.
+TEST(AtiFtSensorMaster, StreamingDropsResultsOfEarlierSyncsAtRequest) {
+  auto mc = quick();
+  mc.streaming = true;
+  Bench b({}, mc);
+  b.start();
+  const auto old1 = encode_sg_reply(0x01, 0, Gauges{1, 1, 1, 1, 1, 1});
+  const auto old2 = encode_sg_reply(0x01, 0, Gauges{2, 2, 2, 2, 2, 2});
+  for (const auto* f : {&old1, &old2}) {
+    b.master.handle((*f)[0]);
+    b.master.handle((*f)[1]);
+  }
+  b.master.request();  // SYNC k sent
+  EXPECT_FALSE(b.master.poll_result()) << "a reply of an earlier SYNC was taken for SYNC k's";
+  EXPECT_EQ(b.master.counters().stale_results, 2u);
+  const auto fresh = encode_sg_reply(0x01, 0, Gauges{7, 7, 7, 7, 7, 7});
+  b.master.handle(fresh[0]);
+  b.master.handle(fresh[1]);
+  auto s = b.master.poll_result();
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->gauges, (Gauges{7, 7, 7, 7, 7, 7}));
+}
+
 TEST(AtiFtSensorMaster, UnitsOtherThanSiAreConverted) {
   // A board calibrated in lbf / lbf-in: counts per unit 1e6, so C =
   // 1e6 · (lbf per count); the master must still report N and N·m.
