@@ -9,3 +9,5 @@ add_subdirectory(hil)
 add_subdirectory(vm)
 add_subdirectory(tools)
 add_subdirectory(include_hygiene)  # each target sees only what it links
+option(HIL_FUZZ "Build the fuzz targets of tests/fuzz as libFuzzer binaries (needs clang; see tools/fuzz)" OFF)
+add_subdirectory(fuzz)             # libFuzzer targets; their corpora replay as unit tests

@@ -1,5 +1,6 @@
 #include "drivers/can/candump_format.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <vector>
@@ -32,6 +33,17 @@ std::uint32_t parse_hex_id(std::string_view digits, std::string_view line) {
     id = id << 4 | static_cast<std::uint32_t>(v);
   }
   return id;
+}
+
+// The ID token of either form: 3 digits a standard ID (at most 0x7FF),
+// more an extended one (at most 0x1FFFFFFF), as candump prints them.
+void parse_frame_id(std::string_view digits, std::string_view line, CanFrame& f) {
+  f.id = parse_hex_id(digits, line);
+  f.extended = digits.size() > 3;
+  if (!f.extended && f.id > kMaxStandardId)
+    throw CandumpParseError("standard ID above 0x7FF in " + quoted(line));
+  if (f.extended && f.id > kMaxExtendedId)
+    throw CandumpParseError("extended ID above 0x1FFFFFFF in " + quoted(line));
 }
 
 // Hex bytes, optionally separated by '.', appended to `out`.
@@ -80,12 +92,7 @@ CanFrame parse_compact(std::string_view text) {
     throw CandumpParseError("no '#' in " + quoted(line) + " (expected e.g. 123#DEADBEEF)");
   const auto id_digits = text.substr(0, hash);
   CanFrame f;
-  f.id = parse_hex_id(id_digits, line);
-  f.extended = id_digits.size() > 3;
-  if (!f.extended && f.id > kMaxStandardId)
-    throw CandumpParseError("standard ID above 0x7FF in " + quoted(line));
-  if (f.extended && f.id > kMaxExtendedId)
-    throw CandumpParseError("extended ID above 0x1FFFFFFF in " + quoted(line));
+  parse_frame_id(id_digits, line, f);
   std::string_view rest = text.substr(hash + 1);
   std::vector<std::uint8_t> bytes;
   if (!rest.empty() && rest.front() == '#') {
@@ -177,15 +184,20 @@ LogEntry parse_screen_line(std::string_view line) {
                             " (expected 'IFACE ID [LEN] DATA...')");
   e.interface = std::string(tok[0]);
   CanFrame& f = e.frame;
-  f.id = parse_hex_id(tok[1], line);
-  f.extended = tok[1].size() > 3;
+  parse_frame_id(tok[1], line, f);
   const std::string len_text(tok[2].substr(1, tok[2].size() - 2));
-  const int length = std::atoi(len_text.c_str());
-  if (length < 0 || length > 64 || len_text.empty())
-    throw CandumpParseError("bad length '" + len_text + "' in " + quoted(line));
+  const bool digits = !len_text.empty() && len_text.size() <= 2 &&
+                      std::all_of(len_text.begin(), len_text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const int length = digits ? std::atoi(len_text.c_str()) : -1;
+  if (length < 0 || length > 64)
+    throw CandumpParseError("bad length '" + len_text + "' in " + quoted(line) + " (expected [0]..[8] or [12]..[64])");
   // candump prints FD lengths as two digits "[12]"; classic as "[8]".
   f.fd = len_text.size() == 2;
   if (tok.size() >= 5 && tok[3] == "remote" && tok[4] == "request") {
+    // A remote frame is classic CAN: DLC 0..8, printed as one digit.
+    if (f.fd || length > 8)
+      throw CandumpParseError("remote request with length [" + len_text + "] in " + quoted(line) +
+                              " (a remote frame is classic CAN, [0]..[8])");
     f.rtr = true;
     f.length = static_cast<std::uint8_t>(length);
     return e;

@@ -84,6 +84,31 @@ TEST(CandumpFormat, ParsesPlainCandumpOutput) {
   EXPECT_THROW(parse_screen_line("garbage"), CandumpParseError);
 }
 
+// Found by fuzz_candump (tests/fuzz/corpus/candump/crash-72d6dfcf...): a
+// two-character length made an FD remote frame, which CAN does not have
+// (ISO 11898-1: FD frames carry no RTR), and atoi took "[@0]" for 0.
+TEST(CandumpFormat, ScreenLinesWithAnImpossibleLengthAreRefused) {
+  EXPECT_THROW(parse_screen_line("  vcan0  7FF   [@0]  remote request"), CandumpParseError);
+  EXPECT_THROW(parse_screen_line("  vcan0  7FF  [12]  remote request"), CandumpParseError);
+  EXPECT_THROW(parse_screen_line("  vcan0  7FF   [9]  remote request"), CandumpParseError);
+  EXPECT_THROW(parse_screen_line("  vcan0  123   [4x]  DE AD BE EF"), CandumpParseError);
+  EXPECT_THROW(parse_screen_line("  vcan0  123   [-1]  "), CandumpParseError);
+  const auto e = parse_screen_line("  vcan0  7FF   [8]  remote request");
+  EXPECT_TRUE(e.frame.rtr);
+  EXPECT_EQ(e.frame.length, 8);
+  EXPECT_TRUE(e.frame.is_valid());
+}
+
+// Found by fuzz_candump (corpus crash-69b73b24-screen-id-above-7ff): the
+// screen form took a 3-digit ID above 0x7FF as a standard ID, which CAN
+// does not have (11 bits: 0x000..0x7FF).
+TEST(CandumpFormat, ScreenLinesWithAStandardIdAbove7ffAreRefused) {
+  EXPECT_THROW(parse_screen_line("  vcan0  832   [4]  DE AD BE EF"), CandumpParseError);
+  EXPECT_THROW(parse_screen_line("  vcan0  3FFFFFFF   [0]  "), CandumpParseError);
+  EXPECT_EQ(parse_screen_line("  vcan0  7FF   [0]  ").frame.id, 0x7FFu);
+  EXPECT_EQ(parse_screen_line("  vcan0  00000832   [0]  ").frame.id, 0x832u);
+}
+
 TEST(CandumpFormat, ParseAnyLineDispatches) {
   EXPECT_FALSE(parse_any_line("   ").has_value());
   EXPECT_FALSE(parse_any_line("# comment").has_value());
