@@ -19,7 +19,10 @@ cia402::DriveParameters drive_parameters(const PlantConfig& c, std::size_t j) {
   p.max_torque_permille = static_cast<std::uint16_t>(
       std::min(32767L, std::lround(1000.0 * spec.torque_limit_nm / spec.rated_torque_nm)));
   p.encoder_increments = static_cast<std::uint32_t>(std::lround(spec.counts_per_rev));
-  p.communication_cycle_period_us = static_cast<std::uint32_t>(std::lround(c.sim.period_s * 1e6));
+  // 0x1006 = 0 until a master writes it, as on a real drive: no SYNC
+  // supervision is assumed; meanwhile the cell integrates sim.period_s per
+  // SYNC (integrate_pending), never the wall-clock time between SYNCs.
+  p.communication_cycle_period_us = 0;
   p.producer_heartbeat_ms = 0;  // the master sets 0x1017
   if (spec.has_load_encoder()) p.load_encoder_increments = static_cast<std::uint32_t>(std::lround(spec.load_counts_per_rev));
   p.can_fd = c.devices.list.can_fd;

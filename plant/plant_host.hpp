@@ -18,7 +18,11 @@
 //      then sends TPDO k;
 //   3. the sensor handles the SYNC: it takes its sample (and streams it
 //      when streaming is on; a READ_SG after SYNC k is answered with it);
-//   4. the cell integrates [t_k, t_k + T] with τ, T = the drives' 0x1006.
+//   4. the cell integrates [t_k, t_k + T] with τ, T = the drives' 0x1006
+//      once a master wrote it (our controller does), else the configured
+//      plant period (pacing.period_s). The drives start with 0x1006 = 0, as
+//      real drives ship: a master that never writes it gets no SYNC
+//      supervision and the same deterministic physics at any SYNC spacing.
 // The physics never reads a clock. `t_us` / `now_us` arguments are only the
 // drives' safety supervision time base (heartbeat consumer, SYNC loss), which
 // the program takes from a wall clock and tests from a counter.

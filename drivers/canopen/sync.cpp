@@ -49,6 +49,7 @@ bool SyncConsumer::handle(const can::CanFrame& frame, std::uint64_t now_us) noex
     return true;
   }
   SyncEvent e{frame.length == 1 ? frame.data[0] : std::uint8_t{0}, now_us};
+  if (last_ && now_us > last_->time_us) e.since_previous_us = now_us - last_->time_us;
   last_ = e;
   lost_ = false;
   ++count_;

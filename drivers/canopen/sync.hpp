@@ -1,7 +1,9 @@
 // SYNC (CiA 301, 7.2.5): producer (COB-ID 0x1005, default 0x080; DLC 0, or
 // a 1-byte counter 1..overflow when 0x1019 > 1) and consumer, which also
 // reports the loss of the SYNC stream (no SYNC within a timeout, normally
-// N x 0x1006). Time is a parameter, never read from a clock.
+// N x 0x1006; none while 0x1006 = 0, as CANopenNode's CO_SYNC) and measures
+// the time that passed between two SYNCs (SyncEvent::since_previous_us).
+// Time is a parameter, never read from a clock.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +19,10 @@ namespace hil::canopen {
 struct SyncEvent {
   std::uint8_t counter = 0;  ///< 1..overflow, 0 if the SYNC has no counter
   std::uint64_t time_us = 0; ///< `now_us` given with the frame
+  /// Consumer side: `time_us` minus that of the previous SYNC this consumer
+  /// took, in the caller's time base [us]; 0 for the first SYNC after
+  /// construction or reset(), and in the events a SyncProducer returns.
+  std::uint64_t since_previous_us = 0;
 };
 
 /// Master side (or a SYNC-producing device).
@@ -80,7 +86,7 @@ class SyncConsumer {
   void set_loss_callback(LossCallback cb) { on_loss_ = std::move(cb); }
 
   /// Forget the stream (e.g. after NMT reset): loss monitoring restarts at
-  /// the next SYNC.
+  /// the next SYNC, whose since_previous_us is 0.
   void reset() noexcept;
 
   bool lost() const { return lost_; }

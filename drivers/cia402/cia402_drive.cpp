@@ -114,13 +114,19 @@ void Cia402Drive::process(std::uint64_t now_us) {
                 static_cast<std::uint8_t>(CommFaultReason::kSyncLoss));
   }
   if (psm_.state() == PowerState::kFaultReactionActive && now_us >= fault_reaction_start_us_ &&
-      now_us - fault_reaction_start_us_ >= period_us()) {
+      now_us - fault_reaction_start_us_ >= reaction_time_us()) {
     // No SYNC came to complete the reaction: complete it on time.
     const PowerState from = psm_.state();
     note_transition(from, psm_.step());
   }
   update_outputs();
   node_->process(now_us);
+}
+
+double Cia402Drive::sync_period_s() const {
+  std::lock_guard lock(mutex_);
+  const std::uint32_t configured_us = cycle_period_us();
+  return static_cast<double>(configured_us != 0 ? configured_us : last_sync_interval_us_) * 1e-6;
 }
 
 double Cia402Drive::applied_torque_nm() const {
@@ -233,6 +239,7 @@ void Cia402Drive::on_controlword(std::uint16_t cw) {
 void Cia402Drive::on_sync(const canopen::SyncEvent& sync) {
   ++stats_.syncs;
   last_sync_us_ = sync.time_us;
+  last_sync_interval_us_ = sync.since_previous_us;
   // A fault reaction or quick stop entered before this SYNC had its period
   // at zero torque: complete it.
   if (sync_index_ > state_entered_sync_index_) {
@@ -260,6 +267,7 @@ void Cia402Drive::on_nmt_state(NmtState previous, NmtState current) {
 }
 
 void Cia402Drive::on_nmt_reset(canopen::NmtReset kind) {
+  last_sync_interval_us_ = 0;  // the SYNC consumer forgot the stream too
   if (kind != canopen::NmtReset::kNode) return;  // reset communication: see on_nmt_state
   refault_after_reset_ = psm_.fault_cause_present();
   psm_ = PowerStateMachine(
@@ -332,15 +340,22 @@ bool Cia402Drive::torque_producing() const {
   return s == PowerState::kOperationEnabled || s == PowerState::kQuickStopActive;
 }
 
-std::uint64_t Cia402Drive::period_us() const {
-  const std::uint32_t p = node_->od().get<std::uint32_t>(canopen::od::kCommunicationCyclePeriod, 0);
-  return p != 0 ? p : 4000;
+std::uint32_t Cia402Drive::cycle_period_us() const {
+  return node_->od().get<std::uint32_t>(canopen::od::kCommunicationCyclePeriod, 0);
 }
 
+// One period of the master: 0x1006, else the last SYNC interval measured,
+// else (fewer than two SYNCs seen) one 1 ms process() tick.
+std::uint64_t Cia402Drive::reaction_time_us() const {
+  constexpr std::uint64_t kWithoutAnyPeriodUs = 1000;
+  if (const std::uint32_t p = cycle_period_us(); p != 0) return p;
+  return last_sync_interval_us_ != 0 ? last_sync_interval_us_ : kWithoutAnyPeriodUs;
+}
+
+// 0 (off) while 0x1006 or 0x2000 is 0.
 std::uint64_t Cia402Drive::sync_timeout_us() const {
-  const std::uint64_t p = node_->od().get<std::uint32_t>(canopen::od::kCommunicationCyclePeriod, 0);
   const std::uint64_t factor = node_->od().get<std::uint8_t>(obj::kSyncTimeoutFactor, 0);
-  return p * factor;
+  return std::uint64_t{cycle_period_us()} * factor;
 }
 
 }  // namespace hil::cia402

@@ -16,8 +16,14 @@
 //      t_k with set_feedback(position, velocity, torque actual);
 //   4. TPDO1 (position, velocity) goes out, then TPDO2 (statusword, torque
 //      actual) if it changed.
-// The physics owner integrates one 0x1006 period per SYNC: it never needs a
-// clock.
+// The physics owner never reads a clock. The time it integrates per SYNC is
+// sync_period_s(): 0x1006 when a master (or the host's parameters) set it,
+// a fixed step however the SYNCs are spaced; with 0x1006 = 0 (the default,
+// as real drives ship: no period assumed) the time that really passed
+// between the previous SYNC and this one, on the `t_us` time base.
+// drive-emu integrates sync_period_s() backwards, [t_k-1, t_k] with the
+// torque of SYNC k-1, before it reports the state at t_k; the plant
+// integrates its own configured period forwards (plant/plant_host.hpp).
 //
 // Time and safety supervision. Every `t_us` / `now_us` argument is the
 // host's supervision time base in microseconds, the same for handle() and
@@ -28,10 +34,17 @@
 // *safety supervision* runs on that wall clock; the *physics* never does.
 // While the drive may produce torque (Operation enabled, Quick stop
 // active) each of these sends it into fault reaction (torque zero at once,
-// then Fault after one period) with an EMCY:
+// then Fault after one period: 0x1006, or with 0x1006 = 0 the last measured
+// SYNC interval, 1 ms before two SYNCs were seen; a SYNC completes it
+// sooner) with an EMCY:
 //   - a heartbeat-consumer timeout (0x1016, e.g. the master 0x7F): 0x8130;
-//   - the SYNC stream lost: no SYNC for 0x2000 × 0x1006 (default 3 × 4 ms;
-//     off when either is 0): 0x8100, manufacturer byte 0 = 1;
+//   - the SYNC stream lost: more than 0x2000 × 0x1006 since the last SYNC
+//     (or since Operation enabled was entered), e.g. 3 × 4 ms: a SYNC
+//     exactly 12 ms after the last is in time, none by 12.001 ms faults.
+//     Off when either is 0; 0x1006 defaults to 0, so a master that never
+//     writes 0x1006 gets no SYNC supervision (CiA 301: 0x1006 = 0 is "not
+//     used"; CANopenNode's CO_SYNC also supervises only with 0x1006 > 0).
+//     0x8100, manufacturer byte 0 = 1;
 //   - NMT stop / pre-operational / reset communication (PDOs stop): 0x8100,
 //     manufacturer byte 0 = 2.
 // raise_fault() injects plant faults (over-current 0x2310, encoder 0x7305,
@@ -104,6 +117,11 @@ class Cia402Drive {
 
   // ---- application interface (physics owner) ----
 
+  /// The time step of the SYNC being handled, s (call it from the cycle
+  /// callback): 0x1006 when it is non-zero; with 0x1006 = 0 the `t_us` that
+  /// passed since the previous SYNC (canopen::SyncEvent::since_previous_us),
+  /// 0 at the first SYNC after boot or an NMT reset. Cycle-safe.
+  double sync_period_s() const;
   /// The torque to apply during the next period, N·m: the target torque
   /// latched at the last SYNC, clamped to ±0x6072, zero unless Operation
   /// enabled (zero in fault reaction and quick stop). Cycle-safe.
@@ -157,7 +175,8 @@ class Cia402Drive {
   void update_outputs();  // statusword, torque actual when disabled, mode display
   bool torque_producing() const;
   std::uint64_t sync_timeout_us() const;
-  std::uint64_t period_us() const;
+  std::uint64_t reaction_time_us() const;
+  std::uint32_t cycle_period_us() const;  // 0x1006
 
   mutable std::recursive_mutex mutex_;
   DriveParameters params_;
@@ -169,6 +188,7 @@ class Cia402Drive {
   bool warning_ = false;
   std::uint16_t active_fault_ = 0;
   std::uint64_t last_sync_us_ = 0;
+  std::uint64_t last_sync_interval_us_ = 0;     // SyncEvent::since_previous_us of the last SYNC
   std::uint64_t fault_reaction_start_us_ = 0;
   std::uint64_t last_now_us_ = 0;
   std::uint64_t sync_index_ = 0;                // SYNC frames seen (counted before the RPDO latch)

@@ -5,7 +5,9 @@
 // equals the text generated from this table.
 //
 // Objects (besides the CiA 301 communication objects 0x1000..0x1A03):
-//   0x2000     SYNC timeout factor      UNSIGNED8  rw  (manufacturer: SYNC loss after factor × 0x1006; 0 = off)
+//   0x2000     SYNC timeout factor      UNSIGNED8  rw  (manufacturer: SYNC loss after more than factor × 0x1006; 0 = off)
+// 0x1006 (CiA 301) defaults to 0: no SYNC supervision until a master writes
+// the cycle period (DriveParameters::communication_cycle_period_us).
 //   0x603F     error code               UNSIGNED16 ro  mappable
 //   0x6040     controlword              UNSIGNED16 rww mappable
 //   0x6041     statusword               UNSIGNED16 ro  mappable
@@ -103,8 +105,11 @@ struct DriveParameters {
   /// with BRS and a mapping may hold 64 bytes; with a load-side encoder
   /// TPDO1 defaults to default_tpdo1_fd_load_mapping() and TPDO3 is unused.
   bool can_fd = false;
-  std::uint32_t communication_cycle_period_us = 4000;  ///< 0x1006 default
-  std::uint8_t sync_timeout_factor = 3;         ///< 0x2000: SYNC loss after this × 0x1006 (0 = off)
+  /// 0x1006 default, us. 0 (as real drives ship): no period is assumed
+  /// until a master writes one, so there is no SYNC supervision and
+  /// Cia402Drive::sync_period_s() is the time that passed between SYNCs.
+  std::uint32_t communication_cycle_period_us = 0;
+  std::uint8_t sync_timeout_factor = 3;         ///< 0x2000: SYNC loss after more than this × 0x1006 (0 = off)
   std::uint16_t producer_heartbeat_ms = 0;      ///< 0x1017 default (master sets it)
   std::uint16_t tpdo2_inhibit_time_100us = 10;  ///< 0x1801:03 (1 ms)
   std::int16_t quick_stop_option_code = 2;      ///< 0x605A default

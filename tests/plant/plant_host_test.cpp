@@ -27,6 +27,10 @@ struct Rig {
   /// (once the queue is empty), or at once after each SYNC.
   enum class Integrate { kWhenIdle, kRightAfterSync };
   Integrate when = Integrate::kWhenIdle;
+  /// Supervision time between two SYNCs, and whether process() runs every
+  /// 1 ms in between (as the plant's receive loop does) or only at SYNC.
+  std::uint64_t sync_spacing_us = 4000;
+  bool process_every_ms = false;
 
   explicit Rig(const PlantConfig& c, Integrate w = Integrate::kWhenIdle) : when(w) {
     host = std::make_unique<PlantHost>(*plant_bus, c);
@@ -35,7 +39,10 @@ struct Rig {
   }
   void pump() {
     while (auto rf = plant_bus->receive_frame(std::chrono::microseconds(0))) {
-      if (rf->frame.id == 0x080) t_us += 4000;  // supervision time: one period per SYNC
+      if (rf->frame.id == 0x080) {  // supervision time: sync_spacing_us per SYNC
+        for (std::uint64_t u = 1000; process_every_ms && u < sync_spacing_us; u += 1000) host->process(t_us + u);
+        t_us += sync_spacing_us;
+      }
       host->handle(rf->frame, t_us);
       if (when == Integrate::kRightAfterSync) host->integrate_pending();
     }
@@ -132,6 +139,42 @@ TEST(PlantHost, WhenThePeriodIsIntegratedChangesNoFrame) {
   const std::string a = run(Rig::Integrate::kWhenIdle), b = run(Rig::Integrate::kRightAfterSync);
   EXPECT_GT(a.size(), 1000u);
   EXPECT_EQ(a, b);
+}
+
+// Issue 14: a master that never writes 0x1006 (this scripted master never
+// does) and spaces its SYNCs 100 ms apart. The plant's drives ship with
+// 0x1006 = 0 as real drives do, so nothing supervises the SYNC spacing, and
+// the cell integrates its configured period (pacing.period_s, 4 ms) per
+// SYNC: the bus carries the same frames as with SYNCs 4 ms apart.
+TEST(PlantHost, AMasterThatNeverWrites1006GetsTheConfiguredPeriodAtAnySyncSpacing) {
+  struct Run {
+    std::string log;
+    double time_s = 0.0;
+    std::uint64_t syncs = 0;
+    std::size_t faults = 0;
+    std::uint32_t cycle_period_us[2]{};
+  };
+  auto run = [](std::uint64_t spacing_us) {
+    PlantConfig c;
+    Rig rig(c);
+    rig.sync_spacing_us = spacing_us;
+    rig.process_every_ms = true;
+    rig.master->enable();
+    for (int k = 0; k < 50; ++k) rig.master->cycle(0x0F, 20, 40);  // 4.9 and 1.6 N·m
+    Run r{rig.master->log(), rig.host->cell().time_s(), rig.host->stats().syncs, rig.host->stats().fault_count, {}};
+    for (std::size_t j = 0; j < 2; ++j) r.cycle_period_us[j] = rig.host->drive(j).od().get<std::uint32_t>(0x1006, 0);
+    return r;
+  };
+  const Run fast = run(4'000), slow = run(100'000);
+  EXPECT_EQ(slow.faults, 0u) << "no SYNC-loss fault at 100 ms spacing";
+  EXPECT_EQ(slow.log.find("\n81#"), std::string::npos) << "no EMCY from node 1";
+  EXPECT_EQ(slow.log.find("\n82#"), std::string::npos) << "no EMCY from node 2";
+  EXPECT_EQ(slow.cycle_period_us[0], 0u);
+  EXPECT_EQ(slow.cycle_period_us[1], 0u);
+  EXPECT_EQ(slow.syncs, 53u);
+  EXPECT_NEAR(slow.time_s, 53 * 0.004, 1e-12) << "4 ms per SYNC, not 100 ms";
+  EXPECT_GT(fast.log.size(), 1000u);
+  EXPECT_EQ(slow.log, fast.log);
 }
 
 TEST(PlantHost, SyncLeavesThePeriodPendingUntilTheSensorRequestIsAnswered) {

@@ -2,11 +2,14 @@
 // with a simple load J q̈ = τ − B q̇, on a CAN bus, so any CANopen master
 // can be tried against it.
 //
-// Physics: one 0x1006 period is integrated per SYNC received, with the
-// torque latched at that SYNC (tools/drive-emu/load_model.hpp); no clock is
-// used for it. Safety supervision (master heartbeat 0x1016, SYNC loss,
-// inhibit/heartbeat timers) runs on the wall clock: the receive loop wakes
-// at least every millisecond and calls Cia402Drive::process(now).
+// Physics (tools/drive-emu/synced_load.hpp): at each SYNC the load is
+// advanced over the period that ended there with the torque latched at the
+// SYNC before: 0x1006 when a master or --period-s set it, else (0x1006 = 0,
+// the default, as real drives ship) the wall-clock time that really passed
+// between the two SYNCs. Safety supervision (master heartbeat 0x1016, SYNC
+// loss once 0x1006 is set, inhibit/heartbeat timers) runs on the wall
+// clock: the receive loop wakes at least every millisecond and calls
+// Cia402Drive::process(now).
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -21,6 +24,7 @@
 #include "drivers/canopen/wall_clock.hpp"
 #include "drivers/cia402/cia402_drive.hpp"
 #include "tools/drive-emu/load_model.hpp"
+#include "tools/drive-emu/synced_load.hpp"
 
 namespace {
 
@@ -36,12 +40,14 @@ int main(int argc, char** argv) {
       "driving an inertia with viscous friction (J q'' = tau - B q'). CANopen node: boot-up, NMT,\n"
       "SDO server, RPDO1 {0x6040 controlword, 0x6071 target torque}, TPDO1 {0x6064 position,\n"
       "0x606C velocity} every SYNC, TPDO2 {0x6041 statusword, 0x6077 torque actual} on change,\n"
-      "heartbeat, EMCY. One 0x1006 period is integrated per SYNC received. The drive faults\n"
-      "(torque zero, EMCY) on a master heartbeat timeout (0x1016), on NMT stop, or when no SYNC\n"
-      "arrives for 0x2000 x 0x1006 while enabled. Object dictionary: drivers/cia402/drive.eds."};
+      "heartbeat, EMCY. 0x1006 starts at 0, as on real drives: then no SYNC period is assumed and\n"
+      "the load integrates the time that passed between SYNCs; once a master (or --period-s) sets\n"
+      "0x1006, one 0x1006 is integrated per SYNC. The drive faults (torque zero, EMCY) on a master\n"
+      "heartbeat timeout (0x1016), on NMT stop, or, once 0x1006 is set, when no SYNC arrives for\n"
+      "more than 0x2000 x 0x1006 while enabled. Object dictionary: drivers/cia402/drive.eds."};
   std::string can_spec;
   unsigned node_id = 1;
-  double period_s = 0.004;
+  double period_s = 0.0;  // 0x1006 = 0: none
   double inertia = 0.01, viscous = 0.001;
   double rated_torque_nm = 100.0;
   unsigned max_torque_permille = 1000;
@@ -60,10 +66,24 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1u, 127u))
       ->capture_default_str();
   app.add_option("--period-s", period_s,
-                 "default communication cycle period 0x1006 in seconds (a master may write "
-                 "0x1006; the physics integrates 0x1006 per SYNC)")
-      ->check(CLI::Range(1e-4, 4000.0))
-      ->capture_default_str();
+                 "default communication cycle period 0x1006 in seconds, 1e-4..4000, or 0 for none "
+                 "(0x1006 = 0, as real drives ship: no SYNC supervision, and the load integrates the "
+                 "time that really passed between SYNCs). A master may write 0x1006; while it is set "
+                 "the load integrates 0x1006 per SYNC and a SYNC gap over 0x2000 x 0x1006 faults")
+      ->check(CLI::Range(0.0, 4000.0))
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double v = -1.0;
+            try {
+              v = std::stod(text);
+            } catch (const std::exception&) {
+            }
+            return v == 0.0 || (v >= 1e-4 && v <= 4000.0)
+                       ? std::string()
+                       : "--period-s " + text + " s: give 0 (none) or a period from 1e-4 to 4000 s";
+          },
+          "0 or 1e-4..4000"))
+      ->default_str("0 (none)");
   app.add_option("--inertia-kgm2", inertia, "load inertia J in kg·m² (> 0)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -86,7 +106,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1u, 0x7FFFFFFFu))
       ->capture_default_str();
   app.add_option("--sync-timeout-factor", sync_timeout_factor,
-                 "0x2000: fault when no SYNC for this many 0x1006 periods while enabled (0 = off)")
+                 "0x2000: fault when no SYNC for more than this many 0x1006 periods while enabled "
+                 "(0 = off; no effect while 0x1006 = 0)")
       ->check(CLI::Range(0u, 255u))
       ->capture_default_str();
   app.add_option("--heartbeat-ms", heartbeat_ms,
@@ -128,9 +149,8 @@ int main(int argc, char** argv) {
     spdlog::set_level(spdlog::level::from_str(log_level));
     spdlog::set_pattern("[%H:%M:%S.%e] [drive-emu " + std::to_string(node_id) + "] [%l] %v");
 
-    drive_emu::Load load{inertia, viscous};
-    load.validate();
-    drive_emu::LoadState x{initial_position_rad, 0.0};
+    drive_emu::SyncedLoad load(drive_emu::Load{inertia, viscous},
+                               drive_emu::LoadState{initial_position_rad, 0.0});
 
     can::BusSpec spec = can::parse_bus_spec(can_spec);
     if (can_fd && spec.kind == can::BusSpec::Kind::kSocketCan) spec.socketcan.fd = true;
@@ -144,16 +164,12 @@ int main(int argc, char** argv) {
       spdlog::warn("fault 0x{:04X} in state '{}': torque zero, EMCY sent", code,
                    cia402::to_string(before));
     });
-    std::uint64_t cycles = 0;
     drive.set_cycle_callback([&](cia402::Cia402Drive& d, const canopen::SyncEvent&) {
-      const double tau = d.applied_torque_nm();
-      d.set_feedback(x.position_rad, x.velocity_rad_s, tau);  // state at t_k
-      const double T =
-          d.od().get<std::uint32_t>(canopen::od::kCommunicationCyclePeriod, 0) * 1e-6;
-      if (T > 0.0) x = load.advance(x, tau, T);  // [t_k, t_k + T] with tau
-      if (++cycles % 1000 == 0) {
-        spdlog::debug("cycle {}: q = {:.6f} rad, qd = {:.6f} rad/s, tau = {:.4f} N·m", cycles,
-                      x.position_rad, x.velocity_rad_s, tau);
+      load.on_sync(d);  // [t_k-1, t_k] integrated, the state at t_k reported
+      if (load.syncs() % 1000 == 0) {
+        spdlog::debug("cycle {}: q = {:.6f} rad, qd = {:.6f} rad/s, tau = {:.4f} N·m, dt = {:.6f} s",
+                      load.syncs(), load.state().position_rad, load.state().velocity_rad_s,
+                      load.held_torque_nm(), d.sync_period_s());
       }
     });
 
@@ -162,9 +178,12 @@ int main(int argc, char** argv) {
     canopen::WallClock clock;
     drive.start(clock.now_us());
     spdlog::info("node {} on {}: rated {} N·m, max {} per mille, {} counts/rev, J = {} kg·m², "
-                 "B = {} N·m·s/rad, 0x1006 = {} us",
+                 "B = {} N·m·s/rad, 0x1006 = {} us{}",
                  node_id, bus->name(), rated_torque_nm, max_torque_permille, counts_per_rev,
-                 inertia, viscous, params.communication_cycle_period_us);
+                 inertia, viscous, params.communication_cycle_period_us,
+                 params.communication_cycle_period_us == 0
+                     ? " (none: no SYNC supervision, the time between SYNCs is integrated)"
+                     : "");
     canopen::NmtState last_nmt = drive.nmt_state();
     while (!g_stop) {
       can::BusErrorEvent error;

@@ -64,6 +64,40 @@ TEST_F(SdoServerTest, AbortCodesForBadRequests) {
   EXPECT_EQ(f.node.od().get<std::int16_t>(0x6071, 0), 0);  // nothing was stored
 }
 
+// CiA 301 Table 22 (SDO abort codes): 0602 0000h "object does not exist in
+// the object dictionary", 0609 0011h "sub-index does not exist". Both the
+// expedited (0x23/0x2B) and the segmented (0x21) download initiates.
+TEST_F(SdoServerTest, DownloadToAMissingObjectAbortsWith06020000) {
+  for (std::uint8_t command : {std::uint8_t{0x2B}, std::uint8_t{0x23}, std::uint8_t{0x21}}) {
+    SCOPED_TRACE("command specifier 0x" + std::to_string(command));
+    const can::CanFrame r = exchange({command, 0x99, 0x60, 0x00, 0x05, 0x00, 0x00, 0x00});  // 0x6099:00
+    EXPECT_EQ(r.data[0], 0x80) << "abort";
+    EXPECT_EQ(r.data[1], 0x99);
+    EXPECT_EQ(r.data[2], 0x60);
+    EXPECT_EQ(r.data[3], 0x00);
+    EXPECT_EQ(abort_code_of(r), 0x06020000u) << std::hex << abort_code_of(r);
+  }
+}
+
+TEST_F(SdoServerTest, DownloadToAMissingSubIndexAbortsWith06090011) {
+  // 0x1018 identity has sub-indices 0..4; 0x6071 target torque only 0.
+  struct Target {
+    std::uint8_t index_lo, index_hi, sub;
+  };
+  for (const Target t : {Target{0x18, 0x10, 0x09}, Target{0x71, 0x60, 0x01}}) {
+    for (std::uint8_t command : {std::uint8_t{0x2B}, std::uint8_t{0x23}, std::uint8_t{0x21}}) {
+      SCOPED_TRACE("command 0x" + std::to_string(command) + " sub " + std::to_string(t.sub));
+      const can::CanFrame r = exchange({command, t.index_lo, t.index_hi, t.sub, 0x05, 0x00, 0x00, 0x00});
+      EXPECT_EQ(r.data[0], 0x80) << "abort";
+      EXPECT_EQ(r.data[1], t.index_lo);
+      EXPECT_EQ(r.data[2], t.index_hi);
+      EXPECT_EQ(r.data[3], t.sub);
+      EXPECT_EQ(abort_code_of(r), 0x06090011u) << std::hex << abort_code_of(r);
+    }
+  }
+  EXPECT_EQ(f.node.od().get<std::int16_t>(0x6071, 0), 0) << "sub-index 0 untouched";
+}
+
 TEST_F(SdoServerTest, RequestWithWrongDlcIsIgnored) {
   f.send(can::CanFrame::classic(cob::sdo_rx(test::kNode), {0x40, 0x00, 0x10, 0x00}));
   EXPECT_TRUE(f.master_frames().empty());

@@ -104,6 +104,44 @@ TEST(LocalNodeSync, LossAfterThreeCyclePeriodsRaisesEmcyAndTheNextSyncClearsIt) 
   EXPECT_TRUE(saw_reset);
 }
 
+TEST(SyncConsumer, EachSyncCarriesTheTimeSinceThePreviousOne) {
+  SyncConsumer c;
+  std::vector<std::uint64_t> since;
+  c.set_sync_callback([&](const SyncEvent& e) { since.push_back(e.since_previous_us); });
+  const auto sync = can::CanFrame::classic(0x080, std::span<const std::uint8_t>{});
+  c.handle(sync, 1'000);
+  c.handle(sync, 5'000);
+  c.handle(sync, 105'000);
+  c.reset();
+  c.handle(sync, 200'000);  // the stream was forgotten: no previous SYNC
+  c.handle(sync, 350'000);
+  EXPECT_EQ(since, (std::vector<std::uint64_t>{0, 4'000, 100'000, 0, 150'000}));
+}
+
+TEST(LocalNodeSync, WithCyclePeriodZeroTheSyncStreamIsNotSupervised) {
+  NodeFixture f;  // sync_loss_periods = 3
+  int losses = 0;
+  f.node.set_sync_loss_callback([&](std::uint64_t, std::uint64_t) { ++losses; });
+  f.start_operational();
+  // A master sets 0x1006 = 0 ("not used", CiA 301): no loss at any gap.
+  ASSERT_EQ(f.node.od().set<std::uint32_t>(0x1006, 0, 0, WriteOrigin::kSdo), SdoAbortCode::kOk);
+  const auto sync = can::CanFrame::classic(0x080, std::span<const std::uint8_t>{});
+  f.t_us = 4000;
+  f.send(sync);
+  f.master_frames();
+  f.node.process(10'000'000);
+  EXPECT_EQ(losses, 0);
+  EXPECT_TRUE(f.master_frames().empty()) << "no EMCY";
+  // Writing 3 ms again supervises again: a gap over 9 ms is a loss.
+  ASSERT_EQ(f.node.od().set<std::uint32_t>(0x1006, 0, 3000, WriteOrigin::kSdo), SdoAbortCode::kOk);
+  f.t_us = 10'000'000;
+  f.send(sync);
+  f.node.process(10'009'000);
+  EXPECT_EQ(losses, 0);
+  f.node.process(10'009'001);
+  EXPECT_EQ(losses, 1);
+}
+
 TEST(LocalNodeSync, CallbackGetsTheCounterAndTheGivenTime) {
   NodeFixture f;
   f.start_operational();

@@ -8,6 +8,7 @@ add_executable(cia402_unit_tests
   cia402_master_test.cpp
   drive_eds_test.cpp
   drive_emu_load_test.cpp
+  drive_emu_synced_load_test.cpp
   power_state_machine_test.cpp
   scaling_test.cpp
 )

@@ -313,6 +313,157 @@ TEST(Cia402Drive, SyncLossWhileEnabledFaultsAfterTheConfiguredMultipleOfThePerio
   EXPECT_EQ(emcy->data[3], 1) << "reason: SYNC loss";
 }
 
+// SYNC supervision limit (documented rule, cia402_drive.hpp): a fault once
+// MORE than 0x2000 × 0x1006 passed since the last SYNC, as CiA 301's
+// consumers count a message received within the time as in time. 3 × 4 ms:
+// 12 000 µs after the last SYNC is in time, 12 001 µs is SYNC loss.
+TEST(Cia402Drive, SyncLossLimitIsExactlyFactorTimesPeriodAndOneMicrosecondPastFaults) {
+  DriveParameters p;
+  p.communication_cycle_period_us = 4000;
+  p.sync_timeout_factor = 3;
+  DriveBench b;
+  Cia402Drive& d = b.add_drive(p);
+  b.start_all();
+  enable(b);  // the last SYNC at b.now_us
+  b.advance_us(12'000);
+  b.pump();
+  EXPECT_EQ(d.state(), PowerState::kOperationEnabled) << "at exactly 3 x 4 ms: in time";
+  EXPECT_EQ(d.statistics().faults, 0u);
+  b.advance_us(1);
+  b.pump();
+  EXPECT_EQ(d.state(), PowerState::kFaultReactionActive) << "12.001 ms: SYNC loss";
+  const auto frames = b.drain();
+  const can::CanFrame* emcy = find_frame(frames, kEmcy);
+  ASSERT_NE(emcy, nullptr);
+  EXPECT_EQ(u16_at(*emcy, 0), 0x8100);
+}
+
+TEST(Cia402Drive, ASyncArrivingExactlyAtTheLimitKeepsTheDriveEnabled) {
+  DriveParameters p;
+  p.communication_cycle_period_us = 4000;
+  p.sync_timeout_factor = 3;
+  DriveBench b;
+  Cia402Drive& d = b.add_drive(p);
+  b.start_all();
+  enable(b);
+  for (int k = 0; k < 5; ++k) {
+    for (int ms = 1; ms <= 11; ++ms) {  // process() every ms, as drive-emu and the plant
+      b.advance_us(1'000);
+      b.pump();
+    }
+    b.sync(1'000);  // 12 000 µs after the previous SYNC
+  }
+  EXPECT_EQ(d.state(), PowerState::kOperationEnabled);
+  EXPECT_EQ(d.statistics().faults, 0u);
+}
+
+// Issue 14: a generic master (NMT start, controlword walk over RPDO1,
+// SYNC every 100 ms, never writing 0x1006) against the default drive.
+// Real drives ship with 0x1006 = 0 (CiA 301: "not used"): no SYNC
+// supervision until a master sets a period.
+TEST(Cia402Drive, GenericMasterThatNeverWrites1006RunsWithSyncEvery100ms) {
+  DriveBench b;
+  Cia402Drive& d = b.add_drive();
+  b.start_all();
+  EXPECT_EQ(d.od().get<std::uint32_t>(0x1006, 0), 0u) << "0x1006 ships as 0";
+  b.nmt(0x01, kNode);
+  b.pump();
+  std::vector<can::CanFrame> seen;
+  auto cycle_100ms = [&](std::uint16_t cw, std::int16_t torque) {
+    b.rpdo1(kNode, cw, torque);
+    for (int ms = 1; ms < 100; ++ms) {  // process() every ms in between
+      b.advance_us(1'000);
+      b.pump();
+    }
+    const auto frames = b.sync(1'000);
+    seen.insert(seen.end(), frames.begin(), frames.end());
+  };
+  cycle_100ms(0x06, 0);
+  cycle_100ms(0x07, 0);
+  cycle_100ms(0x0F, 0);
+  ASSERT_EQ(d.state(), PowerState::kOperationEnabled);
+  for (int k = 0; k < 20; ++k) cycle_100ms(0x0F, 100);  // 2 s enabled, 10 N·m
+  EXPECT_EQ(d.state(), PowerState::kOperationEnabled);
+  EXPECT_EQ(d.statistics().faults, 0u);
+  EXPECT_NEAR(d.applied_torque_nm(), 10.0, 1e-12);
+  EXPECT_EQ(find_frame(seen, kEmcy), nullptr) << "no EMCY";
+}
+
+TEST(Cia402Drive, WritingTheCyclePeriodTurnsSyncSupervisionOn) {
+  DriveBench b;
+  Cia402Drive& d = b.add_drive();  // 0x1006 = 0, 0x2000 = 3
+  b.start_all();
+  enable(b);
+  b.advance_us(10'000'000);
+  b.pump();
+  ASSERT_EQ(d.state(), PowerState::kOperationEnabled) << "10 s without SYNC: not supervised";
+  ASSERT_EQ(d.od().set<std::uint32_t>(0x1006, 0, 5'000, canopen::WriteOrigin::kSdo),
+            canopen::SdoAbortCode::kOk);
+  b.sync(1'000);
+  b.advance_us(15'000);
+  b.pump();
+  EXPECT_EQ(d.state(), PowerState::kOperationEnabled) << "3 x 5 ms";
+  b.advance_us(1);
+  b.pump();
+  EXPECT_EQ(d.state(), PowerState::kFaultReactionActive);
+  EXPECT_EQ(d.error_code(), 0x8100);
+}
+
+TEST(Cia402Drive, SyncPeriodIsTheCyclePeriodOrWithoutOneTheTimeBetweenSyncs) {
+  DriveBench b;
+  Cia402Drive& d = b.add_drive();
+  std::vector<double> period_s;
+  d.set_cycle_callback([&](Cia402Drive& drive, const canopen::SyncEvent&) {
+    period_s.push_back(drive.sync_period_s());
+  });
+  b.start_all();
+  b.nmt(0x01, kNode);
+  b.pump();
+  b.sync(7'000);
+  b.sync(100'000);
+  b.sync(250'000);
+  // A master sets 0x1006 = 4 ms: that is the step, whatever the spacing.
+  ASSERT_EQ(d.od().set<std::uint32_t>(0x1006, 0, 4'000, canopen::WriteOrigin::kSdo),
+            canopen::SdoAbortCode::kOk);
+  b.sync(100'000);
+  b.sync(1'000);
+  // NMT reset node: 0x1006 back to 0, the SYNC stream forgotten.
+  b.nmt(0x81, kNode);
+  b.pump();
+  b.nmt(0x01, kNode);
+  b.pump();
+  b.sync(30'000);
+  b.sync(20'000);
+  ASSERT_EQ(period_s.size(), 7u);
+  const std::vector<double> expected{0.0, 0.100, 0.250, 0.004, 0.004, 0.0, 0.020};
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    EXPECT_NEAR(period_s[i], expected[i], 1e-12) << "SYNC " << i;
+}
+
+TEST(Cia402Drive, WithoutCyclePeriodTheFaultReactionLastsTheLastSyncInterval) {
+  DriveParameters p;
+  p.rated_torque_mnm = 40'000;
+  DriveBench b;
+  Cia402Drive& d = b.add_drive(p);  // 0x1006 = 0
+  b.start_all();
+  b.nmt(0x01, kNode);
+  b.pump();
+  for (std::uint16_t cw : {0x06, 0x07, 0x0F, 0x0F}) {
+    b.rpdo1(kNode, cw, 100);
+    b.pump();
+    b.sync(50'000);  // the master's cycle: 50 ms
+  }
+  ASSERT_EQ(d.state(), PowerState::kOperationEnabled);
+  d.raise_fault(fault_code::kOverCurrent);
+  EXPECT_EQ(d.applied_torque_nm(), 0.0);
+  b.advance_us(49'999);
+  b.pump();
+  EXPECT_EQ(d.state(), PowerState::kFaultReactionActive);
+  b.advance_us(1);
+  b.pump();
+  EXPECT_EQ(d.state(), PowerState::kFault) << "one 50 ms cycle at zero torque, no SYNC needed";
+}
+
 TEST(Cia402Drive, SyncLossIsNotSupervisedWhileDisabled) {
   DriveBench b;
   Cia402Drive& d = b.add_drive();
