@@ -32,7 +32,9 @@ int main(int argc, char** argv) {
       "plant: the emulated surface-finishing cell. ODE model of the Pagilla & Yu arm, the workpiece\n"
       "(contact, impacts, restitution), the grinding/cutting process with material removal, behind two\n"
       "emulated CiA 402 drives (CST) and an emulated ATI Net CAN OEM F/T sensor on one CAN interface.\n"
-      "One control period (0x1006) is integrated per SYNC. Model and every configuration key:\n"
+      "One control period is integrated per SYNC: the drives' 0x1006 once a master wrote it, else\n"
+      "[pacing] period_s (the drives start with 0x1006 = 0: no SYNC supervision until a master sets\n"
+      "it). Model and every configuration key:\n"
       "docs/plant.md."};
   std::string can_spec, config_path, truth_path, profile_path, log_level = "info";
   bool check = false, exit_on_nmt_stop = false;

@@ -347,11 +347,11 @@ TEST(Cia402Drive, ASyncArrivingExactlyAtTheLimitKeepsTheDriveEnabled) {
   b.start_all();
   enable(b);
   for (int k = 0; k < 5; ++k) {
-    for (int ms = 1; ms <= 11; ++ms) {  // process() every ms, as drive-emu and the plant
+    for (int ms = 1; ms <= 12; ++ms) {  // process() every ms, as drive-emu and the plant
       b.advance_us(1'000);
       b.pump();
     }
-    b.sync(1'000);  // 12 000 µs after the previous SYNC
+    b.sync(0);  // 12 000 µs after the previous SYNC, checked at 12 000 µs first
   }
   EXPECT_EQ(d.state(), PowerState::kOperationEnabled);
   EXPECT_EQ(d.statistics().faults, 0u);

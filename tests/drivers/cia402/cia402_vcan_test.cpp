@@ -8,6 +8,10 @@
 //      loss (EMCY 0x8100), node 2 (SYNC supervision off) by the heartbeat
 //      timeout (EMCY 0x8130 naming node 0x7F), each followed by a TPDO2
 //      with the fault statusword and torque actual 0.
+//   3. a generic master (raw frames: NMT start, the controlword walk over
+//      RPDO1, SYNC every 100 ms, 0x1006 never written) runs a drive-emu
+//      with its defaults without a fault, and the load moves by the time
+//      that passed between the SYNCs.
 // The VM is slow: timeouts are generous (SYNC loss 25 periods, master
 // heartbeat 300 ms). The logs stay in the printed temporary folder.
 #include <gtest/gtest.h>
@@ -38,6 +42,9 @@ std::uint16_t u16(const can::CanFrame& f, std::size_t i) {
   return static_cast<std::uint16_t>(f.data[i] | (f.data[i + 1] << 8));
 }
 std::int16_t i16(const can::CanFrame& f, std::size_t i) { return static_cast<std::int16_t>(u16(f, i)); }
+std::int32_t i32(const can::CanFrame& f, std::size_t i) {
+  return static_cast<std::int32_t>(u16(f, i) | (static_cast<std::uint32_t>(u16(f, i + 2)) << 16));
+}
 
 /// `argv` (argv[0] a path, or a name looked up in PATH) with stdout to
 /// `dir/<stem>.out` and stderr to `dir/<stem>.err`, run in `cwd` if given.
@@ -119,6 +126,16 @@ std::size_t find_from(const std::vector<can::LogEntry>& log, std::size_t from, P
 }
 
 bool is(const can::CanFrame& f, std::uint32_t id) { return !f.extended && f.id == id; }
+
+// Waits (up to 30 s: the VM may take seconds to start a process) for the
+// boot-up message of `node` on `bus`.
+bool wait_for_boot_up(can::CanBus& bus, std::uint8_t node) {
+  for (auto until = std::chrono::steady_clock::now() + 30s; std::chrono::steady_clock::now() < until;) {
+    const auto rf = bus.receive_frame(std::chrono::microseconds(100'000));
+    if (rf && is(rf->frame, 0x700u + node) && rf->frame.length == 1 && rf->frame.data[0] == 0) return true;
+  }
+  return false;
+}
 
 class Cia402Vcan : public ::testing::Test {
  protected:
@@ -281,6 +298,67 @@ TEST_F(Cia402Vcan, KillingTheMasterMakesBothDrivesFaultWithEmcyAndZeroTorque) {
     });
     EXPECT_NE(fault, std::string::npos) << "TPDO2: Fault with torque actual 0";
   }
+}
+
+// Issue 14. drive-emu with its defaults (0x1006 = 0, 0x2000 = 3) and a load
+// J = 0.5 kg·m², B = 0: with 1 N·m (10 ‰ of 100 N·m) from SYNC a to SYNC b,
+// q̇(b) = τ/J · (t_b − t_a) with t the time between the SYNCs as drive-emu
+// saw them; candump's timestamps of the same SYNCs stand in for them (their
+// difference is scheduling jitter of a few ms against ~1 s: 10 % tolerance;
+// integrating 4 ms per SYNC instead would give 4 % of it).
+TEST_F(Cia402Vcan, GenericMasterWithSyncEvery100msNeverWriting1006RunsDriveEmuDefaults) {
+  const fs::path dir = make_dir("generic");
+  Recorder rec(dir);
+  auto drive = start({DRIVE_EMU_PATH, "--can", iface(), "--node-id", "1", "--inertia-kgm2", "0.5",
+                      "--viscous-nms", "0", "--log-level", "info"},
+                     dir, "drive1");
+  ASSERT_TRUE(wait_for_boot_up(*probe_, 1)) << read_text((dir / "drive1.err").string());
+  probe_->send(can::CanFrame::classic(0x000, {0x01, 0x01}));  // NMT start node 1
+  auto cycle = [&](std::uint16_t cw, std::int16_t torque_permille) {
+    const auto t = static_cast<std::uint16_t>(torque_permille);
+    probe_->send(can::CanFrame::classic(0x201, {std::uint8_t(cw), std::uint8_t(cw >> 8),
+                                                std::uint8_t(t), std::uint8_t(t >> 8)}));
+    std::this_thread::sleep_for(100ms);
+    probe_->send(can::CanFrame::classic(0x080, std::span<const std::uint8_t>{}));
+  };
+  cycle(0x06, 0);
+  cycle(0x07, 0);
+  cycle(0x0F, 0);
+  for (int k = 0; k < 10; ++k) cycle(0x0F, 10);
+  std::this_thread::sleep_for(200ms);
+  EXPECT_EQ(drive->stop(SIGTERM, 10s), 0);
+  const auto log = rec.finish();
+  std::cout << "[ candump  ] " << rec.log_path() << " (" << log.size() << " frames)\n";
+
+  EXPECT_EQ(find_from(log, 0, [](auto& f) { return is(f, 0x081); }), std::string::npos) << "no EMCY";
+  std::size_t last_status = std::string::npos;
+  for (std::size_t i = 0; i < log.size(); ++i)
+    if (is(log[i].frame, 0x281) && log[i].frame.length == 4) last_status = i;
+  ASSERT_NE(last_status, std::string::npos);
+  EXPECT_EQ(u16(log[last_status].frame, 0) & 0x6F, 0x27) << "still Operation enabled";
+
+  // SYNC a: the first after the first RPDO1 with 10 ‰; SYNC b: the last.
+  const std::size_t torque = find_from(log, 0, [](auto& f) {
+    return is(f, 0x201) && f.length == 4 && i16(f, 2) == 10;
+  });
+  ASSERT_NE(torque, std::string::npos);
+  const std::size_t a = find_from(log, torque, [](auto& f) { return is(f, 0x080) && f.length == 0; });
+  std::size_t b = std::string::npos;
+  for (std::size_t i = 0; i < log.size(); ++i)
+    if (is(log[i].frame, 0x080) && log[i].frame.length == 0) b = i;
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_GT(b, a);
+  const std::size_t tpdo1 = find_from(log, b, [](auto& f) { return is(f, 0x181) && f.length == 8; });
+  ASSERT_NE(tpdo1, std::string::npos) << "TPDO1 of the last SYNC";
+  const double rad_per_count = 2.0 * 3.14159265358979323846 / 156400.0;
+  const double elapsed_s = log[b].timestamp_s - log[a].timestamp_s;
+  const double velocity_rad_s = i32(log[tpdo1].frame, 4) * rad_per_count;
+  const double position_rad = i32(log[tpdo1].frame, 0) * rad_per_count;
+  std::cout << "[ measured ] " << elapsed_s * 1e3 << " ms between SYNC a and b: velocity " << velocity_rad_s
+            << " rad/s (expected " << 2.0 * elapsed_s << "), position " << position_rad << " rad (expected "
+            << elapsed_s * elapsed_s << ")\n";
+  EXPECT_NEAR(velocity_rad_s, 2.0 * elapsed_s, 0.1 * 2.0 * elapsed_s);  // τ/J = 2 rad/s²
+  EXPECT_NEAR(position_rad, elapsed_s * elapsed_s, 0.2 * elapsed_s * elapsed_s);  // τ t² / (2J)
 }
 
 }  // namespace
