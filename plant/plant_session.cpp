@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "drivers/cell/can_id_layout.hpp"
 #include "plant/ground_truth.hpp"
 #include "plant/plant_host.hpp"
 #include "plant/warm_up.hpp"
@@ -43,6 +44,7 @@ void log_events(spdlog::logger& log, const PlantHost& host, const PhysicsTiming&
 
 PlantSessionResult serve(can::CanBus& bus, const PlantConfig& config, const PlantSessionOptions& options,
                          const std::atomic<bool>& stop, spdlog::logger& log) {
+  hil::cell::require_free_can_id_layout(config.devices.list);  // no shared CAN ID, before anything is sent
   // Before the bus is served: the first periods' one-off costs (page
   // faults, cold caches, an emulator's code translation) on a scratch cell.
   const WarmUpReport warm = warm_up(config);

@@ -2,7 +2,6 @@
 add_library(hil_ati
   protocol.cpp
   status_word.cpp
-  id_collision.cpp
   gauge_model.cpp
   ft_sensor_device.cpp
   ft_sensor_master.cpp

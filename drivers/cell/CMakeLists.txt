@@ -2,6 +2,7 @@
 # robot's default list, and the one reader of [devices] that the plant and
 # the controller share.
 add_library(hil_cell
+  can_id_layout.cpp
   cell_bus.cpp
   device_list.cpp
   device_list_reader.cpp

@@ -1,10 +1,8 @@
 #include "drivers/cell/device_list.hpp"
 
 #include <cmath>
-#include <map>
 
-#include "drivers/ati/ati_error.hpp"
-#include "drivers/ati/id_collision.hpp"
+#include "drivers/cell/can_id_layout.hpp"
 
 namespace hil::cell {
 namespace {
@@ -75,35 +73,10 @@ void DeviceList::validate() const {
   if (drives.size() > kMaxDrives)
     throw DeviceListError("devices.drive: " + std::to_string(drives.size()) + " drives, more than the " +
                           std::to_string(kMaxDrives) + " a cell may have");
-  std::map<int, std::string> users{{master_node_id, "devices.master_node_id"}};
-  if (master_node_id < 1 || master_node_id > 127)
-    throw DeviceListError("devices.master_node_id: " + std::to_string(master_node_id) + " is not a CANopen node ID (1..127)");
-  for (std::size_t j = 0; j < drives.size(); ++j) {
-    const std::string what = "devices.drive[" + std::to_string(j + 1) + "]";
-    drives[j].validate(what);
-    const auto [it, fresh] = users.emplace(drives[j].node_id, what + ".node_id");
-    if (!fresh)
-      throw DeviceListError(what + ".node_id: node " + std::to_string(drives[j].node_id) + " is already used by " +
-                            it->second + "; give every drive its own node ID");
-  }
-  if (sensor.kind == ForceSensorKind::kCia401AnalogInput) {
-    if (sensor.node_id < 1 || sensor.node_id > 127)
-      throw DeviceListError("devices.sensor_node_id: " + std::to_string(sensor.node_id) +
-                            " is not a CANopen node ID (1..127)");
-    const auto [it, fresh] = users.emplace(sensor.node_id, "devices.sensor_node_id");
-    if (!fresh)
-      throw DeviceListError("devices.sensor_node_id: node " + std::to_string(sensor.node_id) + " is already used by " +
-                            it->second + "; give the CiA 401 module its own node ID");
-  }
-  if (sensor.base > 0x7F) throw DeviceListError("devices.sensor_base: must be in 0..0x7F");
-  // The sensor's IDs must not land on a COB-ID of the drives or the master.
-  if (sensor.kind == ForceSensorKind::kAtiNetCanOem) {
-    try {
-      ati::require_no_id_collision(sensor.base, drive_node_ids(), master_node_id);
-    } catch (const ati::AtiConfigError& e) {
-      throw DeviceListError(std::string("devices.sensor_base: ") + e.what());
-    }
-  }
+  for (std::size_t j = 0; j < drives.size(); ++j) drives[j].validate("devices.drive[" + std::to_string(j + 1) + "]");
+  // Node IDs in range and unique, no CAN ID used twice (drives, master,
+  // CiA 401 module, ATI board): the one layout check (can_id_layout.hpp).
+  require_free_can_id_layout(*this);
 }
 
 std::vector<std::uint8_t> DeviceList::drive_node_ids() const {

@@ -98,10 +98,11 @@ struct DeviceList {
   /// sensor stay classic frames. The interface must carry FD (MTU 72).
   bool can_fd = false;
 
-  /// Node IDs unique (drives, master and, for a CiA 401 sensor, its
-  /// module), at least one drive, each drive valid, the ATI sensor's IDs
-  /// clear of the drives' COB-IDs. Throws DeviceListError naming both users
-  /// of a node ID.
+  /// At least one drive, each drive valid, and a free CAN ID layout
+  /// (require_free_can_id_layout, can_id_layout.hpp): node IDs of the
+  /// drives, the master and a CiA 401 module in 1..127 and unique, no CAN
+  /// ID used twice (the ATI board's 16 IDs against every COB-ID). Throws
+  /// DeviceListError naming the key, both users and a fix.
   void validate() const;
   /// The drives' node IDs in joint order.
   std::vector<std::uint8_t> drive_node_ids() const;

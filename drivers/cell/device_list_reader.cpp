@@ -85,6 +85,21 @@ void refuse_old_layout(const Section& dev) {
                     "rated_torque_nm, torque_limit_nm, counts_per_rev (docs/architecture.md)");
 }
 
+// A key of the other sensor kind would be silently ignored (a base the
+// CiA 401 module does not have, a node ID the ATI board does not have):
+// refused by name.
+void refuse_other_sensor_keys(const Section& dev, ForceSensorKind kind) {
+  if (kind == ForceSensorKind::kCia401AnalogInput) {
+    for (const char* key : {"sensor_base", "sensor_streaming"})
+      if (dev.has(key))
+        dev.fail(key, "is for sensor_kind = \"ati_netcanoem\"; this cell's sensor is a CiA 401 analog module, "
+                      "a CANopen node at devices.sensor_node_id: drop the key");
+  } else if (dev.has("sensor_node_id")) {
+    dev.fail("sensor_node_id", "is for sensor_kind = \"cia401_analog\"; the ATI board is no CANopen node, its 16 "
+                               "IDs come from devices.sensor_base: drop the key");
+  }
+}
+
 }  // namespace
 
 DeviceList read_device_list(const toml::table& root, const std::string& source, std::string_view robot_model) {
@@ -99,6 +114,7 @@ DeviceList read_device_list(const toml::table& root, const std::string& source, 
   } catch (const DeviceListError& e) {
     dev.fail("sensor_kind", e.what());
   }
+  refuse_other_sensor_keys(dev, d.sensor.kind);
   d.sensor.base = static_cast<std::uint8_t>(dev.integer("sensor_base", d.sensor.base, 0, 0x7F));
   d.sensor.streaming = dev.boolean("sensor_streaming", d.sensor.streaming);
   d.sensor.node_id = static_cast<std::uint8_t>(dev.integer("sensor_node_id", d.sensor.node_id, 1, 127));

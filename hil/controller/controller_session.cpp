@@ -9,6 +9,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "drivers/cell/can_id_layout.hpp"
 #include "hil/controller/cycle_log.hpp"
 
 namespace hil::controller {
@@ -100,6 +101,7 @@ ControllerSessionResult run_controller_session(can::CanBus& bus, const Controlle
   std::unique_ptr<ControlLoop> loop;
   std::unique_ptr<CycleLog> cycle_log;
   try {
+    hil::cell::require_free_can_id_layout(cfg.devices.list);  // no shared CAN ID, before anything is sent
     loop = std::make_unique<ControlLoop>(bus, cfg, options.interface_name);
   } catch (const std::exception& e) {
     log.error("{}", e.what());

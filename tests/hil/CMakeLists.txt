@@ -60,6 +60,19 @@ target_compile_definitions(elastic_gains_tests PRIVATE HIL_BIN_DIR="${CMAKE_RUNT
 add_dependencies(elastic_gains_tests hil)
 gtest_discover_tests(elastic_gains_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
 
+# A colliding CAN ID layout through the programs (hil run, controller,
+# plant, ft-emu, drive-emu): refused before anything is sent. No kernel CAN.
+add_executable(can_id_layout_cli_tests can_id_layout_cli_test.cpp)
+target_link_libraries(can_id_layout_cli_tests PRIVATE hil::process GTest::gtest_main)
+target_compile_definitions(can_id_layout_cli_tests PRIVATE HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                                           HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(can_id_layout_cli_tests hil controller ft-emu drive-emu)
+if(TARGET plant)
+  add_dependencies(can_id_layout_cli_tests plant)
+  target_compile_definitions(can_id_layout_cli_tests PRIVATE HIL_HAVE_PLANT=1)
+endif()
+gtest_discover_tests(can_id_layout_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 120)
+
 # `hil sweep` end to end over the loopback bus: a refused cell never shows
 # the figures of an earlier sweep's summary.json in its folder.
 find_program(HIL_TEST_SH sh REQUIRED)

@@ -54,5 +54,24 @@ TEST(PlantSession, AnUnwritableTruthIsAFailureWithItsPathNotAnException) {
   EXPECT_NE(result.error.find("/nonexistent-dir/truth.csv"), std::string::npos) << result.error;
 }
 
+// A device list changed after loading (not through the reader's check) is
+// still refused by the session before it serves the bus: no boot-up, no frame.
+TEST(PlantSession, ACollidingCanIdLayoutIsRefusedBeforeAnyFrame) {
+  spdlog::set_level(spdlog::level::off);
+  auto net = can::LoopbackNetwork::create("plant_session_test");
+  auto plant_bus = net->endpoint();
+  auto observer = net->endpoint();
+  PlantConfig config = load_plant_config(kScenario);
+  config.devices.list.sensor.base = 0x20;  // the ATI factory base: 0x200..0x20F
+  const std::atomic<bool> stop{true};
+  const auto result = run_plant_session(*plant_bus, config, PlantSessionOptions{}, stop);
+  EXPECT_NE(result.exit_status, 0);
+  EXPECT_EQ(result.error.rfind("devices.sensor_base: CAN ID 0x201: READ_SG reply 2 of the ATI sensor (base 0x20", 0),
+            0u)
+      << result.error;
+  EXPECT_NE(result.error.find("RPDO1 of drive node 1"), std::string::npos) << result.error;
+  EXPECT_FALSE(observer->receive(std::chrono::microseconds(0)).has_value()) << "a frame was sent";
+}
+
 }  // namespace
 }  // namespace hil::plant

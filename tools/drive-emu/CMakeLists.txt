@@ -6,4 +6,4 @@ hil_library_includes(drive_emu_load tools/drive-emu)
 target_link_libraries(drive_emu_load INTERFACE hil::cia402)
 
 add_executable(drive-emu main.cpp)
-target_link_libraries(drive-emu PRIVATE drive_emu_load hil::cia402 hil::canopen hil::can CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(drive-emu PRIVATE drive_emu_load hil::cia402 hil::canopen hil::can hil::cell CLI11::CLI11 spdlog::spdlog)

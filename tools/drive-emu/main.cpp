@@ -22,6 +22,7 @@
 
 #include "drivers/can/bus_factory.hpp"
 #include "drivers/canopen/wall_clock.hpp"
+#include "drivers/cell/can_id_layout.hpp"
 #include "drivers/cia402/cia402_drive.hpp"
 #include "tools/drive-emu/load_model.hpp"
 #include "tools/drive-emu/synced_load.hpp"
@@ -46,7 +47,7 @@ int main(int argc, char** argv) {
       "heartbeat timeout (0x1016), on NMT stop, or, once 0x1006 is set, when no SYNC arrives for\n"
       "more than 0x2000 x 0x1006 while enabled. Object dictionary: drivers/cia402/drive.eds."};
   std::string can_spec;
-  unsigned node_id = 1;
+  unsigned node_id = 1, master_node_id = 0x7F;
   double period_s = 0.0;  // 0x1006 = 0: none
   double inertia = 0.01, viscous = 0.001;
   double rated_torque_nm = 100.0;
@@ -63,6 +64,11 @@ int main(int argc, char** argv) {
                  "CAN bus: a SocketCAN interface (vcan0, can0; options as vcan0,own) or "
                  "loopback:NAME (in-process; only useful in tests)");
   app.add_option("--node-id", node_id, "CANopen node ID of this drive, 1..127")
+      ->check(CLI::Range(1u, 127u))
+      ->capture_default_str();
+  app.add_option("--master-node", master_node_id,
+                 "CANopen node ID of the master on the bus; a --node-id equal to it is refused (the two "
+                 "would share every COB-ID, the heartbeat 0x700 + id among them)")
       ->check(CLI::Range(1u, 127u))
       ->capture_default_str();
   app.add_option("--period-s", period_s,
@@ -146,6 +152,9 @@ int main(int argc, char** argv) {
       std::cerr << "drive-emu: --can IFACE is required (e.g. --can vcan0); see --help\n";
       return 2;
     }
+    cell::require_free_can_id_layout(cell::CanIdLayout{
+        {{static_cast<std::uint8_t>(master_node_id), "master", "", "--master-node"},
+         {static_cast<std::uint8_t>(node_id), "drive", "this drive", "--node-id", can_fd}}, std::nullopt});
     spdlog::set_level(spdlog::level::from_str(log_level));
     spdlog::set_pattern("[%H:%M:%S.%e] [drive-emu " + std::to_string(node_id) + "] [%l] %v");
 

@@ -4,4 +4,4 @@ hil_library_includes(ft_emu_script tools/ft-emu)
 target_link_libraries(ft_emu_script PUBLIC hil::ati)
 
 add_executable(ft-emu main.cpp)
-target_link_libraries(ft-emu PRIVATE ft_emu_script hil::ati hil::can CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(ft-emu PRIVATE ft_emu_script hil::ati hil::can hil::cell CLI11::CLI11 spdlog::spdlog)

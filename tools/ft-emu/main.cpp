@@ -13,8 +13,8 @@
 
 #include "drivers/ati/ati_error.hpp"
 #include "drivers/ati/ft_sensor_device.hpp"
-#include "drivers/ati/id_collision.hpp"
 #include "drivers/can/bus_factory.hpp"
+#include "drivers/cell/can_id_layout.hpp"
 #include "tools/ft-emu/wrench_script.hpp"
 
 namespace {
@@ -48,6 +48,15 @@ std::vector<std::uint8_t> parse_nodes(const std::string& text) {
     pos = comma + 1;
   }
   return out;
+}
+
+// The bus as the options describe it, for the cell's one layout check.
+hil::cell::CanIdLayout bus_layout(std::uint8_t base, const std::vector<std::uint8_t>& nodes, std::uint8_t master) {
+  hil::cell::CanIdLayout layout;
+  layout.nodes.push_back({master, "master", "", "--master-node"});
+  for (const auto n : nodes) layout.nodes.push_back({n, "CANopen", "", "--nodes"});
+  layout.ati = hil::cell::AtiUser{base, "--base"};
+  return layout;
 }
 
 }  // namespace
@@ -98,8 +107,8 @@ int main(int argc, char** argv) {
     const auto master = static_cast<std::uint8_t>(parse_uint(master_text, "--master-node", 127));
     if (!nodes.empty()) {
       try {
-        require_no_id_collision(base, nodes, master);
-      } catch (const AtiConfigError& e) {
+        hil::cell::require_free_can_id_layout(bus_layout(base, nodes, master));
+      } catch (const hil::cell::DeviceListError& e) {
         if (!allow_collision) throw AtiConfigError(std::string(e.what()) + " (or pass --allow-collision)");
         spdlog::warn("{}", e.what());
       }

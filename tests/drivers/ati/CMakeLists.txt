@@ -2,7 +2,6 @@
 add_executable(ati_unit_tests
   protocol_test.cpp
   status_word_test.cpp
-  id_collision_test.cpp
   gauge_model_test.cpp
   ft_sensor_device_test.cpp
   ft_sensor_master_test.cpp

@@ -1,5 +1,6 @@
 # tests for drivers/cell
 add_executable(cell_unit_tests
+  can_id_layout_test.cpp
   cell_bus_test.cpp
   device_list_test.cpp
 )
