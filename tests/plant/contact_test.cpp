@@ -6,6 +6,7 @@
 
 #include "plant/cell.hpp"
 #include "plant/impact_calibration.hpp"
+#include "plant/plant_error.hpp"
 #include "cell_test_support.hpp"
 
 namespace hil::plant {
@@ -81,7 +82,11 @@ TEST_P(Restitution, ReboundSpeedFollowsFig1) {
   }
   ASSERT_TRUE(touched);
   EXPECT_NEAR(v_touch, v_in, 0.01 * v_in);
-  const double expected = law.rebound_speed(v_touch);
+  // Fig. 1 with the defaults written out (e = 0.6, δ_nv = 0.003 m/s, docs/plant.md),
+  // not taken from RestitutionLaw, so a law that drops δ_nv fails here.
+  ASSERT_EQ(law.coefficient, 0.6);
+  ASSERT_EQ(law.threshold_m_s, 0.003);
+  const double expected = v_touch <= 0.003 ? 0.0 : 0.6 * (v_touch - 0.003);
   if (expected == 0.0) {
     // No rebound: the tool stays (within 1 % of the impact speed) on the surface.
     if (left) {
@@ -100,6 +105,31 @@ INSTANTIATE_TEST_SUITE_P(Speeds, Restitution,
                                            ImpactCase{0.05, false}, ImpactCase{0.2, false},
                                            ImpactCase{0.002, true}, ImpactCase{0.02, true},
                                            ImpactCase{0.1, true}));
+
+// Fig. 1, v+ = 0 for v− <= δ_nv and e (v− − δ_nv) above: the expected
+// speeds are worked out by hand from the formula.
+TEST(RestitutionLaw, ReboundSpeedIsZeroUpToTheThresholdAndShiftedAbove) {
+  const RestitutionLaw law{0.6, 0.003};
+  EXPECT_EQ(law.rebound_speed(0.0), 0.0);
+  EXPECT_EQ(law.rebound_speed(0.002), 0.0);
+  EXPECT_EQ(law.rebound_speed(0.003), 0.0) << "v− = δ_nv is still no rebound";
+  EXPECT_NEAR(law.rebound_speed(0.01), 0.0042, 1e-12);   // 0.6 · 0.007
+  EXPECT_NEAR(law.rebound_speed(0.05), 0.0282, 1e-12);   // 0.6 · 0.047
+  EXPECT_NEAR(law.rebound_speed(0.2), 0.1182, 1e-12);    // 0.6 · 0.197
+  const RestitutionLaw other{0.5, 0.01};
+  EXPECT_EQ(other.rebound_speed(0.0099), 0.0);
+  EXPECT_NEAR(other.rebound_speed(0.03), 0.01, 1e-12);   // 0.5 · 0.02
+  const RestitutionLaw plastic{0.0, 0.003};
+  EXPECT_EQ(plastic.rebound_speed(1.0), 0.0);
+}
+
+TEST(RestitutionLaw, ValidateRejectsCoefficientOutsideUnitIntervalAndNegativeThreshold) {
+  EXPECT_NO_THROW((RestitutionLaw{0.0, 0.0}.validate()));
+  EXPECT_NO_THROW((RestitutionLaw{1.0, 0.0}.validate()));
+  EXPECT_THROW((RestitutionLaw{1.01, 0.003}.validate()), PlantConfigError);
+  EXPECT_THROW((RestitutionLaw{-0.01, 0.003}.validate()), PlantConfigError);
+  EXPECT_THROW((RestitutionLaw{0.6, -1e-6}.validate()), PlantConfigError);
+}
 
 TEST(ContactLaw, DiscreteReboundMatchesTheLawItWasSolvedFor) {
   ContactLawParams p;
