@@ -168,6 +168,17 @@ TEST(HeartbeatConsumer, MalformedHeartbeatsAreCountedNotTrusted) {
   EXPECT_FALSE(c.handle(can::CanFrame::classic(0x700, {0x05}), 0));  // node 0 is not a node
 }
 
+// 0x1016: an entry with time 0 is disabled (CiA 301), so a later disabled
+// entry for node 5 leaves the earlier 100 ms entry in force.
+TEST(HeartbeatConsumer, DisabledEntryDoesNotClearAnEarlierOneForTheSameNode) {
+  HeartbeatConsumer c;
+  const std::uint32_t entries[] = {(5u << 16) | 100u, (5u << 16) | 0u};
+  c.configure(entries);
+  c.handle(heartbeat(5, 0x05), 0);
+  c.process(100'001);  // 100 ms after the heartbeat, plus 1 µs
+  EXPECT_TRUE(c.timed_out(5));
+}
+
 TEST(LocalNodeHeartbeat, MasterTimeoutFromObject1016RaisesEmcy8130) {
   NodeFixture f;
   f.node.od().set<std::uint32_t>(0x1016, 1, (0x7Fu << 16) | 50, WriteOrigin::kSdo);

@@ -159,6 +159,20 @@ TEST_F(SdoServerTest, SegmentedDownloadChecksToggleAndIndicatedSize) {
   expect_abort({0x21, 0x71, 0x60, 0x00, 3, 0, 0, 0}, SdoAbortCode::kLengthMismatch);
 }
 
+// CiA 301 leaves the segmented length to the object; this server buffers at
+// most 255 bytes: 36 segments of 7 bytes (252) and one of 4 (256 > 255)
+// are refused with 0x06070012 on that segment.
+TEST_F(SdoServerTest, SegmentedDownloadOf256BytesIsAbortedAsTooLong) {
+  ASSERT_EQ(exchange({0x20, 0x01, 0x20, 0x00, 0, 0, 0, 0}).data[0], 0x60);  // size not indicated
+  for (std::uint8_t i = 0; i < 36; ++i) {
+    const std::uint8_t t = static_cast<std::uint8_t>((i & 1) << 4);
+    ASSERT_EQ(exchange({t, 'a', 'b', 'c', 'd', 'e', 'f', 'g'}).data[0], 0x20 | t) << "segment " << int(i);
+  }
+  // Segment 37 (toggle 0), 4 bytes (n = 3), not the last: 256 bytes buffered.
+  expect_abort({static_cast<std::uint8_t>(3 << 1), 'h', 'i', 'j', 'k', 0, 0, 0}, SdoAbortCode::kLengthTooHigh);
+  EXPECT_EQ(f.node.od().get<std::string>(0x2001, 0), "lbl");
+}
+
 TEST_F(SdoServerTest, StalledSegmentedTransferTimesOut) {
   ASSERT_EQ(exchange({0x40, 0x08, 0x10, 0x00, 0, 0, 0, 0}).data[0], 0x41);
   f.node.sdo().set_segment_timeout_ms(100);
@@ -216,6 +230,14 @@ TEST_F(SdoClientTest, SegmentedStringReadAndWrite) {
   EXPECT_EQ(sdo.read_string(0x2001, 0), "a label longer than seven bytes");
   sdo.write_string(0x2001, 0, "");
   EXPECT_EQ(sdo.read_string(0x2001, 0), "");
+}
+
+// A string of up to 4 bytes goes expedited with its size indicated (0x23 | n << 2);
+// without the size bit the server would store 4 bytes for "ab".
+TEST_F(SdoClientTest, ShortStringIsWrittenExpeditedWithItsSize) {
+  SdoClient sdo = client();
+  sdo.write_string(0x2001, 0, "ab");
+  EXPECT_EQ(sdo.read_string(0x2001, 0), "ab");
 }
 
 TEST_F(SdoClientTest, ServerAbortBecomesSdoAbortWithNodeIndexAndCode) {

@@ -505,6 +505,19 @@ TEST(Cia402Drive, QuickStopOptionSixStaysAndResumesWithEnableOperation) {
   EXPECT_EQ(d.state(), PowerState::kOperationEnabled);  // transition 16
 }
 
+// CiA 402 0x605A: 5 (slow down, stay in quick stop) stays like 6.
+TEST(Cia402Drive, QuickStopOptionFiveStaysInQuickStopActive) {
+  DriveBench b;
+  Cia402Drive& d = b.add_drive();
+  ASSERT_EQ(d.od().set<std::int16_t>(0x605A, 0, 5, canopen::WriteOrigin::kSdo),
+            canopen::SdoAbortCode::kOk);
+  b.start_all();
+  enable(b);
+  b.cycle(kNode, 0x02, 0);
+  b.cycle(kNode, 0x02, 0);
+  EXPECT_EQ(d.state(), PowerState::kQuickStopActive);
+}
+
 TEST(Cia402Drive, ResetNodeReturnsToSwitchOnDisabledWithZeroTorque) {
   DriveBench b;
   Cia402Drive& d = b.add_drive();
