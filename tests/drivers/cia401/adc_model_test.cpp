@@ -36,6 +36,7 @@ TEST(AdcModel, ObjectValueIsTheCodeLeftJustifiedInSixteenBits) {
   EXPECT_EQ(object_value_from_code(kAdcCodeMax), 32752);
   EXPECT_EQ(object_value_from_code(kAdcCodeMin), -32768);
   EXPECT_EQ(object_value_from_code(3000), 32752);  // clamped to 12 bits first
+  EXPECT_EQ(object_value_from_code(-3000), -32768);  // clamped to the lower rail
   for (int c = kAdcCodeMin; c <= kAdcCodeMax; c += 37) {
     EXPECT_EQ(code_from_object_value(object_value_from_code(static_cast<std::int16_t>(c))), c);
   }
