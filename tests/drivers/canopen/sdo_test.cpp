@@ -233,11 +233,19 @@ TEST_F(SdoClientTest, SegmentedStringReadAndWrite) {
 }
 
 // A string of up to 4 bytes goes expedited with its size indicated (0x23 | n << 2);
-// without the size bit the server would store 4 bytes for "ab".
+// the server checks the indicated size against the object's type.
 TEST_F(SdoClientTest, ShortStringIsWrittenExpeditedWithItsSize) {
   SdoClient sdo = client();
   sdo.write_string(0x2001, 0, "ab");
   EXPECT_EQ(sdo.read_string(0x2001, 0), "ab");
+  // 2 bytes to the 4-byte REAL32 0x2002: the indicated size makes the server
+  // refuse it with 0x06070010 (without it the server would take 4 bytes).
+  try {
+    sdo.write_string(0x2002, 0, "ab");
+    FAIL() << "no throw";
+  } catch (const SdoAbort& e) {
+    EXPECT_EQ(e.code(), SdoAbortCode::kLengthMismatch);
+  }
 }
 
 TEST_F(SdoClientTest, ServerAbortBecomesSdoAbortWithNodeIndexAndCode) {
