@@ -22,6 +22,10 @@ TEST(PlanarForceInWorld, TheForceTurnsWithLinkTwoAndTheMount) {
   const Vector2 g = planar_force_in_world(Vector3(0.0, 3.0, 5.0), 0.4, -0.4, 0.0);
   EXPECT_NEAR(g[0], 0.0, 1e-12);
   EXPECT_NEAR(g[1], 3.0, 1e-12);
+  // θ = 90°: sensor y points along world −x (R(θ) [0, 3] = [−3, 0] by hand).
+  const Vector2 h = planar_force_in_world(Vector3(0.0, 3.0, 0.0), M_PI / 2, 0.0, 0.0);
+  EXPECT_NEAR(h[0], -3.0, 1e-12);
+  EXPECT_NEAR(h[1], 0.0, 1e-12);
 }
 
 CellMeasurement at_home(const PagillaLaw& law, const Vector3& force_S_n = Vector3::Zero()) {
