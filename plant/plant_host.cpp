@@ -30,7 +30,11 @@ cia402::DriveParameters drive_parameters(const PlantConfig& c, std::size_t j) {
 }
 
 PlantHost::PlantHost(can::CanBus& bus, const PlantConfig& config)
-    : bus_(bus), cell_(config), tau_nm_(cell_.joint_count(), 0.0) {
+    : bus_(bus),
+      cell_(config),
+      tau_nm_(cell_.joint_count(), 0.0),
+      brake_engaged_at_sync_(cell_.joint_count(), false),
+      fault_since_sync_us_(cell_.joint_count(), std::numeric_limits<std::uint64_t>::max()) {
   for (std::size_t j = 0; j < cell_.joint_count(); ++j) {
     brakes_.push_back(config.devices.list.drives[j].holding_brake);
     drives_.push_back(std::make_unique<cia402::Cia402Drive>(bus_, drive_parameters(config, j)));
@@ -44,8 +48,9 @@ PlantHost::PlantHost(can::CanBus& bus, const PlantConfig& config)
     drives_[j]->set_fault_callback([this, j, node = drive_parameters(config, j).node_id](std::uint16_t code,
                                                                                          cia402::PowerState) {
       if (stats_.fault_count < PlantHostStats::kMaxFaultEvents)
-        stats_.faults[stats_.fault_count] = DriveFaultEvent{j, node, code, cell_.time_s()};
+        stats_.faults[stats_.fault_count] = DriveFaultEvent{j, node, code, cell_.time_s(), supervision_now_us_};
       ++stats_.fault_count;
+      fault_since_sync_us_[j] = std::min(fault_since_sync_us_[j], supervision_now_us_);
     });
   }
   start_sensor(config);
@@ -85,9 +90,13 @@ void PlantHost::start(std::uint64_t t_us) {
 
 void PlantHost::handle(const can::CanFrame& frame, std::uint64_t t_us) {
   const bool is_sync = frame.id == 0x080 && !frame.extended && !frame.rtr && frame.length <= 1;
+  supervision_now_us_ = t_us;
   if (is_sync) {
     integrate_pending();  // the previous period, if the owner has not yet
     sync_us_ = t_us;
+    seen_sync_ = true;
+    periods_since_sync_ = 0;
+    std::fill(fault_since_sync_us_.begin(), fault_since_sync_us_.end(), std::numeric_limits<std::uint64_t>::max());
     if (sensor_) {
       const auto& w = cell_.ft_sample().wrench;
       ati::Wrench wrench;
@@ -113,18 +122,24 @@ void PlantHost::on_sync() {
   cell_.set_torque_commands(tau_nm_);  // the torques that apply from t_k (docs/design/cycle.md step 1)
   // A drive with a holding brake keeps it engaged outside Operation enabled.
   bool engaged[hil::cell::kMaxDrives] = {};
-  for (std::size_t j = 0; j < drives_.size() && j < hil::cell::kMaxDrives; ++j)
+  for (std::size_t j = 0; j < drives_.size() && j < hil::cell::kMaxDrives; ++j) {
     engaged[j] = brakes_[j] && drives_[j]->state() != cia402::PowerState::kOperationEnabled;
+    brake_engaged_at_sync_[j] = engaged[j];
+  }
   cell_.set_joint_brakes(std::span<const bool>(engaged, std::min(drives_.size(), hil::cell::kMaxDrives)));
   if (sensor_) sensor_requests_at_sync_ = sensor_->counters().requests;
   pending_ = true;
 }
 
+double PlantHost::period_s() const noexcept {
+  const double T = static_cast<double>(drives_[0]->od().get<std::uint32_t>(canopen::od::kCommunicationCyclePeriod, 0)) * 1e-6;
+  return T > 0.0 ? T : cell_.config().sim.period_s;
+}
+
 void PlantHost::integrate_pending() {
   if (!pending_) return;
   pending_ = false;
-  const double T = static_cast<double>(drives_[0]->od().get<std::uint32_t>(canopen::od::kCommunicationCyclePeriod, 0)) * 1e-6;
-  const double period = T > 0.0 ? T : cell_.config().sim.period_s;
+  const double period = period_s();
   if (cell_.advance_period(period) != AdvanceStatus::kOk) {
     if (stats_.bad_periods++ == 0) stats_.bad_period_s = period;  // the owner reports it
     cell_.advance_period(cell_.config().sim.period_s);
@@ -145,7 +160,41 @@ std::uint64_t PlantHost::us_until_due(std::uint64_t now_us) const noexcept {
   return waited >= request_wait_us_ ? 0 : request_wait_us_ - waited;
 }
 
+bool PlantHost::faulted_since_sync(std::size_t j, std::uint64_t t_us) const noexcept {
+  return fault_since_sync_us_[j] <= t_us;
+}
+
+bool PlantHost::advance_without_sync(std::uint64_t now_us) {
+  integrate_pending();
+  if (!seen_sync_) return false;
+  const double T = period_s();
+  const auto T_us = static_cast<std::uint64_t>(std::llround(T * 1e6));
+  const std::uint64_t start_us = sync_us_ + (periods_since_sync_ + 1) * T_us;
+  if (start_us > now_us) return false;
+  // What each drive applied from start_us: the last SYNC's torque until it
+  // faulted, then its own (zero); its brake likewise (docs/safety.md).
+  double tau_nm[hil::cell::kMaxDrives] = {};
+  bool engaged[hil::cell::kMaxDrives] = {};
+  const std::size_t n = std::min(drives_.size(), hil::cell::kMaxDrives);
+  for (std::size_t j = 0; j < n; ++j) {
+    const bool faulted = faulted_since_sync(j, start_us);
+    tau_nm[j] = faulted ? drives_[j]->applied_torque_nm() : tau_nm_[j];
+    engaged[j] = faulted ? brakes_[j] && drives_[j]->state() != cia402::PowerState::kOperationEnabled
+                         : brake_engaged_at_sync_[j];
+  }
+  cell_.set_torque_commands(std::span<const double>(tau_nm, n));
+  cell_.set_joint_brakes(std::span<const bool>(engaged, n));
+  if (cell_.advance_period(T) != AdvanceStatus::kOk) {
+    if (stats_.bad_periods++ == 0) stats_.bad_period_s = T;  // the owner reports it
+    cell_.advance_period(cell_.config().sim.period_s);
+  }
+  ++periods_since_sync_;
+  ++stats_.periods_without_sync;
+  return true;
+}
+
 void PlantHost::process(std::uint64_t now_us) {
+  supervision_now_us_ = now_us;
   for (auto& d : drives_) d->process(now_us);
   if (analog_) analog_->process(now_us);
 }

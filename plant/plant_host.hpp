@@ -26,6 +26,14 @@
 // The physics never reads a clock. `t_us` / `now_us` arguments are only the
 // drives' safety supervision time base (heartbeat consumer, SYNC loss), which
 // the program takes from a wall clock and tests from a counter.
+//
+// One exception, after the master is gone (docs/safety.md): a real arm does
+// not stop when its controller dies, so once the owner knows the master is
+// lost under realtime pacing it calls advance_without_sync(), and the cell
+// keeps time on that supervision clock: period n after the last SYNC starts
+// at its t_us + n·T and is integrated with the torque each drive applied
+// then (the torque latched at the last SYNC; zero from the instant a drive
+// faulted), so truth.csv shows the drives' own reaction.
 #pragma once
 
 #include <array>
@@ -47,6 +55,7 @@ struct DriveFaultEvent {
   std::uint8_t node_id = 0;
   std::uint16_t code = 0;      ///< the EMCY error code (0x8100 SYNC loss, 0x8130 heartbeat, ...)
   double t_s = 0.0;            ///< plant time when it faulted
+  std::uint64_t t_us = 0;      ///< supervision time when it faulted (the `now_us` it was detected at)
 };
 
 struct PlantHostStats {
@@ -58,6 +67,8 @@ struct PlantHostStats {
   static constexpr std::size_t kMaxFaultEvents = 16;
   std::array<DriveFaultEvent, kMaxFaultEvents> faults{};
   std::size_t fault_count = 0;         ///< all faults (may exceed kMaxFaultEvents)
+  /// Periods integrated by advance_without_sync() (the master lost).
+  std::uint64_t periods_without_sync = 0;
 };
 
 class PlantHost {
@@ -95,6 +106,16 @@ class PlantHost {
   /// Drive supervision and the CiA 401 module's timers (heartbeat) between
   /// frames (call about every 1 ms). Never throws.
   void process(std::uint64_t now_us);
+  /// The master is gone (the owner was told so; realtime pacing only): the
+  /// pending period, if any, then the next period after the last SYNC whose
+  /// start (last SYNC's t_us + n·T, T = 0x1006) is at or before `now_us`,
+  /// with drive j's torque = its torque latched at the last SYNC, or its own
+  /// applied torque (zero in fault reaction and Fault) if it faulted after
+  /// that SYNC and no later than the period's start; brakes likewise. One
+  /// period per call, so the owner's loop keeps serving the bus and the
+  /// supervision in between; a SYNC restarts the count. Returns true if it
+  /// integrated one. Nothing before the first SYNC. Never throws; cycle-safe.
+  bool advance_without_sync(std::uint64_t now_us);
 
   /// Both drives are NMT Stopped (the master ended the run).
   bool drives_stopped() const;
@@ -114,7 +135,13 @@ class PlantHost {
  private:
   void on_sync();
   void start_sensor(const PlantConfig& config);
+  double period_s() const noexcept;  // 0x1006, or the configured period when 0
+  // Drive j's torque and brake for a period starting at t_us without a SYNC.
+  bool faulted_since_sync(std::size_t j, std::uint64_t t_us) const noexcept;
   bool pending_ = false;
+  bool seen_sync_ = false;
+  std::uint64_t periods_since_sync_ = 0;  // advance_without_sync() periods since the last SYNC
+  std::uint64_t supervision_now_us_ = 0;  // the t_us / now_us last given (a fault's time)
   bool sensor_streaming_ = false;
   std::uint64_t sync_us_ = 0;          // t_us of the pending SYNC
   std::uint64_t request_wait_us_ = 0;  // plant.sensor_request_wait_s
@@ -128,6 +155,9 @@ class PlantHost {
   double volts_per_newton_ = 0.0;
   std::vector<double> tau_nm_;
   std::vector<bool> brakes_;  // drive j has a holding brake (devices.list)
+  std::vector<bool> brake_engaged_at_sync_;  // drive j's brake at the last SYNC
+  // Drive j's first fault after the last SYNC (supervision time); UINT64_MAX: none.
+  std::vector<std::uint64_t> fault_since_sync_us_;
   PlantHostStats stats_;
 };
 

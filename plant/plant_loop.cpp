@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 
-
 #include "drivers/canopen/wall_clock.hpp"
 
 namespace hil::plant {
@@ -26,6 +25,8 @@ PhysicsTiming serve_bus(PlantHost& host, can::CanBus& bus, const std::atomic<boo
       }
       ++timing.periods;
     }
+    if (options.master_lost && options.master_lost->load(std::memory_order_relaxed))
+      host.advance_without_sync(clock.now_us());
     const std::chrono::microseconds timeout(std::min<std::uint64_t>(1000, host.us_until_due(clock.now_us())));
     can::BusErrorEvent error;
     const auto rf = bus.receive_frame(timeout, &error);

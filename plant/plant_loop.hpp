@@ -36,6 +36,12 @@ struct PlantLoopOptions {
   /// Also end once both drives have been put in NMT Stopped (after having
   /// been Operational); without it NMT stop only stops the PDOs (CiA 301).
   bool exit_on_nmt_stop = false;
+  /// Set (by the owner, from another thread or a signal handler) once the
+  /// master is known to be gone under realtime pacing: from then the cell
+  /// keeps time on the wall clock (PlantHost::advance_without_sync), so the
+  /// drives' fault reaction is seen in the truth (docs/safety.md). Null:
+  /// never (the cell only advances on SYNC).
+  const std::atomic<bool>* master_lost = nullptr;
 };
 
 /// Starts `host` (boot-up messages) and serves `bus` until `stop` is set (or

@@ -40,6 +40,8 @@ void log_events(spdlog::logger& log, const PlantHost& host, const PhysicsTiming&
   if (timing.bus_errors > 0)
     log.warn("{} bus error event(s), the first: {}", timing.bus_errors, timing.first_bus_error);
   if (timing.ended_on_nmt_stop) log.info("both drives NMT Stopped: ended");
+  if (st.periods_without_sync > 0)
+    log.warn("the master was lost: {} periods integrated on the wall clock after its last SYNC", st.periods_without_sync);
 }
 
 PlantSessionResult serve(can::CanBus& bus, const PlantConfig& config, const PlantSessionOptions& options,
@@ -67,7 +69,7 @@ PlantSessionResult serve(can::CanBus& bus, const PlantConfig& config, const Plan
            cia401 ? sensor.node_id : sensor.base, config.workpiece.zeta_m,
            config.workpiece.workpiece_stiffness_n_per_m(), config.sim.step_s);
   PlantSessionResult result;
-  result.timing = serve_bus(host, bus, stop, PlantLoopOptions{options.exit_on_nmt_stop});
+  result.timing = serve_bus(host, bus, stop, PlantLoopOptions{options.exit_on_nmt_stop, options.master_lost});
   if (!options.profile_path.empty())
     host.cell().profile().write_csv(options.profile_path, config.process.target_height_m,
                                     config.workpiece.thickness_m);

@@ -30,6 +30,9 @@ struct PlantSessionOptions {
   /// Where the session's own lines go; null: spdlog's default logger.
   /// (What the libraries below log goes to the default logger.)
   spdlog::logger* log = nullptr;
+  /// PlantLoopOptions::master_lost: set once the master is gone under
+  /// realtime pacing (build/bin/plant: SIGUSR1); null: never.
+  const std::atomic<bool>* master_lost = nullptr;
 };
 
 struct PlantSessionResult {

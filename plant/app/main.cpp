@@ -6,7 +6,10 @@
 // clock only feeds the drives' safety supervision (SYNC loss, heartbeat).
 // Ends on SIGINT/SIGTERM (exit 0, after flushing the ground truth and the
 // finished profile) and, with --exit-on-nmt-stop, when both drives have been
-// put in NMT Stopped. --check validates the configuration and exits.
+// put in NMT Stopped. SIGUSR1 says the master is gone under realtime pacing
+// (`hil run` sends it when the controller died): from then the cell keeps
+// time on the wall clock, so the truth shows the drives' fault reaction
+// (docs/safety.md). --check validates the configuration and exits.
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -23,7 +26,9 @@
 
 namespace {
 std::atomic<bool> g_stop{false};
+std::atomic<bool> g_master_lost{false};
 extern "C" void on_signal(int) { g_stop = true; }
+extern "C" void on_master_lost(int) { g_master_lost = true; }
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,8 +39,9 @@ int main(int argc, char** argv) {
       "emulated CiA 402 drives (CST) and an emulated ATI Net CAN OEM F/T sensor on one CAN interface.\n"
       "One control period is integrated per SYNC: the drives' 0x1006 once a master wrote it, else\n"
       "[pacing] period_s (the drives start with 0x1006 = 0: no SYNC supervision until a master sets\n"
-      "it). Model and every configuration key:\n"
-      "docs/plant.md."};
+      "it). Signals: SIGINT/SIGTERM end it (truth and profile flushed, exit 0); SIGUSR1 says the master\n"
+      "is gone under realtime pacing: the cell then keeps time on the wall clock so the truth shows the\n"
+      "drives' own fault reaction (docs/safety.md). Model and every configuration key: docs/plant.md."};
   std::string can_spec, config_path, truth_path, profile_path, log_level = "info";
   bool check = false, exit_on_nmt_stop = false;
   int truth_decimation = 1;
@@ -80,7 +86,9 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  const plant::PlantSessionOptions options{truth_path, profile_path, truth_decimation, exit_on_nmt_stop};
+  std::signal(SIGUSR1, on_master_lost);
+  const plant::PlantSessionOptions options{truth_path,       profile_path, truth_decimation,
+                                           exit_on_nmt_stop, nullptr,      &g_master_lost};
   const plant::PlantSessionResult result = plant::run_plant_session(*bus, config, options, g_stop);
   if (result.exit_status != 0) {
     std::fprintf(stderr, "plant: %s\n", result.error.c_str());

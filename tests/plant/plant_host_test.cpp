@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "drivers/ati/protocol.hpp"
 #include "drivers/can/loopback_bus.hpp"
@@ -213,6 +216,78 @@ TEST(PlantHost, SyncLeavesThePeriodPendingUntilTheSensorRequestIsAnswered) {
   EXPECT_FALSE(host.integrate_if_due(13999));
   EXPECT_TRUE(host.integrate_if_due(14000));
   EXPECT_NEAR(host.cell().time_s(), 3 * c.sim.period_s, 1e-12);
+}
+
+// Records the elbow's torque command of every truth row.
+struct ElbowTorqueRows final : TruthSink {
+  std::vector<std::pair<double, double>> rows;  // t_s, tau2_command_nm
+  void record(const TruthSample& s) noexcept override { rows.emplace_back(s.t_s, s.tau_command_nm[1]); }
+};
+
+// The master stops sending (killed): told so, the cell keeps time on the
+// supervision clock, one 4 ms period per 4 ms, with the torque the drive
+// applies: the last SYNC's 2 N·m until its SYNC-loss supervision (3 × 0x1006
+// = 12 ms, the drive's default) sends it into fault reaction, zero after.
+// The same whether the periods are integrated as they fall due or caught up
+// after the supervision has already fired (the owner learnt late).
+void expect_torque_held_then_off(bool catch_up) {
+  PlantConfig c = free_config();
+  Rig rig(c);
+  rig.master->enable();
+  for (int k = 0; k < 10; ++k) rig.master->cycle(0x0F, 0, 50);  // 50 ‰ of 40 N·m = 2 N·m on the elbow
+  ElbowTorqueRows truth;
+  rig.host->cell().set_truth_sink(&truth);
+  const std::uint64_t last_sync_us = rig.t_us;
+  const double t_end_s = rig.host->cell().time_s();  // the last SYNC's period, integrated
+  EXPECT_FALSE(rig.host->advance_without_sync(last_sync_us + 3999)) << "the next period starts 4 ms after the SYNC";
+  int periods = 0;
+  const std::uint64_t end_us = last_sync_us + 40'000;
+  for (std::uint64_t t = last_sync_us + 1000; t <= end_us; t += 1000) {
+    rig.host->process(t);
+    if (!catch_up) periods += rig.host->advance_without_sync(t);
+  }
+  if (catch_up)
+    while (rig.host->advance_without_sync(end_us)) ++periods;
+  rig.host->cell().set_truth_sink(nullptr);
+  EXPECT_EQ(periods, 10);  // starts at +4, +8, ..., +40 ms
+  EXPECT_NEAR(rig.host->cell().time_s(), t_end_s + 10 * 0.004, 1e-9);
+  ASSERT_GE(rig.host->stats().fault_count, 2u);
+  EXPECT_EQ(rig.host->stats().faults[0].code, 0x8100) << "SYNC loss";
+  // Period n covers plant time (t_end + (n − 1) T, t_end + n T] and starts
+  // at last SYNC + n T: n = 1, 2 start before the 12 ms supervision fires,
+  // n >= 4 after it (n = 3 starts at 12 ms, at the detection's edge).
+  int held = 0, off = 0;
+  for (const auto& [t_s, tau_nm] : truth.rows) {
+    const double n = std::ceil((t_s - t_end_s) / 0.004 - 1e-9);
+    if (n <= 2) {
+      EXPECT_NEAR(tau_nm, 2.0, 1e-9) << "t = " << t_s;
+      ++held;
+    } else if (n >= 4) {
+      EXPECT_EQ(tau_nm, 0.0) << "t = " << t_s;
+      ++off;
+    }
+  }
+  EXPECT_EQ(held, 8);  // 1 ms truth rows
+  EXPECT_EQ(off, 28);
+}
+
+TEST(PlantHost, WithTheMasterLostTheCellKeepsTimeAndShowsTheDrivesTorqueOff) {
+  expect_torque_held_then_off(false);
+}
+
+TEST(PlantHost, WithTheMasterLostTheCellCatchesUpWithTheTorqueEachPeriodHad) {
+  expect_torque_held_then_off(true);
+}
+
+TEST(PlantHost, WithoutTheMasterLostNothingAdvancesBetweenSyncs) {
+  PlantConfig c = free_config();
+  Rig rig(c);
+  rig.master->enable();
+  rig.master->cycle(0x0F, 0, 50);
+  const double t_s = rig.host->cell().time_s();
+  for (std::uint64_t t = rig.t_us; t <= rig.t_us + 40'000; t += 1000) rig.host->process(t);
+  EXPECT_EQ(rig.host->cell().time_s(), t_s);
+  EXPECT_EQ(rig.host->stats().periods_without_sync, 0u);
 }
 
 }  // namespace
