@@ -2,14 +2,18 @@
 add_library(hil_runner
   lib/bus_load.cpp
   lib/bus_recorder.cpp
+  lib/controller_loss.cpp
   lib/csv_table.cpp
+  lib/log_file_tail.cpp
   lib/metrics.cpp
   lib/scenario.cpp
+  runner/drive_supervision.cpp
   runner/elastic_gain_tools.cpp
   runner/elastic_gains_command.cpp
   runner/fivebar_model_tools.cpp
   runner/figure_files.cpp
   runner/fivebar_tools_command.cpp
+  runner/incomplete_run.cpp
   runner/loopback_run.cpp
   runner/paper_tables.cpp
   runner/progress_display.cpp

@@ -42,7 +42,7 @@ void Scenario::check_and_extract() {
   }
   // [scenario] and [measure] are the runner's (every key checked); of the
   // controller's [pacing] and [controller] it reads only what it needs.
-  const Section sc(table, "scenario", path, {"name", "description", "timeout_s"});
+  const Section sc(table, "scenario", path, {"name", "description", "timeout_s", "plant_grace_margin_s"});
   const Section ms(table, "measure", path,
                    {"impact_window_s", "steady_after_s", "steady_end_margin_s", "contact_on_n", "contact_off_n",
                     "bounce_gap_m", "bitrate_bps"});
@@ -51,6 +51,7 @@ void Scenario::check_and_extract() {
   name = sc.text("name", std::filesystem::path(path).stem().string(), {});
   sc.text("description", "", {});  // free text, but it must be a string
   timeout_s = sc.number("timeout_s", timeout_s);
+  plant_grace_margin_s = sc.non_negative("plant_grace_margin_s", plant_grace_margin_s);
   pacing = pc.text("mode", pacing, {"lockstep", "realtime"});
   period_s = pc.positive("period_s", period_s);
   measure.period_s = period_s;

@@ -30,6 +30,10 @@ struct Scenario {
   std::string pacing = "lockstep";  ///< [pacing] mode
   double period_s = 0.004;          ///< [pacing] period_s
   double timeout_s = 600.0;         ///< [scenario] timeout_s: wall-clock limit of a run
+  /// [scenario] plant_grace_margin_s: after the controller dies, the plant
+  /// serves on for the drives' supervision bound plus this [s]
+  /// (hil/runner/drive_supervision.hpp, docs/safety.md).
+  double plant_grace_margin_s = 0.5;
   MeasureConfig measure;
   bool can_fd = false;              ///< devices.can_fd: the bus carries CAN FD PDOs (the recorder opens it for FD)
   toml::table table;

@@ -124,30 +124,37 @@ int wait_for_boot_up(InProcessCell& cell, spdlog::logger& log) {
 }
 
 // One look at the run: -1 while it goes on, else the status to end with.
+// (In process the controller cannot die without its stop sequence: a
+// session that throws still deactivates, so no grace period is served.)
 int poll_in_process(const Scenario& scenario, InProcessCell& cell, ProgressDisplay& progress, spdlog::logger& log,
-                    std::chrono::steady_clock::time_point deadline) {
+                    std::chrono::steady_clock::time_point deadline, std::string& error) {
   if (cell.controller_done) {
     progress.finish();
     const auto& r = cell.controller_result;
     if (r.exit_status == 0) return 0;
-    log.error("controller failed (exit {}): {}", r.exit_status, r.error);
+    error = fmt::format("controller failed (exit {}): {}", r.exit_status, r.error);
+    log.error("{}", error);
     return 1;
   }
   if (cell.plant_done) {
     progress.finish();
-    log.error("plant ended during the run (exit {}): {}", cell.plant_result.exit_status, cell.plant_result.error);
+    error = fmt::format("plant ended during the run (exit {}): {}", cell.plant_result.exit_status,
+                        cell.plant_result.error);
+    log.error("{}", error);
     cell.stop_controller();
     return 1;
   }
   if (stop_requested()) {
     progress.finish();
+    error = "interrupted";
     log.warn("interrupted: stopping the controller (drives to zero torque, disabled)");
     cell.stop_controller();
     return 130;
   }
   if (std::chrono::steady_clock::now() > deadline) {
     progress.finish();
-    log.error("run exceeded scenario.timeout_s = {} s; stopping it", scenario.timeout_s);
+    error = fmt::format("run exceeded scenario.timeout_s = {} s", scenario.timeout_s);
+    log.error("{}; stopping it", error);
     cell.stop_controller();
     return 1;
   }
@@ -155,11 +162,11 @@ int poll_in_process(const Scenario& scenario, InProcessCell& cell, ProgressDispl
 }
 
 int supervise(const RunOptions& opt, const Scenario& scenario, InProcessCell& cell, spdlog::logger& log,
-              std::chrono::steady_clock::time_point deadline) {
+              std::chrono::steady_clock::time_point deadline, std::string& error) {
   ProgressDisplay progress(opt.progress);
   for (;;) {
     progress.show(cell.latest_progress());
-    const int status = poll_in_process(scenario, cell, progress, log, deadline);
+    const int status = poll_in_process(scenario, cell, progress, log, deadline, error);
     if (status >= 0) return status;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -167,12 +174,13 @@ int supervise(const RunOptions& opt, const Scenario& scenario, InProcessCell& ce
 
 // Controller first (its stop sequence disables the drives), then the plant,
 // which flushes its truth and profile; a plant that failed fails the run.
-int stop_cell(InProcessCell& cell, int status, spdlog::logger& log) {
+int stop_cell(InProcessCell& cell, int status, spdlog::logger& log, std::string& error) {
   cell.stop_controller();
   const bool plant_failed_before = cell.plant_done.load();
   cell.stop_plant();
   if (!plant_failed_before && cell.plant_result.exit_status != 0 && status == 0) {
-    log.error("plant exited with {}: {}", cell.plant_result.exit_status, cell.plant_result.error);
+    error = fmt::format("plant exited with {}: {}", cell.plant_result.exit_status, cell.plant_result.error);
+    log.error("{}", error);
     status = 1;
   }
   cell.recorder->stop();
@@ -212,15 +220,18 @@ RunOutcome run_in_process(const RunOptions& opt, const Scenario& scenario, const
         std::make_unique<BusRecorder>(cell.net->endpoint(), kLoopbackBusName, (out / "bus.log").string());
     start_plant(cell, config, out, plant_log.get());
     outcome.status = wait_for_boot_up(cell, log);
+    if (outcome.status == 130) outcome.error = "interrupted";
+    else if (outcome.status != 0) outcome.error = "the plant did not start";
     if (outcome.status == 0) {
       start_controller(cell, config, out, controller_log.get());
-      outcome.status = supervise(opt, scenario, cell, log, deadline);
+      outcome.status = supervise(opt, scenario, cell, log, deadline, outcome.error);
     }
-    outcome.status = stop_cell(cell, outcome.status, log);
+    outcome.status = stop_cell(cell, outcome.status, log, outcome.error);
     outcome.frames = cell.recorder->frames();
   } catch (const std::exception& e) {
     spdlog::error("cannot run in process: {}", e.what());
     outcome.status = 1;
+    outcome.error = std::string("cannot run in process: ") + e.what();
   }
   return outcome;
 }

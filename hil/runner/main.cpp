@@ -14,7 +14,7 @@
 #include "hil/runner/sweep_command.hpp"
 
 namespace {
-void on_signal(int) { hil::runner::request_stop(); }
+void on_signal(int signal_number) { hil::runner::request_stop(signal_number); }
 
 std::filesystem::path self_dir() {
   std::error_code ec;

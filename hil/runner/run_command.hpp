@@ -3,6 +3,7 @@
 // in-process loopback bus), the bus recorded, metrics and the report written.
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,14 @@ struct RunOptions {
 /// throws. The steps are in run_steps.hpp, vcan_run.hpp, loopback_run.hpp.
 int run_scenario(const RunOptions& options);
 
-/// Set by the SIGINT/SIGTERM handler of the hil program.
-void request_stop();
+/// Called by the SIGINT/SIGTERM handler of the hil program with the signal
+/// (async-signal-safe: it stores the first signal and its CLOCK_MONOTONIC
+/// time, nothing else).
+void request_stop(int signal_number = 2 /* SIGINT */);
 bool stop_requested();
+/// The first signal that asked for the stop (0: none yet).
+int stop_signal();
+/// When it came (std::chrono::steady_clock, CLOCK_MONOTONIC on Linux).
+std::chrono::steady_clock::time_point stop_requested_at();
 
 }  // namespace hil::runner

@@ -19,6 +19,11 @@ namespace hil::runner {
 struct RunOutcome {
   int status = 0;                      ///< 0 ran to the end; 1 failed; 130 stopped
   std::vector<can::CanFrame> frames;   ///< every frame recorded on the bus
+  std::string error;                   ///< what ended it early (one line); empty when it ran to the end
+  /// The controller died without its stop sequence (killed, crashed): the
+  /// plant then served on for plant_grace_s (docs/safety.md).
+  bool controller_lost = false;
+  double plant_grace_s = 0.0;
 };
 
 /// "section.key=value" split at the first '=' into {"section.key", "value"}.

@@ -39,35 +39,65 @@ void stop_controller(ChildProcess& controller) {
   controller.wait_for(std::chrono::seconds(5));
 }
 
-// One look at the run: -1 while it goes on, else the status to end with.
+// The controller's own exit statuses (ControlLoop exit_code(): 0 done, 1
+// fault, 2 bad input, 130 interrupted) all follow its stop sequence; any
+// other (128 + a signal: SIGKILL, SIGSEGV, SIGABRT) is a death without it.
+bool died_without_stop_sequence(int status) { return status != 0 && status != 1 && status != 2 && status != 130; }
+
+// One look at the run: -1 while it goes on, else the status to end with
+// (and outcome.error, outcome.controller_lost).
 int poll_vcan_run(const Scenario& scenario, VcanRun& run, ProgressDisplay& progress,
-                  std::chrono::steady_clock::time_point deadline) {
+                  std::chrono::steady_clock::time_point deadline, RunOutcome& outcome) {
   if (auto s = run.controller->poll()) {
     progress.finish();
     if (*s == 0) return 0;
-    spdlog::error("controller failed ({}):\n{}", ChildProcess::describe_status(*s), run.controller->stderr_tail());
+    outcome.error = "controller failed (" + ChildProcess::describe_status(*s) + ")";
+    outcome.controller_lost = died_without_stop_sequence(*s);
+    spdlog::error("{}:\n{}", outcome.error, run.controller->stderr_tail());
     return 1;
   }
   if (auto s = run.plant->poll()) {
     progress.finish();
-    spdlog::error("plant ended during the run ({}):\n{}", ChildProcess::describe_status(*s),
-                  run.plant->stderr_tail());
+    outcome.error = "plant ended during the run (" + ChildProcess::describe_status(*s) + ")";
+    spdlog::error("{}:\n{}", outcome.error, run.plant->stderr_tail());
     stop_controller(*run.controller);
     return 1;
   }
   if (stop_requested()) {
     progress.finish();
+    outcome.error = "interrupted";
     spdlog::warn("interrupted: stopping the controller (drives to zero torque, disabled)");
     stop_controller(*run.controller);
     return 130;
   }
   if (std::chrono::steady_clock::now() > deadline) {
     progress.finish();
-    spdlog::error("run exceeded scenario.timeout_s = {} s; stopping it", scenario.timeout_s);
+    outcome.error = fmt::format("run exceeded scenario.timeout_s = {} s", scenario.timeout_s);
+    spdlog::error("{}; stopping it", outcome.error);
     stop_controller(*run.controller);
     return 1;
   }
   return -1;
+}
+
+// The controller died without its stop sequence: the plant serves on for
+// the grace period, so the drives' own supervision (heartbeat consumer, SYNC
+// loss) is seen on the bus and, under realtime pacing (SIGUSR1: the cell
+// keeps time on the wall clock), in the truth. Ends early if the plant dies
+// or a stop is requested.
+void serve_grace(const Scenario& scenario, VcanRun& run, RunOutcome& outcome, double grace_s) {
+  const bool realtime = scenario.pacing == "realtime";
+  spdlog::warn("the controller died without its stop sequence: the plant serves on for {:.3f} s so the drives' "
+               "own reaction is recorded ({}; docs/safety.md)", grace_s,
+               realtime ? "its cell keeps time on the wall clock" : "lockstep: its cell's time stops with the SYNCs");
+  if (realtime) run.plant->signal(SIGUSR1);
+  outcome.plant_grace_s = grace_s;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                           std::chrono::duration<double>(grace_s));
+  while (std::chrono::steady_clock::now() < end) {
+    if (run.plant->poll() || stop_requested()) break;  // reported by the shutdown that follows
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 }
 
 }  // namespace
@@ -147,7 +177,7 @@ int start_vcan_run(const RunOptions& opt, const Scenario& scenario, const std::s
 }
 
 RunOutcome supervise_vcan_run(const RunOptions& opt, const Scenario& scenario, VcanRun& run,
-                              std::chrono::steady_clock::time_point deadline) {
+                              std::chrono::steady_clock::time_point deadline, double plant_grace_s) {
   ProgressDisplay progress(opt.progress);
   std::string last_progress;
   RunOutcome outcome;
@@ -155,17 +185,18 @@ RunOutcome supervise_vcan_run(const RunOptions& opt, const Scenario& scenario, V
     for (auto& line : run.controller->read_lines())
       if (line.rfind("progress", 0) == 0) last_progress = line.substr(9);
     progress.show(last_progress);
-    outcome.status = poll_vcan_run(scenario, run, progress, deadline);
+    outcome.status = poll_vcan_run(scenario, run, progress, deadline, outcome);
     if (outcome.status >= 0) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   run.controller->terminate();
+  if (outcome.controller_lost) serve_grace(scenario, run, outcome, plant_grace_s);
   // Give the plant a moment to see the controller's NMT stop, then end it;
   // SIGTERM makes it flush its ground truth and profile.
   const int plant_status = run.plant->terminate(std::chrono::milliseconds(5000));
   if (plant_status != 0 && plant_status != 128 + SIGTERM && outcome.status == 0) {
-    spdlog::error("plant exited with {}:\n{}", ChildProcess::describe_status(plant_status),
-                  run.plant->stderr_tail());
+    outcome.error = "plant exited with " + ChildProcess::describe_status(plant_status);
+    spdlog::error("{}:\n{}", outcome.error, run.plant->stderr_tail());
     outcome.status = 1;
   }
   run.recorder->stop();

@@ -42,8 +42,11 @@ int start_vcan_run(const RunOptions& options, const Scenario& scenario, const st
 
 /// Shows the progress until the controller ends, a child dies, a stop is
 /// requested or `deadline` passes; then stops the controller and the plant
-/// and the recorder. Returns the outcome (status and recorded frames).
+/// and the recorder. A controller that died without its stop sequence
+/// (killed by a signal) leaves the plant serving for `plant_grace_s` first
+/// (drive_supervision.hpp; under realtime pacing the plant is sent SIGUSR1,
+/// the master is gone). Returns the outcome (status, error, recorded frames).
 RunOutcome supervise_vcan_run(const RunOptions& options, const Scenario& scenario, VcanRun& run,
-                              std::chrono::steady_clock::time_point deadline);
+                              std::chrono::steady_clock::time_point deadline, double plant_grace_s);
 
 }  // namespace hil::runner

@@ -1,6 +1,7 @@
 add_executable(hil_unit_tests bus_load_test.cpp metrics_test.cpp scenario_test.cpp
                               run_steps_test.cpp sweep_plan_test.cpp pagilla_metrics_test.cpp
-                              paper_tables_test.cpp)
+                              paper_tables_test.cpp controller_loss_test.cpp log_file_tail_test.cpp
+                              drive_supervision_test.cpp incomplete_run_test.cpp)
 target_link_libraries(hil_unit_tests PRIVATE hil::runner GTest::gtest_main)
 target_compile_definitions(hil_unit_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hil_unit_tests DISCOVERY_MODE PRE_TEST)
@@ -18,6 +19,14 @@ add_executable(controller_config_tests controller_config_test.cpp cycle_log_test
 target_link_libraries(controller_config_tests PRIVATE hil_controller_lib GTest::gtest_main spdlog::spdlog)
 target_compile_definitions(controller_config_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(controller_config_tests DISCOVERY_MODE PRE_TEST)
+
+# Ctrl-C and SIGTERM mid-run: `hil run --bus loopback` as a process, signalled.
+add_executable(interrupted_run_tests interrupted_run_test.cpp)
+target_link_libraries(interrupted_run_tests PRIVATE hil::process GTest::gtest_main)
+target_compile_definitions(interrupted_run_tests PRIVATE HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                                         HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(interrupted_run_tests hil)
+gtest_discover_tests(interrupted_run_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 
 # End to end over vcan: needs the hil, plant and controller programs.
 add_executable(hil_vcan_tests hil_vcan_test.cpp)

@@ -114,8 +114,15 @@ TEST(LoopbackRun, ARunPastItsTimeoutIsStoppedControllerFirstAndFails) {
   opt.overrides = {"scenario.timeout_s=0.2"};
   EXPECT_EQ(run_scenario(opt), 1);
   // The controller stopped cleanly (its stop sequence ran and closed its log),
-  // then the plant flushed its truth.
-  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  // then the plant flushed its truth. The summary says the run failed and
+  // why, with none of the task's figures (docs/safety.md).
+  const auto json = read_file(out / "summary.json");
+  EXPECT_NE(json.find("\"completed\": false"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"outcome\": \"failed\""), std::string::npos) << json;
+  EXPECT_NE(json.find("scenario.timeout_s = 0.2 s"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"interrupted\": false"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"logs_complete\": true"), std::string::npos) << json;
+  EXPECT_EQ(json.find("force_mean_n"), std::string::npos) << json;
   const auto ctl = CsvTable::read((out / "controller.csv").string());
   EXPECT_LT(ctl.rows(), 1525u);
   EXPECT_TRUE(fs::exists(out / "truth.csv"));

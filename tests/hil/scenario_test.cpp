@@ -62,3 +62,13 @@ TEST(Scenario, TheTorqueLimitsComeFromTheCellsDeviceList) {
   EXPECT_NE(error_of("[[devices.drive]]\nnode_id = 1\n[[devices.drive]]\nnode_id = 1\n").find("already used"),
             std::string::npos);
 }
+
+// The margin over the drives' supervision bound that the plant serves on
+// after the controller dies (docs/safety.md): 0.5 s unless set; never negative.
+TEST(Scenario, ThePlantGraceMarginIsHalfASecondUnlessSetAndNeverNegative) {
+  EXPECT_DOUBLE_EQ(Scenario::load(write_file("g1.toml", "[scenario]\nname = \"g\"\n")).plant_grace_margin_s, 0.5);
+  EXPECT_DOUBLE_EQ(
+      Scenario::load(write_file("g2.toml", "[scenario]\nplant_grace_margin_s = 0.25\n")).plant_grace_margin_s, 0.25);
+  EXPECT_NE(error_of("[scenario]\nplant_grace_margin_s = -1\n").find("scenario.plant_grace_margin_s"),
+            std::string::npos);
+}
