@@ -42,8 +42,16 @@ PhysicsTiming serve_bus(PlantHost& host, can::CanBus& bus, const std::atomic<boo
   // What the master sent last (the disable, NMT stop) is applied, not lost,
   // then the last SYNC's period is integrated, as if the loop had run on.
   while (const auto rf = bus.receive_frame(std::chrono::microseconds(0))) host.handle(rf->frame, clock.now_us());
-  host.process(clock.now_us());
+  const std::uint64_t stop_us = clock.now_us();
+  host.process(stop_us);
   host.integrate_pending();
+  // With the master lost, the periods due by the stop are integrated too,
+  // where the physics is slower than real time: the truth then covers the
+  // whole time the plant served (each period's torques follow from the
+  // drives' fault times, already recorded, not from when it is integrated).
+  if (options.master_lost && options.master_lost->load(std::memory_order_relaxed))
+    while (host.advance_without_sync(stop_us)) {
+    }
   return timing;
 }
 

@@ -46,8 +46,9 @@ struct PlantLoopOptions {
 
 /// Starts `host` (boot-up messages) and serves `bus` until `stop` is set (or
 /// the NMT stop of options), then handles the frames already received and
-/// integrates the last SYNC's period. Bus error events are logged. Throws
-/// what the bus throws.
+/// integrates the last SYNC's period (with the master lost: every period
+/// due by then, however long the physics takes). Bus error events are
+/// counted. Throws what the bus throws.
 PhysicsTiming serve_bus(PlantHost& host, can::CanBus& bus, const std::atomic<bool>& stop,
                         const PlantLoopOptions& options = {});
 

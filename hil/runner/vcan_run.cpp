@@ -192,8 +192,12 @@ RunOutcome supervise_vcan_run(const RunOptions& opt, const Scenario& scenario, V
   run.controller->terminate();
   if (outcome.controller_lost) serve_grace(scenario, run, outcome, plant_grace_s);
   // Give the plant a moment to see the controller's NMT stop, then end it;
-  // SIGTERM makes it flush its ground truth and profile.
-  const int plant_status = run.plant->terminate(std::chrono::milliseconds(5000));
+  // SIGTERM makes it flush its ground truth and profile. After a grace
+  // period it first integrates the periods it fell behind (a physics slower
+  // than real time): up to 10x the grace more.
+  const auto plant_wait = std::chrono::milliseconds(5000) +
+                          std::chrono::milliseconds(static_cast<long>(outcome.plant_grace_s * 10'000.0));
+  const int plant_status = run.plant->terminate(plant_wait);
   if (plant_status != 0 && plant_status != 128 + SIGTERM && outcome.status == 0) {
     outcome.error = "plant exited with " + ChildProcess::describe_status(plant_status);
     spdlog::error("{}:\n{}", outcome.error, run.plant->stderr_tail());

@@ -39,6 +39,17 @@ if(TARGET plant)
 endif()
 gtest_discover_tests(hil_vcan_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS vcan TIMEOUT 900)
 
+# The controller killed mid-run over vcan (the drives' own reaction), Ctrl-C over vcan.
+add_executable(controller_loss_vcan_tests controller_loss_vcan_test.cpp)
+target_link_libraries(controller_loss_vcan_tests PRIVATE hil::process GTest::gtest_main)
+target_compile_definitions(controller_loss_vcan_tests PRIVATE HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                                              HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(controller_loss_vcan_tests hil controller)
+if(TARGET plant)
+  add_dependencies(controller_loss_vcan_tests plant)
+endif()
+gtest_discover_tests(controller_loss_vcan_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS vcan TIMEOUT 900)
+
 # How many times faster than real time a lockstep run goes: in process over
 # the loopback bus (anywhere) and `hil run` over vcan0 (in the VM).
 add_executable(bench_lockstep_run bench_lockstep_run.cpp)
