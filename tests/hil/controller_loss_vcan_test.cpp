@@ -53,13 +53,16 @@ const fs::path& test_root() {
 // names the binary and its interface: only this run's controller). The
 // watcher ends with the run (a bring-up that failed leaves nothing to kill).
 hil::process::RunResult run_and_kill_controller(const std::string& scenario, const std::string& iface,
-                                                const fs::path& out, double after_s) {
+                                                const fs::path& out, double after_s,
+                                                const std::vector<std::string>& extra = {}) {
   const std::string killer =
       "( for i in $(seq 1 1200); do if grep -q 'Operation enabled' " + shell_quote((out / "controller.log").string()) +
       " 2>/dev/null; then sleep " + std::to_string(after_s) + "; pkill -KILL -f " +
       shell_quote("^" + kBin + "/controller --can " + iface) + "; exit 0; fi; sleep 0.1; done ) & watcher=$!; ";
-  const std::string hil = shell_command({kBin + "/hil", "run", scenario, "--can", iface, "--out", out.string(),
-                                         "--no-progress", "--no-report"});
+  std::vector<std::string> argv{kBin + "/hil", "run", scenario, "--can", iface, "--out", out.string(),
+                                "--no-progress", "--no-report"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  const std::string hil = shell_command(argv);
   return hil::process::run({"/bin/sh", "-c", killer + hil + "; rc=$?; kill $watcher 2>/dev/null; exit $rc"},
                            std::chrono::minutes(14));
 }
@@ -108,11 +111,13 @@ void expect_both_drives_faulted(const fs::path& bus_log) {
 // master's heartbeat consumed at 500 ms, SYNC loss after 250 × 4 ms = 1 s,
 // so the bound is 1 s; the margin is the default 0.5 s). Told the master is
 // gone, the plant's cell keeps time on the wall clock: the truth shows the
-// torque commands going to zero and staying there.
+// torque commands going to zero and staying there. (The enable walk gets 2 s
+// a step instead of 0.4 s: a loaded TCG VM stalled it past 0.4 s once.)
 TEST(ControllerLoss, KilledUnderRealtimePacingTheDrivesStopThemselvesWithinTheirSupervision) {
   const double bound_s = 1.0, margin_s = 0.5;
   const auto out = test_root() / "killed_realtime";
-  const auto r = run_and_kill_controller(kSrc + "/tests/hil/realtime_plant.toml", "vcan1", out, 1.0);
+  const auto r = run_and_kill_controller(kSrc + "/tests/hil/realtime_plant.toml", "vcan1", out, 1.0,
+                                         {"--set", "pacing.enable_step_timeout_s=2.0"});
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("killed by SIGKILL"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("the plant serves on"), std::string::npos) << r.output;
