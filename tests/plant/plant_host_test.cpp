@@ -226,13 +226,15 @@ struct ElbowTorqueRows final : TruthSink {
 
 // The master stops sending (killed): told so, the cell keeps time on the
 // supervision clock, one 4 ms period per 4 ms, with the torque the drive
-// applies: the last SYNC's 2 N·m until its SYNC-loss supervision (3 × 0x1006
-// = 12 ms, the drive's default) sends it into fault reaction, zero after.
+// applies: the last SYNC's 2 N·m until its SYNC-loss supervision (0x2000 = 3,
+// the drive's default, × 0x1006 = 4 ms, as the master wrote it: 12 ms) sends
+// it into fault reaction, zero after.
 // The same whether the periods are integrated as they fall due or caught up
 // after the supervision has already fired (the owner learnt late).
 void expect_torque_held_then_off(bool catch_up) {
   PlantConfig c = free_config();
   Rig rig(c);
+  ASSERT_TRUE(rig.master->set_cycle_period_us(4000));  // SYNC supervision on: 3 × 4 ms
   rig.master->enable();
   for (int k = 0; k < 10; ++k) rig.master->cycle(0x0F, 0, 50);  // 50 ‰ of 40 N·m = 2 N·m on the elbow
   ElbowTorqueRows truth;

@@ -113,6 +113,26 @@ class ScriptedMaster {
     return ok[0] && ok[1];
   }
 
+  /// Expedited SDO download of 0x1006:00 (communication cycle period, µs)
+  /// to both drives, as a master configuring SYNC does; waits for the
+  /// answers. The drives ship with 0 (no SYNC supervision).
+  bool set_cycle_period_us(std::uint32_t period_us) {
+    bool ok[2] = {false, false};
+    for (int n = 1; n <= 2; ++n)
+      send(0x600 + n, {0x23, 0x06, 0x10, 0x00, static_cast<std::uint8_t>(period_us & 0xFF),
+                       static_cast<std::uint8_t>((period_us >> 8) & 0xFF),
+                       static_cast<std::uint8_t>((period_us >> 16) & 0xFF),
+                       static_cast<std::uint8_t>(period_us >> 24)});
+    const auto deadline = std::chrono::steady_clock::now() + wait_;
+    while (!(ok[0] && ok[1]) && std::chrono::steady_clock::now() < deadline) {
+      if (pump_) pump_();
+      auto rf = bus_.receive_frame(std::chrono::milliseconds(pump_ ? 0 : 5));
+      if (rf && (rf->frame.id == 0x581 || rf->frame.id == 0x582) && rf->frame.data[0] == 0x60)
+        ok[rf->frame.id - 0x581] = true;
+    }
+    return ok[0] && ok[1];
+  }
+
   /// Enables both drives (controlword 6, 7, 15 over three cycles).
   void enable() {
     nmt_start_all();
