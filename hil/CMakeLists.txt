@@ -4,6 +4,7 @@ add_library(hil_runner
   lib/bus_recorder.cpp
   lib/controller_loss.cpp
   lib/csv_table.cpp
+  lib/json_text.cpp
   lib/log_file_tail.cpp
   lib/metrics.cpp
   lib/scenario.cpp

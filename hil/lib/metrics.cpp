@@ -8,6 +8,8 @@
 #include <tuple>
 #include <utility>
 
+#include "hil/lib/json_text.hpp"
+
 namespace hil::runner {
 namespace {
 
@@ -22,7 +24,8 @@ constexpr const char* kTruthFn = "contact_normal_force_n";
 constexpr const char* kTruthPenetration = "penetration_m";
 constexpr const char* kTruthProcessFt = "process_tangential_force_n";  // the plant's cutting/grinding force  // tool into the true surface, < 0: gap
 
-std::string num(double x);
+std::string num(double x) { return json_number(x); }
+std::string quote(const std::string& s) { return json_string(s); }
 
 // [a, b, ...] with num() of each.
 std::string num_list(const std::vector<double>& v) {
@@ -31,22 +34,6 @@ std::string num_list(const std::vector<double>& v) {
   return out + "]";
 }
 
-std::string num(double x) {
-  if (!std::isfinite(x)) return "null";
-  std::ostringstream o;
-  o.precision(10);
-  o << x;
-  return o.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o.push_back('\\');
-    o.push_back(c);
-  }
-  return o + "\"";
-}
 
 }  // namespace
 

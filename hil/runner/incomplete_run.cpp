@@ -8,33 +8,16 @@
 #include <fstream>
 #include <sstream>
 
+#include "hil/lib/json_text.hpp"
 #include "hil/lib/log_file_tail.hpp"
 
 namespace hil::runner {
 namespace fs = std::filesystem;
 namespace {
 
-std::string num(double x) {
-  if (!std::isfinite(x)) return "null";
-  std::ostringstream o;
-  o.precision(10);
-  o << x;
-  return o.str();
-}
+std::string num(double x) { return json_number(x); }
 std::string num(const std::optional<double>& x) { return x ? num(*x) : "null"; }
-
-std::string quote(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o.push_back('\\');
-    if (c == '\n') {
-      o += "\\n";
-      continue;
-    }
-    o.push_back(c);
-  }
-  return o + "\"";
-}
+std::string quote(const std::string& s) { return json_string(s); }
 
 std::string hex16(std::uint16_t v) {
   char b[8];

@@ -17,23 +17,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   c.reply_timeout = std::chrono::microseconds(1000);
   c.attempts = 1;
   ati::FtSensorMaster master(bus, c);
-  try {
-    master.start();
-  } catch (const fuzz::InputExhausted&) {
-    return 0;
-  } catch (const hil::Error&) {
-  }
+  if (!fuzz::run_setup([&] { master.start(); })) return 0;
   int k = 0;
-  try {
-    while (auto f = source.next()) {
-      if (++k % 3 == 0) master.request();
-      master.handle(*f);
-      while (auto s = master.poll_result()) {
-        if (s->usable() && (!std::isfinite(s->wrench.force_n.norm()) || !std::isfinite(s->wrench.torque_nm.norm())))
-          std::abort();
-      }
+  while (auto f = source.next()) {
+    if (++k % 3 == 0) master.request();
+    master.handle(*f);
+    while (auto s = master.poll_result()) {
+      if (s->usable() && (!std::isfinite(s->wrench.force_n.norm()) || !std::isfinite(s->wrench.torque_nm.norm())))
+        std::abort();
     }
-  } catch (const fuzz::InputExhausted&) {
   }
   return 0;
 }

@@ -24,6 +24,7 @@
 
 #include "drivers/can/can_bus.hpp"
 #include "drivers/can/can_frame.hpp"
+#include "drivers/error/error.hpp"
 
 namespace hil::fuzz {
 
@@ -95,5 +96,21 @@ class FuzzBus final : public can::CanBus {
   FrameSource& source_;
   std::uint64_t sent_ = 0;
 };
+
+/// Runs a blocking setup step (a bring-up reading the fuzz bus): false if
+/// the input ran out during it (the target then returns), true if it
+/// succeeded or threw the project's error (hil::Error: a refused bring-up,
+/// after which the target still runs the cyclic handlers). Any other
+/// exception escapes: libFuzzer reports it as a finding.
+template <class Setup>
+bool run_setup(Setup&& setup) {
+  try {
+    setup();
+  } catch (const InputExhausted&) {
+    return false;
+  } catch (const hil::Error&) {
+  }
+  return true;
+}
 
 }  // namespace hil::fuzz

@@ -13,18 +13,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   c.boot_timeout = std::chrono::milliseconds(1);
   c.sdo_timeout = std::chrono::milliseconds(1);
   cia401::AnalogInputMaster master(bus, c);
-  try {
-    master.configure();
-  } catch (const fuzz::InputExhausted&) {
-    return 0;
-  } catch (const hil::Error&) {
-  }
-  try {
-    while (auto f = source.next()) {
-      master.begin_cycle();
-      master.handle(*f, source.now_us());
-    }
-  } catch (const fuzz::InputExhausted&) {
+  if (!fuzz::run_setup([&] { master.configure(); })) return 0;
+  while (auto f = source.next()) {
+    master.begin_cycle();
+    master.handle(*f, source.now_us());
   }
   return 0;
 }

@@ -18,21 +18,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   c.boot_timeout = std::chrono::milliseconds(1);
   c.load_counts_per_rev = (size > 0 && (data[0] & 0x80)) ? 1048576 : 0;
   cia402::Cia402Master master(bus, c);
-  try {
-    master.configure();
-  } catch (const fuzz::InputExhausted&) {
-    return 0;
-  } catch (const hil::Error&) {
-    // a refused bring-up; the cyclic handler below still runs
-  }
-  try {
-    while (auto f = source.next()) {
-      master.handle(*f, source.now_us());
-      const auto& s = master.state();
-      if (!std::isfinite(s.position_rad) || !std::isfinite(s.velocity_rad_s) || !std::isfinite(s.torque_actual_nm))
-        std::abort();
-    }
-  } catch (const fuzz::InputExhausted&) {
+  if (!fuzz::run_setup([&] { master.configure(); })) return 0;
+  while (auto f = source.next()) {
+    master.handle(*f, source.now_us());
+    const auto& s = master.state();
+    if (!std::isfinite(s.position_rad) || !std::isfinite(s.velocity_rad_s) || !std::isfinite(s.torque_actual_nm))
+      std::abort();
   }
   return 0;
 }
