@@ -109,7 +109,10 @@ void Cell::base_step() noexcept {
   const int n = contact_.needs_fine_steps(x, xdot, h) ? config_.sim.impact_substeps : 1;
   for (int i = 0; i < n; ++i) sub_step(h / n);
   ++steps_;
-  if (steps_ % sensor_every_ == 0) sensor_.take_sample();
+  if (steps_ % sensor_every_ == 0) {
+    sensor_.take_sample();
+    win_max_sensor_fn_ = std::max(win_max_sensor_fn_, sensor_output_normal_force_n());
+  }
   if (steps_ % truth_every_ == 0) emit_truth();
 }
 
@@ -186,11 +189,7 @@ void Cell::sub_step(double h) noexcept {
     F = w.force_W;
     tau = w.torque_about_tool_W;
   }
-  const double a = config_.devices.sensor_mount_angle_rad;
-  Eigen::Matrix3d Rz;
-  Rz << std::cos(a), -std::sin(a), 0.0, std::sin(a), std::cos(a), 0.0, 0.0, 0.0, 1.0;
-  const ToolState after = robot_->tool_state();
-  const Eigen::Matrix3d R_WS = after.R_WS * Rz;
+  const Eigen::Matrix3d R_WS = sensor_frame_W();
   const Eigen::Vector3d F_S = R_WS.transpose() * F, tau_S = R_WS.transpose() * tau;
   sensor_.accumulate({F_S.x(), F_S.y(), F_S.z(), tau_S.x(), tau_S.y(), tau_S.z()}, h);
   // truth window
@@ -199,6 +198,18 @@ void Cell::sub_step(double h) noexcept {
   win_contact_ = win_contact_ || fn > 0.0;
   x = penetration_m();
   win_max_pen_ = std::max(win_max_pen_, x);
+}
+
+Eigen::Matrix3d Cell::sensor_frame_W() const noexcept {
+  const double a = config_.devices.sensor_mount_angle_rad;
+  Eigen::Matrix3d Rz;
+  Rz << std::cos(a), -std::sin(a), 0.0, std::sin(a), std::cos(a), 0.0, 0.0, 0.0, 1.0;
+  return robot_->tool_state().R_WS * Rz;
+}
+
+double Cell::sensor_output_normal_force_n() const noexcept {
+  const auto& w = sensor_.latest().wrench;
+  return (sensor_frame_W() * Eigen::Vector3d(w[0], w[1], w[2])).dot(n_W_);
 }
 
 TruthSample Cell::truth_now() const noexcept {
@@ -235,6 +246,7 @@ TruthSample Cell::truth_now() const noexcept {
   s.depth_of_cut_m = depth_of_cut_;
   s.removed_volume_m3 = removed_volume_m3();
   s.sensor_wrench = sensor_.latest().wrench;
+  s.sensor_normal_force_n = sensor_output_normal_force_n();
   s.sensor_overload = sensor_.latest().overload;
   s.has_lift = robot_->has_external_lift();
   if (s.has_lift) {
@@ -251,11 +263,13 @@ void Cell::emit_truth() noexcept {
     s.contact_normal_force_n = std::max(win_max_fn_, s.contact_normal_force_now_n);
     s.max_penetration_m = std::max(win_max_pen_, s.penetration_m);
     s.in_contact = win_contact_;
+    if (win_max_sensor_fn_ > -1e300) s.sensor_normal_force_n = win_max_sensor_fn_;
     sink_->record(s);
   }
   win_max_fn_ = 0.0;
   win_max_pen_ = -1e9;
   win_contact_ = false;
+  win_max_sensor_fn_ = -1e300;
 }
 
 }  // namespace hil::plant

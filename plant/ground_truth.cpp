@@ -21,7 +21,7 @@ std::string TruthCsvWriter::header(std::size_t joints, bool lift) {
          "contact_tangential_force_n,process_normal_force_n,process_tangential_force_n,penetration_m,"
          "max_penetration_m,surface_penetration_m,tool_deflection_m,in_contact,contact_phase,contact_episodes,"
          "impact_speed_m_s,depth_of_cut_m,removed_volume_m3,sensor_fx_n,sensor_fy_n,sensor_fz_n,sensor_tx_nm,"
-         "sensor_ty_nm,sensor_tz_nm,sensor_overload" + (lift ? ",lift_x_n,lift_y_n" : "");
+         "sensor_ty_nm,sensor_tz_nm,sensor_overload,sensor_normal_force_n" + (lift ? ",lift_x_n,lift_y_n" : "");
 }
 
 std::string TruthCsvWriter::format(const TruthSample& s, std::size_t joints, bool lift) {
@@ -39,7 +39,7 @@ std::string TruthCsvWriter::format(const TruthSample& s, std::size_t joints, boo
                          s.sensor_wrench[1], s.sensor_wrench[2], s.sensor_wrench[3], s.sensor_wrench[4],
                          s.sensor_wrench[5]})
     row.g(v, 9);
-  row.i(s.sensor_overload ? 1 : 0);
+  row.i(s.sensor_overload ? 1 : 0).g(s.sensor_normal_force_n, 9);
   if (lift) row.g(s.lift_x_n, 9).g(s.lift_y_n, 9);
   return std::string(row.view());
 }

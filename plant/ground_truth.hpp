@@ -46,6 +46,10 @@ struct TruthSample {
   double removed_volume_m3 = 0.0;
   std::array<double, 6> sensor_wrench{};  ///< latest F/T output (S frame)
   bool sensor_overload = false;
+  /// The F/T outputs' force along n [N]: the largest output of the window
+  /// (every 0.5 ms output counts, so the sensor-visible peak is exact at any
+  /// truth period); the latest output where the window had none.
+  double sensor_normal_force_n = 0.0;
   bool has_lift = false;                 ///< the robot has a balancer (RobotModel::has_external_lift)
   double lift_x_n = 0.0, lift_y_n = 0.0; ///< its force on the tool [N] (W), last step
 };

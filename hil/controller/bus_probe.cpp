@@ -28,17 +28,27 @@ void note_frame(const can::CanFrame& f, ProbeResult& out) {
       state == canopen::NmtState::kInitialising ? canopen::NmtState::kPreOperational : state;
 }
 
-void listen(can::CanBus& bus, std::chrono::milliseconds duration, ProbeResult& out) {
+// Receives until `duration` has passed or `wanted` returns true for a frame;
+// every other frame goes to note_frame(). Returns whether `wanted` matched.
+template <typename Wanted>
+bool receive_until(can::CanBus& bus, std::chrono::milliseconds duration, ProbeResult& out, Wanted wanted) {
   const auto end = Clock::now() + duration;
   for (auto now = Clock::now(); now < end; now = Clock::now()) {
     const auto rf = bus.receive_frame(std::chrono::duration_cast<std::chrono::microseconds>(end - now));
-    if (rf) note_frame(rf->frame, out);
+    if (!rf) continue;
+    if (wanted(rf->frame)) return true;
+    note_frame(rf->frame, out);
   }
+  return false;
+}
+
+void listen(can::CanBus& bus, std::chrono::milliseconds duration, ProbeResult& out) {
+  receive_until(bus, duration, out, [](const can::CanFrame&) { return false; });
 }
 
 bool is_listed_node(const cell::DeviceList& list, std::uint8_t id) {
-  for (const auto& d : list.drives)
-    if (d.node_id == id) return true;
+  const auto drives = list.drive_node_ids();
+  if (std::find(drives.begin(), drives.end(), id) != drives.end()) return true;
   return list.sensor.kind == cell::ForceSensorKind::kCia401AnalogInput && list.sensor.node_id == id;
 }
 
@@ -122,15 +132,13 @@ std::optional<std::string> ask_serial(can::CanBus& bus, std::uint8_t base, std::
                                       ProbeResult& out) {
   bus.send(ati::encode_request(base, ati::Opcode::kSerial));
   const std::uint32_t reply_id = ati::make_id(base, ati::Opcode::kSerial);
-  const auto end = Clock::now() + timeout;
-  for (auto now = Clock::now(); now < end; now = Clock::now()) {
-    const auto rf = bus.receive_frame(std::chrono::duration_cast<std::chrono::microseconds>(end - now));
-    if (!rf) continue;
-    if (rf->frame.id == reply_id)
-      if (auto serial = ati::decode_serial(rf->frame)) return ati::printable_serial(*serial);
-    note_frame(rf->frame, out);
-  }
-  return std::nullopt;
+  std::optional<std::string> printable;
+  receive_until(bus, timeout, out, [&](const can::CanFrame& f) {
+    if (f.id != reply_id) return false;
+    if (const auto serial = ati::decode_serial(f)) printable = ati::printable_serial(*serial);
+    return printable.has_value();
+  });
+  return printable;
 }
 
 void find_ati_board(can::CanBus& bus, const cell::DeviceList& list, const ProbeOptions& o, ProbeResult& out) {

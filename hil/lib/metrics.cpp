@@ -22,6 +22,7 @@ constexpr const char* kEt = "e_t_m";
 constexpr const char* kEn = "e_n_m";
 constexpr const char* kTruthFn = "contact_normal_force_n";
 constexpr const char* kTruthPenetration = "penetration_m";
+constexpr const char* kTruthSensorFn = "sensor_normal_force_n";
 constexpr const char* kTruthProcessFt = "process_tangential_force_n";  // the plant's cutting/grinding force  // tool into the true surface, < 0: gap
 
 std::string num(double x) { return json_number(x); }
@@ -395,9 +396,13 @@ Summary compute_summary(const CsvTable& ctl, const CsvTable& truth,
   s.bounces = count_bounces(contacts.loss_times_s,
                             phases.constrained_end_s >= 0 ? phases.constrained_end_s : s.sim_s);
   if (contacts.first_contact_s >= 0) {
-    const SensorFigures sensor =
-        sensor_figures(t, fn, contacts.first_contact_s, impact_window_end_s(phases, contacts.first_contact_s, cfg),
-                       phases.constrained_end_s >= 0 ? phases.constrained_end_s : s.sim_s, cfg);
+    // The sensor's own output stream (every 0.5 ms output, the plant's
+    // truth column) where the truth has it; else the controller's samples.
+    const bool stream = truth.has(kTruthSensorFn);
+    const SensorFigures sensor = sensor_figures(
+        stream ? tt : t, stream ? truth.numbers(kTruthSensorFn) : fn, contacts.first_contact_s,
+        impact_window_end_s(phases, contacts.first_contact_s, cfg),
+        phases.constrained_end_s >= 0 ? phases.constrained_end_s : s.sim_s, cfg);
     s.peak_sensor_normal_force_n = sensor.peak_normal_force_n;
     s.bounces_sensor = sensor.bounces;
   }

@@ -36,8 +36,10 @@ struct Summary {
   std::string scenario;
   double peak_normal_force_n = 0.0;           ///< true contact force peak (ground truth)
   double peak_measured_normal_force_n = 0.0;  ///< peak of the f_n the controller received
-  /// The same figure under the name Tables 1–2 compare with the paper: the
-  /// sensor's output as the controller read it (sensor_figures()) [N].
+  /// The figure Tables 1–2 compare with the paper: the largest f_n in the
+  /// F/T sensor's own output stream, every 0.5 ms output (the truth's
+  /// sensor_normal_force_n; the controller's samples where the truth has
+  /// no such column), in the same window (sensor_figures()) [N].
   double peak_sensor_normal_force_n = 0.0;
   int bounces = 0;
   /// Bounces as the sensor shows them (sensor_figures()).
@@ -209,14 +211,15 @@ struct SensorFigures {
   int bounces = 0;                   ///< contact losses in the samples strictly before bounce_end_s
 };
 
-/// From the controller's f_n samples (the sensor's filtered output, one per
-/// cycle at `t_s`): the peak in the impact window [`from_s`, `to_s`] (the
+/// From samples of the sensor's filtered f_n at `t_s` (compute_summary()
+/// passes the truth's sensor_normal_force_n, every output of the sensor, or
+/// the controller's one per cycle): the peak in the impact window [`from_s`, `to_s`] (the
 /// same window as the truth's peak), and the bounces: contact when f_n
 /// rises above `contact_on_n`, lost when it falls below `contact_off_n`
 /// (detect_contacts() without a penetration column), the losses after the
 /// first contact strictly before `bounce_end_s` (count_bounces()). A loss
-/// shorter than a cycle, or one in which the filtered force stays above
-/// contact_off_n, is not seen.
+/// shorter than the sample spacing, or one in which the filtered force
+/// stays above contact_off_n, is not seen.
 SensorFigures sensor_figures(std::span<const double> t_s, std::span<const double> f_n_n, double from_s, double to_s,
                              double bounce_end_s, const MeasureConfig& config);
 

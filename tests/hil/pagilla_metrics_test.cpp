@@ -105,4 +105,37 @@ TEST(PagillaMetrics, TheSummaryKeepsTheTruthAndWhatTheSensorShows) {
   EXPECT_NE(json.find("\"bounces_sensor\": 0"), std::string::npos) << json;
 }
 
+// With the truth's sensor_normal_force_n (every 0.5 ms output of the sensor)
+// the sensor figures come from that stream: a 120 N output and a 1 ms loss
+// between two controller samples are seen there, not in the 4 ms log.
+TEST(PagillaMetrics, SensorFiguresComeFromTheSensorsOwnStreamWhereTheTruthHasIt) {
+  std::ofstream c(path_of("ctl_stream.csv"));
+  c << "k,t_s,phase,segment,f_n_n,e_t_m,e_n_m,tau1_nm,tau2_nm,p1_hat,p2_hat,p3_hat,xi_hat\n";
+  std::ofstream t(path_of("truth_stream.csv"));
+  t << "t_s,contact_normal_force_n,penetration_m,sensor_normal_force_n\n";
+  for (int k = 0; k < 500; ++k) {
+    const double ts = 0.004 * k;
+    const std::string phase = ts < 0.4 ? "free" : ts <= 1.8 ? "constrained" : "free";
+    const double sensed = ts < 0.4 ? 0.0 : ts <= 1.8 ? 45.0 : 0.0;
+    c << k << "," << ts << "," << phase << ",feed_ab," << sensed << ",0,0,0,0,1,0.1,0.1,0\n";
+    for (int j = 0; j < 8; ++j) {  // 0.5 ms rows
+      const double tt = ts + 0.0005 * j;
+      double stream = sensed;
+      if (k == 100 && j == 3) stream = 120.0;
+      if (k == 150 && (j == 2 || j == 3)) stream = 0.1;
+      t << tt << "," << sensed << "," << (sensed > 0 ? 4e-7 : -1e-3) << "," << stream << "\n";
+    }
+  }
+  c.close();
+  t.close();
+  MeasureConfig cfg;
+  cfg.f_nd_n = 45.0;
+  const auto s = compute_summary(CsvTable::read(path_of("ctl_stream.csv")), CsvTable::read(path_of("truth_stream.csv")),
+                                 std::nullopt, cfg);
+  EXPECT_DOUBLE_EQ(s.peak_sensor_normal_force_n, 120.0);
+  EXPECT_DOUBLE_EQ(s.peak_measured_normal_force_n, 45.0);
+  EXPECT_EQ(s.bounces_sensor, 1);
+  EXPECT_EQ(s.bounces, 0);
+}
+
 }  // namespace

@@ -104,5 +104,47 @@ TEST(Cell, SensorMeasuresTheContactForceInTheLinkFrame) {
   EXPECT_NEAR(w[2], 0.0, 1e-9);
 }
 
+// The truth's sensor_normal_force_n is the largest F/T output of its row's
+// window, each output's force turned from S into W by q1 + q2 (as above)
+// and taken along n = (0, −1): computed here from ft_sample() itself.
+TEST(Cell, TruthSensorNormalForceIsTheLargestOutputOfTheRowWindow) {
+  PlantConfig c = quiet_config(0.0, 0.0);
+  c.workpiece.friction_mu = 0.0;
+  c.devices.sensor.noise_n = 0.5;  // outputs differ within a window
+  c.sim.truth_period_s = 0.002;    // 4 outputs of 0.5 ms per row
+  Cell cell(c);
+  struct LastRow : TruthSink {
+    std::vector<TruthSample> rows;
+    void record(const TruthSample& s) noexcept override { rows.push_back(s); }
+  } sink;
+  cell.set_truth_sink(&sink);
+  const auto steps_per_output = static_cast<std::uint64_t>(std::lround(0.0005 / c.sim.step_s));
+  double window_max_n = -1e300;
+  std::vector<double> expected_n;
+  for (int k = 0; k < 400; ++k) {  // 0.2 s of outputs
+    auto tau = torque_for_tool_force(cell, 0.0, 30.0 * std::min(1.0, k / 100.0));
+    const auto qd = cell.robot().joint_velocities();
+    tau[0] -= 2.0 * qd[0];
+    tau[1] -= 1.0 * qd[1];
+    cell.set_torque_commands(tau);
+    const std::size_t rows_before = sink.rows.size();
+    cell.advance_steps(steps_per_output);
+    const auto q = cell.robot().joint_positions();
+    const double a = q[0] + q[1];
+    const auto& w = cell.ft_sample().wrench;
+    const double fy_W = std::sin(a) * w[0] + std::cos(a) * w[1];
+    window_max_n = std::max(window_max_n, -fy_W);
+    if (sink.rows.size() > rows_before) {
+      expected_n.push_back(window_max_n);
+      window_max_n = -1e300;
+    }
+  }
+  ASSERT_EQ(sink.rows.size(), expected_n.size());
+  ASSERT_GE(sink.rows.size(), 90u);
+  for (std::size_t i = 0; i < sink.rows.size(); ++i)
+    EXPECT_NEAR(sink.rows[i].sensor_normal_force_n, expected_n[i], 1e-9) << "row " << i;
+  EXPECT_NEAR(sink.rows.back().sensor_normal_force_n, 30.0, 2.0);  // the press, plus the noise's largest of 4
+}
+
 }  // namespace
 }  // namespace hil::plant

@@ -1,6 +1,7 @@
 // Contact with the workpiece: static press, restitution (Fig. 1 of Pagilla &
 // Yu), and the impact peak against the 1-DOF calibration model.
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -55,6 +56,15 @@ struct ImpactCase {
   bool high;
 };
 
+/// Test name of a case, e.g. "v_0p0118_m_s_high" (gtest would print the
+/// struct's bytes, padding included, which differ from build to build).
+std::string impact_case_name(const ::testing::TestParamInfo<ImpactCase>& info) {
+  std::string v = std::to_string(info.param.v_in_m_s);
+  for (char& ch : v)
+    if (ch == '.') ch = 'p';
+  return "v_" + v + "_m_s_" + (info.param.high ? "high" : "normal");
+}
+
 class Restitution : public ::testing::TestWithParam<ImpactCase> {};
 
 // A free arm (no torque) thrown at the surface: the rebound speed after
@@ -104,7 +114,8 @@ INSTANTIATE_TEST_SUITE_P(Speeds, Restitution,
                          ::testing::Values(ImpactCase{0.002, false}, ImpactCase{0.01, false},
                                            ImpactCase{0.05, false}, ImpactCase{0.2, false},
                                            ImpactCase{0.002, true}, ImpactCase{0.02, true},
-                                           ImpactCase{0.1, true}));
+                                           ImpactCase{0.1, true}),
+                         impact_case_name);
 
 // Fig. 1, v+ = 0 for v− <= δ_nv and e (v− − δ_nv) above: the expected
 // speeds are worked out by hand from the formula.
@@ -194,7 +205,8 @@ TEST_P(ImpactPeak, OdeCellMatchesOneDofModel) {
 
 INSTANTIATE_TEST_SUITE_P(Speeds, ImpactPeak,
                          ::testing::Values(ImpactCase{0.0118, false}, ImpactCase{0.0173, false},
-                                           ImpactCase{0.0118, true}, ImpactCase{0.0173, true}));
+                                           ImpactCase{0.0118, true}, ImpactCase{0.0173, true}),
+                         impact_case_name);
 
 }  // namespace
 }  // namespace hil::plant
