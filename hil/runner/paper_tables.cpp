@@ -98,6 +98,12 @@ struct TableSpec {
   bool integer;
 };
 
+// Whether transition's `t` is lower than direct's `d` by more than a reading
+// can differ for nothing: counts (bounces) by one at least, forces by more
+// than 5 % (the paper's smallest gap is 7 %, 67.1 / 62.5 N; a run's sensor
+// noise, 0.05 N, is 0.1 % of a 45 N reading).
+bool is_clearly_lower(double t, double d, bool integer) { return integer ? t < d : t < 0.95 * d; }
+
 // The grid of `metric`, ours (direct / transition) then the paper's; returns
 // the cells with ζ >= 2.5 mm where transition control is not lower.
 std::string write_grid(std::ofstream& md, const std::vector<CellResult>& cells, const TableSpec& spec,
@@ -120,10 +126,11 @@ std::string write_grid(std::ofstream& md, const std::vector<CellResult>& cells, 
       if (d && t && *d != "failed" && *t != "failed" && *d != "?" && *t != "?" && !d->empty() && !t->empty() &&
           kZeta[z] >= 0.0025) {
         const double dv = std::stod(*d), tv = std::stod(*t);
-        if (!(tv < dv) && !(spec.integer && dv == 0 && tv == 0))
+        if (!is_clearly_lower(tv, dv, spec.integer) && !(spec.integer && dv == 0 && tv == 0))
           notes += std::string("- ζ = ") + zs + " mm, " + kColumns[c].label +
                    ": transition control does not lower " + metric + " here (" + fmt_value(d, spec.integer) +
-                   " vs " + fmt_value(t, spec.integer) + "), unlike the paper.\n";
+                   " vs " + fmt_value(t, spec.integer) + (tv < dv ? ", less than 5 % apart" : "") +
+                   "), unlike the paper.\n";
       }
     }
     md << "\n";
@@ -146,7 +153,7 @@ void write_table(const std::vector<CellResult>& cells, const std::string& out_di
   const std::string notes = write_grid(md, cells, spec, spec.sensor_metric);
   md << "\n## Differences from the paper (as the sensor shows them)\n\n"
      << (notes.empty() ? "- In every cell with ζ ≥ 2.5 mm transition control gives a lower value "
-                         "than direct switching, as in the paper.\n"
+                         "than direct switching (forces by more than 5 %), as in the paper.\n"
                        : notes)
      << "- Absolute values differ: the plant's contact stiffness and restitution are calibrated once "
         "(docs/plant.md) against the direct-switch column, not fitted cell by cell.\n";
@@ -160,13 +167,14 @@ void write_pagilla_tables(const std::vector<CellResult>& cells, const std::strin
   write_table(cells, out_dir,
               {"table1.md", "Table 1: peak normal force [N]", kTable1, "peak_sensor_normal_force_n",
                "peak_normal_force_n",
-               "the largest f_n the controller read from the sensor (4 ms samples of its 0.5 ms filtered "
-               "output) from the first true contact to 1 s into the steady constrained phase",
+               "the largest f_n in the sensor's own output stream (every 0.5 ms filtered output, as the "
+               "paper sampled its force data: truth.csv's sensor_normal_force_n) from the first true contact "
+               "to 1 s into the steady constrained phase",
                false});
   write_table(cells, out_dir,
               {"table2.md", "Table 2: bounces", kTable2, "bounces_sensor", "bounces",
-               "contact losses in those samples (contact above 2 N, lost below 0.5 N) until the end of the "
-               "constrained phase",
+               "contact losses in that 0.5 ms stream (contact above 2 N, lost below 0.5 N) until the end of "
+               "the constrained phase",
                true});
 }
 

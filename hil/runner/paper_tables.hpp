@@ -20,7 +20,10 @@ struct CellResult {
 /// is named in the heading. Each table compares the sensor-visible figure
 /// (peak_sensor_normal_force_n, bounces_sensor: the paper's are sensor
 /// readings) with the paper and says so, then shows the plant's truth
-/// (peak_normal_force_n, bounces). A metric not in a cell shows "?".
+/// (peak_normal_force_n, bounces). Each cell with ζ >= 2.5 mm where
+/// transition control is not clearly lower (a force by more than 5 %, a
+/// count by one) is named as a difference from the paper. A metric not in a
+/// cell shows "?".
 /// Throws std::runtime_error naming a file that cannot be written.
 void write_pagilla_tables(const std::vector<CellResult>& cells, const std::string& out_dir);
 

@@ -91,5 +91,26 @@ TEST(PaperTables, TheSensorsFiguresAreComparedWithThePaperAndTheTruthFollows) {
   EXPECT_NE(t2.find("**2 / 1** (4 / 0)"), std::string::npos) << t2;
 }
 
+// A force 0.5 N lower in 43.9 N (1 %) is no difference; 10 % lower is; a
+// count one lower is.
+TEST(PaperTables, AForceLowerByLessThanFivePercentIsNotCalledLower) {
+  const std::string dir = out_dir("margin");
+  write_pagilla_tables({cell("0.0025", "direct", {{"peak_sensor_normal_force_n", "43.9"}, {"bounces_sensor", "2"}}),
+                        cell("0.0025", "transition", {{"peak_sensor_normal_force_n", "43.4"}, {"bounces_sensor", "1"}}),
+                        cell("0.005", "direct", {{"peak_sensor_normal_force_n", "60.0"}, {"bounces_sensor", "1"}}),
+                        cell("0.005", "transition", {{"peak_sensor_normal_force_n", "54.0"}, {"bounces_sensor", "1"}})},
+                       dir);
+  const std::string t1 = read(dir + "/table1.md"), t2 = read(dir + "/table2.md");
+  EXPECT_NE(t1.find("ζ = 2.5 mm, v=0.07 normal: transition control does not lower peak_sensor_normal_force_n here "
+                    "(43.9 vs 43.4, less than 5 % apart)"),
+            std::string::npos)
+      << t1;
+  EXPECT_EQ(t1.find("ζ = 5.0 mm, v=0.07 normal: transition control does not lower"), std::string::npos) << t1;
+  EXPECT_EQ(t2.find("ζ = 2.5 mm, v=0.07 normal: transition control does not lower"), std::string::npos) << t2;
+  EXPECT_NE(t2.find("ζ = 5.0 mm, v=0.07 normal: transition control does not lower bounces_sensor here (1 vs 1)"),
+            std::string::npos)
+      << t2;
+}
+
 }  // namespace
 }  // namespace hil::runner
