@@ -9,9 +9,8 @@
 set -u
 hil=$1
 src=$2
-work=$(mktemp -d "${TMPDIR:-/tmp}/sweep_stale_test.XXXXXX")
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+. "$src/tests/lib.sh"
+make_work sweep_stale_test
 
 cp "$src/tests/hil/short_following.toml" "$work/base.toml"
 cat > "$work/sweep.toml" <<'TOML'

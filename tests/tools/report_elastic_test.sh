@@ -11,9 +11,8 @@
 set -u
 hil=$1
 src=$2
-work=$(mktemp -d "${TMPDIR:-/tmp}/report_elastic_test.XXXXXX")
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+. "$src/tests/lib.sh"
+make_work report_elastic_test
 
 run="$work/run"
 "$hil" run "$src/hil/scenarios/elastic_ic.toml" --bus loopback --out "$run" --no-report --no-progress \

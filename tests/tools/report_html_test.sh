@@ -15,9 +15,8 @@ set -u
 hil=$1
 src=$2
 py=/usr/bin/python3
-work=$(mktemp -d "${TMPDIR:-/tmp}/report_html_test.XXXXXX")
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+. "$src/tests/lib.sh"
+make_work report_html_test
 browser=$(command -v chromium || command -v chromium-headless-shell) ||
   fail "no chromium: tools/install-deps installs Debian's chromium"
 
