@@ -68,33 +68,46 @@ TEST(PagillaMetrics, SensorFiguresAreThePeakAndTheLossesOfTheSampledForce) {
   EXPECT_EQ(sensor_figures(t, f, 0.0, 1.0, 1.0, cfg).bounces, 3);
 }
 
-// The truth sees an 800 N impact between two sensor samples and a 0.1 ms
-// separation the samples miss; the summary keeps both views.
-TEST(PagillaMetrics, TheSummaryKeepsTheTruthAndWhatTheSensorShows) {
-  std::ofstream c(path_of("ctl_s.csv"));
+// A 2 s surface-following log at 4 ms (free to 0.4 s, constrained to
+// 1.8 s, free again) whose controller read f_n = sensed(k) at cycle k, and a
+// truth with `truth_header` whose rows truth_rows(out, k, t_s, f_n) writes;
+// its summary at f_nd = 45 N.
+template <typename Sensed, typename TruthRows>
+Summary summary_of_run(const std::string& name, const std::string& truth_header, Sensed sensed,
+                       TruthRows truth_rows) {
+  std::ofstream c(path_of("ctl_" + name + ".csv"));
   c << "k,t_s,phase,segment,f_n_n,e_t_m,e_n_m,tau1_nm,tau2_nm,p1_hat,p2_hat,p3_hat,xi_hat\n";
-  std::ofstream t(path_of("truth_s.csv"));
-  t << "t_s,contact_normal_force_n,penetration_m\n";
+  std::ofstream t(path_of("truth_" + name + ".csv"));
+  t << truth_header << "\n";
   for (int k = 0; k < 500; ++k) {
     const double ts = 0.004 * k;
     const std::string phase = ts < 0.4 ? "free" : ts <= 1.8 ? "constrained" : "free";
-    const double sensed = ts < 0.4 ? 0.0 : ts <= 1.8 ? (k == 101 ? 46.0 : 45.0) : 0.0;
-    c << k << "," << ts << "," << phase << ",feed_ab," << sensed << ",0,0,0,0,1,0.1,0.1,0\n";
-    // Truth at 1 ms: the impact at 0.4005 s, a 20 µm lift-off at 0.6 s for 1 ms.
-    for (int j = 0; j < 4; ++j) {
-      const double tt = ts + 0.001 * j;
-      double fn = sensed, pen = sensed > 0 ? 4e-7 : -1e-3;
-      if (k == 100 && j == 1) fn = 800.0;
-      if (k == 150 && j == 2) fn = 0.0, pen = -2e-5;
-      t << tt << "," << fn << "," << pen << "\n";
-    }
+    const double fn = ts < 0.4 || ts > 1.8 ? 0.0 : sensed(k);
+    c << k << "," << ts << "," << phase << ",feed_ab," << fn << ",0,0,0,0,1,0.1,0.1,0\n";
+    truth_rows(t, k, ts, fn);
   }
   c.close();
   t.close();
   MeasureConfig cfg;
   cfg.f_nd_n = 45.0;
-  const auto s = compute_summary(CsvTable::read(path_of("ctl_s.csv")), CsvTable::read(path_of("truth_s.csv")),
-                                 std::nullopt, cfg);
+  return compute_summary(CsvTable::read(path_of("ctl_" + name + ".csv")),
+                         CsvTable::read(path_of("truth_" + name + ".csv")), std::nullopt, cfg);
+}
+
+// The truth sees an 800 N impact between two sensor samples and a 0.1 ms
+// separation the samples miss; the summary keeps both views.
+TEST(PagillaMetrics, TheSummaryKeepsTheTruthAndWhatTheSensorShows) {
+  const auto s = summary_of_run(
+      "s", "t_s,contact_normal_force_n,penetration_m", [](int k) { return k == 101 ? 46.0 : 45.0; },
+      [](std::ofstream& t, int k, double ts, double sensed) {
+        // Truth at 1 ms: the impact at 0.4005 s, a 20 µm lift-off at 0.6 s for 1 ms.
+        for (int j = 0; j < 4; ++j) {
+          double fn = sensed, pen = sensed > 0 ? 4e-7 : -1e-3;
+          if (k == 100 && j == 1) fn = 800.0;
+          if (k == 150 && j == 2) fn = 0.0, pen = -2e-5;
+          t << ts + 0.001 * j << "," << fn << "," << pen << "\n";
+        }
+      });
   EXPECT_DOUBLE_EQ(s.peak_normal_force_n, 800.0);
   EXPECT_EQ(s.bounces, 1);
   EXPECT_DOUBLE_EQ(s.peak_sensor_normal_force_n, 46.0);
@@ -109,29 +122,16 @@ TEST(PagillaMetrics, TheSummaryKeepsTheTruthAndWhatTheSensorShows) {
 // the sensor figures come from that stream: a 120 N output and a 1 ms loss
 // between two controller samples are seen there, not in the 4 ms log.
 TEST(PagillaMetrics, SensorFiguresComeFromTheSensorsOwnStreamWhereTheTruthHasIt) {
-  std::ofstream c(path_of("ctl_stream.csv"));
-  c << "k,t_s,phase,segment,f_n_n,e_t_m,e_n_m,tau1_nm,tau2_nm,p1_hat,p2_hat,p3_hat,xi_hat\n";
-  std::ofstream t(path_of("truth_stream.csv"));
-  t << "t_s,contact_normal_force_n,penetration_m,sensor_normal_force_n\n";
-  for (int k = 0; k < 500; ++k) {
-    const double ts = 0.004 * k;
-    const std::string phase = ts < 0.4 ? "free" : ts <= 1.8 ? "constrained" : "free";
-    const double sensed = ts < 0.4 ? 0.0 : ts <= 1.8 ? 45.0 : 0.0;
-    c << k << "," << ts << "," << phase << ",feed_ab," << sensed << ",0,0,0,0,1,0.1,0.1,0\n";
-    for (int j = 0; j < 8; ++j) {  // 0.5 ms rows
-      const double tt = ts + 0.0005 * j;
-      double stream = sensed;
-      if (k == 100 && j == 3) stream = 120.0;
-      if (k == 150 && (j == 2 || j == 3)) stream = 0.1;
-      t << tt << "," << sensed << "," << (sensed > 0 ? 4e-7 : -1e-3) << "," << stream << "\n";
-    }
-  }
-  c.close();
-  t.close();
-  MeasureConfig cfg;
-  cfg.f_nd_n = 45.0;
-  const auto s = compute_summary(CsvTable::read(path_of("ctl_stream.csv")), CsvTable::read(path_of("truth_stream.csv")),
-                                 std::nullopt, cfg);
+  const auto s = summary_of_run(
+      "stream", "t_s,contact_normal_force_n,penetration_m,sensor_normal_force_n", [](int) { return 45.0; },
+      [](std::ofstream& t, int k, double ts, double sensed) {
+        for (int j = 0; j < 8; ++j) {  // 0.5 ms rows
+          double stream = sensed;
+          if (k == 100 && j == 3) stream = 120.0;
+          if (k == 150 && (j == 2 || j == 3)) stream = 0.1;
+          t << ts + 0.0005 * j << "," << sensed << "," << (sensed > 0 ? 4e-7 : -1e-3) << "," << stream << "\n";
+        }
+      });
   EXPECT_DOUBLE_EQ(s.peak_sensor_normal_force_n, 120.0);
   EXPECT_DOUBLE_EQ(s.peak_measured_normal_force_n, 45.0);
   EXPECT_EQ(s.bounces_sensor, 1);
