@@ -45,7 +45,13 @@ enum class SwitchingStrategy {
 
 struct SupervisorParams {
   SwitchingStrategy strategy = SwitchingStrategy::kTransitionControl;
-  double impact_force_threshold_n = 5.0;     ///< first impact when f_n exceeds this [N]
+  /// First impact when the measured f_n exceeds this [N]. The paper gives
+  /// no level ("when the robot makes its first impact"); 1 N is 20 times the
+  /// sensor's force noise (0.05 N per axis, docs/plant.md) and below what a
+  /// first touch shows on the controller's 4 ms samples (up to ~5 N, the
+  /// tool body's sub-millisecond impact behind the sensor spring).
+  /// docs/results/README.md item 8: 5 N missed 4 of 6 first impacts.
+  double impact_force_threshold_n = 1.0;
   double normal_speed_threshold_m_s = 0.01;  ///< "normal velocity zero" band [m/s]
   double normal_velocity_filter_s = 0.02;    ///< low-pass time constant, 0 = none [s]
   double dwell_s = 0.1;                      ///< time inside the band before constrained [s]

@@ -45,11 +45,15 @@ const char* to_string(FrameFaultAction action) {
   return "unknown";
 }
 
-void FaultPlan::count_sync() {
+std::uint64_t FaultPlan::advance_sync() {
   const std::uint64_t k = ++syncs_;
   if (k == mark_at_sync_)
     marked_wall_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
                           std::chrono::system_clock::now().time_since_epoch()).count();
+  return k;
+}
+
+void FaultPlan::send_injected_due(std::uint64_t k) {
   std::lock_guard lock(inject_mutex_);
   while (next_injected_ < injected_frames.size() && injected_frames[next_injected_].at_sync <= k) {
     if (injector_ && !injector_->try_send(injected_frames[next_injected_].frame)) ++injected_sent_;
@@ -84,7 +88,9 @@ std::error_code FaultInjectingBus::try_send(const CanFrame& frame) noexcept {
   }
   release_held();
   const bool sync = counts_syncs_ && is_sync(frame);
-  const std::uint64_t k = plan_->syncs() + (sync ? 1 : 0);  // a SYNC falls in the window of its own count
+  // A SYNC falls in the window of its own count, which is advanced before
+  // the SYNC leaves: the plant's thread may answer it before try_send returns.
+  const std::uint64_t k = sync ? plan_->advance_sync() : plan_->syncs();
   const FrameFault* fault = frame.extended ? nullptr : plan_->active_fault(frame.id, k);
   std::error_code ec;
   if (!fault) {
@@ -111,7 +117,7 @@ std::error_code FaultInjectingBus::try_send(const CanFrame& frame) noexcept {
         break;
     }
   }
-  if (sync) plan_->count_sync();
+  if (sync) plan_->send_injected_due(k);
   return ec;
 }
 

@@ -91,7 +91,11 @@ class FaultPlan {
 
  private:
   friend class FaultInjectingBus;
-  void count_sync();  // advances the clock, sends the frames due
+  // Advances the SYNC count to k before SYNC k goes out (so that a device
+  // answering it at once is judged in window k, not k - 1) and returns k.
+  std::uint64_t advance_sync();
+  // Sends the injected frames due at SYNC k (after SYNC k went out).
+  void send_injected_due(std::uint64_t k);
   const FrameFault* active_fault(std::uint32_t cob_id, std::uint64_t sync) const noexcept;
 
   std::atomic<std::uint64_t> syncs_{0};

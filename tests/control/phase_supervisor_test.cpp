@@ -17,10 +17,11 @@ SupervisorParams unfiltered() {
   return p;
 }
 
+// The documented default threshold is 1 N (docs/scenarios.md).
 TEST(PhaseSupervisor, StaysFreeBelowTheImpactThreshold) {
   PhaseSupervisor s;
   for (int k = 0; k < 100; ++k) {
-    EXPECT_FALSE(s.update(in(0.004 * k, 4.9, -0.05, Segment::kApproachDA)));
+    EXPECT_FALSE(s.update(in(0.004 * k, 0.98, -0.05, Segment::kApproachDA)));
   }
   EXPECT_EQ(s.phase(), Phase::kFree);
   EXPECT_FALSE(s.impact_seen());
@@ -35,7 +36,7 @@ TEST(PhaseSupervisor, FirstImpactStartsTransitionAndIsLoggedWithItsCause) {
   EXPECT_EQ(ev->to, Phase::kTransition);
   EXPECT_EQ(ev->kind, SwitchCause::kFirstImpact);
   EXPECT_DOUBLE_EQ(ev->t_s, 5.2);
-  EXPECT_EQ(std::string(ev->cause()), "first impact: f_n 12.50 N > 5.00 N");
+  EXPECT_EQ(std::string(ev->cause()), "first impact: f_n 12.50 N > 1.00 N");
   EXPECT_EQ(s.phase(), Phase::kTransition);
   EXPECT_DOUBLE_EQ(s.first_impact_t_s(), 5.2);
   ASSERT_EQ(s.event_count(), 1u);
@@ -95,7 +96,9 @@ TEST(PhaseSupervisor, AForceRisingOnAToolAtRestNeedsNoTransition) {
   // Impacts too short for the sensor samples, then the free-motion law
   // presses the resting tool on: when f_n crosses the threshold the tool has
   // been still for longer than the dwell, so force control starts at once.
-  PhaseSupervisor s(unfiltered());
+  SupervisorParams p = unfiltered();
+  p.impact_force_threshold_n = 5.0;
+  PhaseSupervisor s(p);
   double t = 5.0;
   for (int k = 0; k < 30; ++k) EXPECT_FALSE(s.update(in(t += 0.004, 3.0, 0.001, Segment::kApproachDA)));
   const auto ev = s.update(in(t += 0.004, 5.5, 0.001, Segment::kApproachDA));

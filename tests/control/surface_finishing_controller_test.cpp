@@ -65,7 +65,7 @@ TEST(SurfaceFinishingController, DefaultConfigIsTheDocumentedOne) {
   EXPECT_DOUBLE_EQ(cfg.transition.lambda_p, 15.0);
   EXPECT_DOUBLE_EQ(cfg.constrained.beta_f, 0.01);
   EXPECT_DOUBLE_EQ(cfg.constrained.f_nd_n, 45.0);
-  EXPECT_DOUBLE_EQ(cfg.supervisor.impact_force_threshold_n, 5.0);
+  EXPECT_DOUBLE_EQ(cfg.supervisor.impact_force_threshold_n, 1.0);
   EXPECT_EQ(cfg.torque_limit_nm, Vector2(245.0, 40.0));
   // The controller program's values (docs/control.md, docs/scenarios.md).
   EXPECT_DOUBLE_EQ(cfg.tangent_sign, -1.0);
