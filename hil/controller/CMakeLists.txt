@@ -8,6 +8,8 @@ add_library(hil_controller_lib
   controller_config.cpp
   controller_session.cpp
   cycle_log.cpp
+  drive_feedback_check.cpp
+  drive_state_check.cpp
   elastic_law_config.cpp
   fivebar_law_config.cpp
   force_sensor_port.cpp

@@ -5,6 +5,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "drivers/cia402/fault_codes.hpp"
+#include "hil/controller/drive_state_check.hpp"
 
 namespace hil::controller {
 
@@ -14,7 +15,11 @@ using Kind = HardwareFault::Kind;
 static_assert(hil::cell::kMaxDrives <= hil::control::kMaxJoints);
 
 CellHardware::CellHardware(can::CanBus& bus, CellHardwareConfig config)
-    : bus_(bus), config_(std::move(config)), commands_(config_.devices.drives.size()) {
+    : bus_(bus),
+      config_(std::move(config)),
+      commands_(config_.devices.drives.size()),
+      sent_target_permille_(config_.devices.drives.size(), 0),
+      feedback_check_(config_.feedback_limits) {
   config_.devices.validate();
   if (config_.drives.size() != config_.devices.drives.size())
     throw hil::cell::DeviceListError("internal: " + std::to_string(config_.drives.size()) + " drive master configurations for " +
@@ -79,6 +84,7 @@ void CellHardware::activate(const HoldTorque& hold) {
     group_->stop_heartbeat();
     throw;
   }
+  feedback_check_.reset();
   active_ = true;
 }
 
@@ -139,18 +145,59 @@ HardwareResult CellHardware::read(std::chrono::steady_clock::time_point deadline
     return r;
   }
   if (st.any_fault) return check_drives();
+  if (const HardwareResult implausible = check_plausibility(); !implausible.ok()) return implausible;
   if (use_sensor && sample) {
     if (!sample->usable) return {HardwareStatus::kError, {Kind::kSensorFault, 0, 0, sample->status_word, 0}};
     last_sample_ = *sample;
+    const double force_n = last_sample_.force_S_n.norm();
+    if (config_.contact_force_limit_n > 0.0 && force_n > config_.contact_force_limit_n) {
+      HardwareResult over{HardwareStatus::kError, {Kind::kContactForceLimit}};
+      over.fault.value = force_n;
+      over.fault.limit = config_.contact_force_limit_n;
+      return over;
+    }
   }
   m.force_S_n = last_sample_.force_S_n;  // held while the sensor is late (zero before its first sample)
   m.torque_S_nm = last_sample_.torque_S_nm;
   return r;
 }
 
+HardwareResult CellHardware::check_plausibility() noexcept {
+  const double period_s = static_cast<double>(group_->config().cycle_period_us) * 1e-6;
+  for (std::size_t j = 0; j < group_->size(); ++j) {
+    const auto& s = group_->state(j);
+    HardwareResult r{HardwareStatus::kError, {}};
+    r.fault.node_id = config_.devices.drives[j].node_id;
+    r.fault.statusword = s.statusword;
+    if (s.fresh) {
+      const FeedbackVerdict v = feedback_check_.check(j, group_->cycle(), s.position_rad, s.velocity_rad_s, period_s);
+      if (!v.plausible()) {
+        r.fault.kind = Kind::kImplausibleFeedback;
+        r.fault.check = static_cast<std::uint8_t>(v.kind);
+        r.fault.value = v.value;
+        r.fault.limit = v.limit;
+        return r;
+      }
+    }
+    const std::uint16_t max_permille = group_->drive(j).max_torque_permille();
+    switch (check_drive_state(s, sent_target_permille_[j], max_permille)) {
+      case DriveStateIssue::kNone: continue;
+      case DriveStateIssue::kLeftOperationEnabled: r.fault.kind = Kind::kDriveNotEnabled; return r;
+      case DriveStateIssue::kLimitsUnsentTarget:
+        r.fault.kind = Kind::kDriveLimitsUnsentTarget;
+        r.fault.value = sent_target_permille_[j];
+        r.fault.limit = max_permille;
+        return r;
+    }
+  }
+  return {};
+}
+
 HardwareResult CellHardware::write(std::span<const double> torque_nm) noexcept {
   if (!active_) return {HardwareStatus::kError, {Kind::kNotActive}};
   to_motor_torques(config_.devices, torque_nm, commands_);
+  for (std::size_t j = 0; j < commands_.size(); ++j)
+    sent_target_permille_[j] = group_->drive(j).scaling().torque_to_permille(commands_[j].torque_nm);
   // A lost RPDO leaves the drive on its previous torque for one period,
   // like late feedback: the loop counts it against pacing.max_late_cycles.
   if (!group_->send_commands(commands_)) return {HardwareStatus::kLate, {Kind::kCommandSendFailed}};
@@ -199,6 +246,22 @@ std::string CellHardware::describe(const HardwareFault& f) const {
                          f.error_code == 0x080 ? "SYNC" : "NMT command", f.error_code);
     case Kind::kBusOff:
       return "the CAN controller went bus-off (CAN_ERR_BUSOFF error frame)";
+    case Kind::kImplausibleFeedback:
+      return fmt::format("drive node {}: implausible TPDO1, check '{}': {:.4g} rad/s > {:.4g} rad/s (a node sends "
+                         "wrong position or velocity data; the CAN CRC does not catch that)",
+                         f.node_id, to_string(static_cast<FeedbackVerdict::Kind>(f.check)), f.value, f.limit);
+    case Kind::kDriveNotEnabled:
+      return fmt::format("drive node {} left Operation enabled (statusword 0x{:04X}) without a command of this "
+                         "controller: check 'drive state' (its controlword was altered on the way)",
+                         f.node_id, f.statusword);
+    case Kind::kDriveLimitsUnsentTarget:
+      return fmt::format("drive node {} limits a target torque this controller did not send: check 'drive "
+                         "state' (statusword 0x{:04X}, bit 11 internal limit active, for a sent target of "
+                         "{:.0f} per mille within 0x6072 = {:.0f}; the RPDO was altered on the way)",
+                         f.node_id, f.statusword, f.value, f.limit);
+    case Kind::kContactForceLimit:
+      return fmt::format("contact force limit: the F/T sensor reads |F| = {:.1f} N > {:.1f} N "
+                         "(CellHardwareConfig::contact_force_limit_n, docs/safety.md)", f.value, f.limit);
   }
   return "unknown fault";
 }

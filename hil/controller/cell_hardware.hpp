@@ -28,6 +28,7 @@
 #include "drivers/can/can_bus.hpp"
 #include "drivers/cell/device_list.hpp"
 #include "drivers/cia402/cia402_group.hpp"
+#include "hil/controller/drive_feedback_check.hpp"
 #include "hil/controller/force_sensor_port.hpp"
 
 namespace hil::controller {
@@ -54,6 +55,19 @@ struct HardwareFault {
     kSensorFault,        ///< the sensor's sample is not usable (status_word)
     kBusOff,             ///< the master's CAN controller reported bus-off (CAN_ERR_BUSOFF)
     kForeignMaster,      ///< a SYNC or NMT command another node sent (error_code: its COB-ID)
+    /// Drive `node_id`'s TPDO1 fails the plausibility check `check`
+    /// (FeedbackVerdict::Kind): `value` against `limit` [rad/s].
+    kImplausibleFeedback,
+    /// Drive `node_id` is not in Operation enabled though this controller
+    /// commands it to be (statusword); drive_state_check.hpp.
+    kDriveNotEnabled,
+    /// Drive `node_id` reports internal limit active (statusword bit 11)
+    /// for a target torque within its 0x6072: `value` the sent target,
+    /// `limit` 0x6072 [‰]; drive_state_check.hpp.
+    kDriveLimitsUnsentTarget,
+    /// The sensor's force |F| = `value` exceeds the contact force limit
+    /// `limit` [N] (CellHardwareConfig::contact_force_limit_n).
+    kContactForceLimit,
   };
   Kind kind = Kind::kNone;
   std::uint32_t missing_mask = 0;  ///< kDriveFeedbackLate: bit j = drive j
@@ -61,6 +75,9 @@ struct HardwareFault {
   std::uint16_t statusword = 0;    ///< drive 0x6041, or the sensor's status word
   std::uint16_t error_code = 0;    ///< drive's last EMCY error code
   std::uint8_t error_detail = 0;   ///< its EMCY manufacturer byte 0 (the reason of a 0x8100)
+  std::uint8_t check = 0;          ///< kImplausibleFeedback: the FeedbackVerdict::Kind
+  double value = 0.0;              ///< the checked quantity (see the kind)
+  double limit = 0.0;              ///< its limit (see the kind)
 };
 
 /// How long deactivate() waits after a bus-off for the CAN controller to
@@ -81,6 +98,11 @@ struct CellHardwareConfig {
   std::vector<hil::cia402::DriveMasterConfig> drives;  ///< one per devices.drives entry, same order
   hil::cia402::GroupConfig group;
   ForceSensorPortConfig sensor;  ///< the sensor port's own settings (CiA 401: the scaling)
+  /// The plausibility limits of the drives' TPDO1 (drive_feedback_check.hpp).
+  DriveFeedbackLimits feedback_limits;
+  /// read() stops (kContactForceLimit) when the sensor's |F| exceeds this
+  /// [N]; 0: no limit. docs/safety.md, "Corrupted PDOs".
+  double contact_force_limit_n = 0.0;
 };
 
 class CellHardware {
@@ -140,6 +162,9 @@ class CellHardware {
 
  private:
   HardwareResult check_drives() const noexcept;
+  // The plausibility of each drive's answer this cycle: TPDO1 (position,
+  // velocity) and the statusword against the last command.
+  HardwareResult check_plausibility() noexcept;
 
   can::CanBus& bus_;
   CellHardwareConfig config_;
@@ -148,6 +173,8 @@ class CellHardware {
   ForceSample last_sample_;
   bool active_ = false;
   std::vector<hil::cia402::DriveCommand> commands_;  // sized at configure
+  std::vector<std::int32_t> sent_target_permille_;    // the last RPDO's 0x6071 per drive
+  DriveFeedbackCheck feedback_check_;
 };
 
 }  // namespace hil::controller

@@ -17,7 +17,8 @@ gtest_discover_tests(loopback_run_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEO
 add_executable(controller_config_tests controller_config_test.cpp cycle_log_test.cpp cell_hardware_test.cpp
                                        controller_session_test.cpp fivebar_controller_config_test.cpp
                                        cia401_force_sensor_port_test.cpp elastic_controller_config_test.cpp
-                                       bus_setup_test.cpp pagilla_law_config_test.cpp)
+                                       bus_setup_test.cpp pagilla_law_config_test.cpp
+                                       drive_feedback_check_test.cpp drive_state_check_test.cpp)
 target_link_libraries(controller_config_tests PRIVATE hil_controller_lib GTest::gtest_main spdlog::spdlog)
 target_compile_definitions(controller_config_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(controller_config_tests DISCOVERY_MODE PRE_TEST)
@@ -32,6 +33,11 @@ add_executable(faults_tests faults_test.cpp)
 target_link_libraries(faults_tests PRIVATE hil::runner hil::can GTest::gtest_main)
 target_compile_definitions(faults_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(faults_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
+
+add_executable(corrupt_pdo_tests corrupt_pdo_test.cpp)
+target_link_libraries(corrupt_pdo_tests PRIVATE hil::runner hil::can GTest::gtest_main)
+target_compile_definitions(corrupt_pdo_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(corrupt_pdo_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 
 # The short fault-injection campaign CI runs (docs/safety.md): 2 trials of
 # every in-process kind; fails when a trial is UNSAFE (exit 1).

@@ -121,6 +121,49 @@ TEST(Cia402Drive, TargetAboveMaxTorqueIsClampedAndFlaggedInBit11) {
   EXPECT_EQ(b.drive().statistics().clamped_cycles, 2u);
 }
 
+// A corrupted RPDO1 (docs/safety.md, "Corrupted PDOs", seed
+// 8584291564589919425): bit 5 of byte 3, the target torque's bit 13, flipped
+// in a target of 7 per mille gives 7 + 8192 = 8199 per mille. The drive
+// applies at most 0x6072 (the Pagilla elbow: 1000 per mille of 40 N·m) and
+// says so in bit 11, which the controller checks against what it sent
+// (hil/controller/drive_state_check.hpp).
+TEST(Cia402Drive, ACorruptedTargetTorqueIsClampedTo0x6072AndFlagged) {
+  DriveParameters p;
+  p.rated_torque_mnm = 40'000;
+  p.max_torque_permille = 1000;
+  DriveBench b;
+  b.add_drive(p);
+  b.start_all();
+  enable(b);
+  const std::int16_t sent = 7;
+  const auto corrupted = static_cast<std::int16_t>(sent ^ (0x20 << 8));
+  ASSERT_EQ(corrupted, 8199);
+  const auto frames = b.cycle(kNode, 0x0F, corrupted);
+  EXPECT_NEAR(b.drive().applied_torque_nm(), 40.0, 1e-12);
+  EXPECT_TRUE(statusword_in(frames) & (1u << 11));
+  // The sign bit flipped: -32768 + 7 per mille, clamped to -40 N·m.
+  b.cycle(kNode, 0x0F, static_cast<std::int16_t>(sent ^ 0x8000));
+  EXPECT_NEAR(b.drive().applied_torque_nm(), -40.0, 1e-12);
+}
+
+// A corrupted controlword (seed 12283798851392868843: bit 1 of byte 0
+// cleared, 0x0F -> 0x0D = Disable voltage): the drive leaves Operation
+// enabled at once and stays out when the good controlword returns (CiA 402:
+// 0x0F is no transition from Switch on disabled), so the controller sees
+// the state in the statusword and must stop.
+TEST(Cia402Drive, ACorruptedControlwordDisablesTheDriveUntilANewEnableWalk) {
+  DriveBench b;
+  b.add_drive();
+  b.start_all();
+  enable(b);
+  b.cycle(kNode, 0x0F ^ 0x02, 300);
+  EXPECT_EQ(b.drive().state(), PowerState::kSwitchOnDisabled);
+  EXPECT_EQ(b.drive().applied_torque_nm(), 0.0);
+  b.cycle(kNode, 0x0F, 300);
+  EXPECT_EQ(b.drive().state(), PowerState::kSwitchOnDisabled);
+  EXPECT_EQ(b.drive().applied_torque_nm(), 0.0);
+}
+
 TEST(Cia402Drive, FeedbackIsConvertedToCountsAndPermilleAtTheSyncEdge) {
   DriveParameters p;
   p.rated_torque_mnm = 40'000;
