@@ -10,6 +10,7 @@ add_library(hil_controller_lib
   cycle_log.cpp
   drive_feedback_check.cpp
   drive_state_check.cpp
+  drive_torque_check.cpp
   elastic_law_config.cpp
   fivebar_law_config.cpp
   force_sensor_port.cpp

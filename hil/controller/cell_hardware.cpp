@@ -6,6 +6,7 @@
 
 #include "drivers/cia402/fault_codes.hpp"
 #include "hil/controller/drive_state_check.hpp"
+#include "hil/controller/drive_torque_check.hpp"
 
 namespace hil::controller {
 
@@ -19,6 +20,7 @@ CellHardware::CellHardware(can::CanBus& bus, CellHardwareConfig config)
       config_(std::move(config)),
       commands_(config_.devices.drives.size()),
       sent_target_permille_(config_.devices.drives.size(), 0),
+      sent_torque_nm_(config_.devices.drives.size()),
       feedback_check_(config_.feedback_limits) {
   config_.devices.validate();
   if (config_.drives.size() != config_.devices.drives.size())
@@ -85,6 +87,7 @@ void CellHardware::activate(const HoldTorque& hold) {
     throw;
   }
   feedback_check_.reset();
+  sent_in_a_row_ = 0;
   active_ = true;
 }
 
@@ -179,9 +182,10 @@ HardwareResult CellHardware::check_plausibility() noexcept {
         return r;
       }
     }
+    // The drive's own word first (its state names the cause), then its torque.
     const std::uint16_t max_permille = group_->drive(j).max_torque_permille();
     switch (check_drive_state(s, sent_target_permille_[j], max_permille)) {
-      case DriveStateIssue::kNone: continue;
+      case DriveStateIssue::kNone: break;
       case DriveStateIssue::kLeftOperationEnabled: r.fault.kind = Kind::kDriveNotEnabled; return r;
       case DriveStateIssue::kLimitsUnsentTarget:
         r.fault.kind = Kind::kDriveLimitsUnsentTarget;
@@ -189,18 +193,46 @@ HardwareResult CellHardware::check_plausibility() noexcept {
         r.fault.limit = max_permille;
         return r;
     }
+    if (const HardwareResult torque = check_torque_actual(j); !torque.ok()) return torque;
   }
   return {};
+}
+
+// Torque actual of SYNC k against the commands of cycles k−2 .. k−9
+// (drive_torque_check.hpp): only with TPDO2 on every SYNC, and once nine
+// RPDOs went out in a row.
+HardwareResult CellHardware::check_torque_actual(std::size_t j) noexcept {
+  auto& drive = group_->drive(j);
+  const auto& s = drive.state();
+  if (!s.fresh || !drive.tpdo_is_synchronous(2) || sent_in_a_row_ < kTorqueHistory) return {};
+  const auto& sent = sent_torque_nm_[j];
+  const double tolerance_nm = kTorqueActualTolerancePermille * drive.scaling().rated_torque_mnm * 1e-6;
+  if (torque_actual_plausible(s.torque_actual_nm, std::span(sent).subspan(1), tolerance_nm)) return {};
+  HardwareResult r{HardwareStatus::kError, {Kind::kTorqueActualMismatch}};
+  r.fault.node_id = config_.devices.drives[j].node_id;
+  r.fault.statusword = s.statusword;
+  r.fault.value = s.torque_actual_nm;
+  r.fault.limit = tolerance_nm;
+  return r;
 }
 
 HardwareResult CellHardware::write(std::span<const double> torque_nm) noexcept {
   if (!active_) return {HardwareStatus::kError, {Kind::kNotActive}};
   to_motor_torques(config_.devices, torque_nm, commands_);
-  for (std::size_t j = 0; j < commands_.size(); ++j)
-    sent_target_permille_[j] = group_->drive(j).scaling().torque_to_permille(commands_[j].torque_nm);
+  for (std::size_t j = 0; j < commands_.size(); ++j) {
+    const auto& scaling = group_->drive(j).scaling();
+    sent_target_permille_[j] = scaling.torque_to_permille(commands_[j].torque_nm);
+    auto& history = sent_torque_nm_[j];
+    std::copy_backward(history.begin(), history.end() - 1, history.end());
+    history[0] = scaling.permille_to_torque(static_cast<std::int16_t>(sent_target_permille_[j]));
+  }
   // A lost RPDO leaves the drive on its previous torque for one period,
   // like late feedback: the loop counts it against pacing.max_late_cycles.
-  if (!group_->send_commands(commands_)) return {HardwareStatus::kLate, {Kind::kCommandSendFailed}};
+  if (!group_->send_commands(commands_)) {
+    sent_in_a_row_ = 0;
+    return {HardwareStatus::kLate, {Kind::kCommandSendFailed}};
+  }
+  sent_in_a_row_ = std::min(sent_in_a_row_ + 1, kTorqueHistory);
   return {};
 }
 
@@ -259,6 +291,11 @@ std::string CellHardware::describe(const HardwareFault& f) const {
                          "state' (statusword 0x{:04X}, bit 11 internal limit active, for a sent target of "
                          "{:.0f} per mille within 0x6072 = {:.0f}; the RPDO was altered on the way)",
                          f.node_id, f.statusword, f.value, f.limit);
+    case Kind::kTorqueActualMismatch:
+      return fmt::format("drive node {} applies a torque this controller did not command: check 'torque actual "
+                         "against command' (0x6077 = {:.2f} N·m, more than {:.2f} N·m outside its last commands; "
+                         "the RPDO was altered on the way)",
+                         f.node_id, f.value, f.limit);
     case Kind::kContactForceLimit:
       return fmt::format("contact force limit: the F/T sensor reads |F| = {:.1f} N > {:.1f} N "
                          "(CellHardwareConfig::contact_force_limit_n, docs/safety.md)", f.value, f.limit);

@@ -17,6 +17,7 @@
 // decides the exit code. Cycle order: docs/design/cycle.md.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -65,6 +66,10 @@ struct HardwareFault {
     /// for a target torque within its 0x6072: `value` the sent target,
     /// `limit` 0x6072 [‰]; drive_state_check.hpp.
     kDriveLimitsUnsentTarget,
+    /// Drive `node_id`'s torque actual 0x6077 = `value` [N·m] is outside the
+    /// span of the commands it was given by more than `limit` [N·m];
+    /// drive_torque_check.hpp.
+    kTorqueActualMismatch,
     /// The sensor's force |F| = `value` exceeds the contact force limit
     /// `limit` [N] (CellHardwareConfig::contact_force_limit_n).
     kContactForceLimit,
@@ -86,6 +91,10 @@ struct HardwareFault {
 /// restarting bus always gets the sequence; a bus that never restarts
 /// leaves the stop to the drives' own supervision (docs/safety.md).
 inline constexpr std::chrono::milliseconds kBusOffRestartWait{2000};
+
+/// How far a drive's torque actual may lie outside the span of its last
+/// commands, per mille of its rated torque 0x6076 (drive_torque_check.hpp).
+inline constexpr double kTorqueActualTolerancePermille = 20.0;
 
 struct HardwareResult {
   HardwareStatus status = HardwareStatus::kOk;
@@ -165,6 +174,7 @@ class CellHardware {
   // The plausibility of each drive's answer this cycle: TPDO1 (position,
   // velocity) and the statusword against the last command.
   HardwareResult check_plausibility() noexcept;
+  HardwareResult check_torque_actual(std::size_t j) noexcept;
 
   can::CanBus& bus_;
   CellHardwareConfig config_;
@@ -174,6 +184,12 @@ class CellHardware {
   bool active_ = false;
   std::vector<hil::cia402::DriveCommand> commands_;  // sized at configure
   std::vector<std::int32_t> sent_target_permille_;    // the last RPDO's 0x6071 per drive
+  // Per drive, the targets of the last kTorqueHistory RPDOs sent [N·m as
+  // the drive reads them], newest first; valid once that many were sent in
+  // a row (a failed send starts again).
+  static constexpr std::size_t kTorqueHistory = 9;
+  std::vector<std::array<double, kTorqueHistory>> sent_torque_nm_;
+  std::size_t sent_in_a_row_ = 0;
   DriveFeedbackCheck feedback_check_;
 };
 

@@ -18,7 +18,8 @@ add_executable(controller_config_tests controller_config_test.cpp cycle_log_test
                                        controller_session_test.cpp fivebar_controller_config_test.cpp
                                        cia401_force_sensor_port_test.cpp elastic_controller_config_test.cpp
                                        bus_setup_test.cpp pagilla_law_config_test.cpp
-                                       drive_feedback_check_test.cpp drive_state_check_test.cpp)
+                                       drive_feedback_check_test.cpp drive_state_check_test.cpp
+                                       drive_torque_check_test.cpp)
 target_link_libraries(controller_config_tests PRIVATE hil_controller_lib GTest::gtest_main spdlog::spdlog)
 target_compile_definitions(controller_config_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(controller_config_tests DISCOVERY_MODE PRE_TEST)

@@ -85,3 +85,11 @@ TEST(CorruptPdo, ATargetTorqueBitFlippedInRpdo1StopsOnTheDriveStateCheck) {
 TEST(CorruptPdo, AControlwordBitFlippedInRpdo1StopsOnTheDriveStateCheck) {
   expect_stopped_by({"controlword", 0x201, 198, 64, 0, 0x02}, "left Operation enabled");
 }
+
+// Campaign seed of the re-run with the checks above: bit 8 of drive 2's
+// target torque for one SYNC (+256 per mille, 10.2 N·m, within 0x6072 so
+// not flagged by the drive): the task rode through with a contact force of
+// 119.5 N. The drive's torque actual shows the torque nobody commanded.
+TEST(CorruptPdo, ATargetTorqueAlteredWithinTheLimitStopsOnTheTorqueActualCheck) {
+  expect_stopped_by({"target_in_range", 0x202, 655, 1, 3, 0x01}, "check 'torque actual against command'");
+}
