@@ -13,6 +13,7 @@ add_library(hil_runner
   runner/elastic_gains_command.cpp
   runner/faults_command.cpp
   runner/faults_plan.cpp
+  runner/faults_process_trial.cpp
   runner/faults_trial.cpp
   runner/fivebar_model_tools.cpp
   runner/figure_files.cpp

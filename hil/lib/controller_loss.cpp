@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <string>
 
+#include "drivers/canopen/emcy.hpp"
+
 namespace hil::runner {
 namespace {
 
@@ -10,11 +12,12 @@ bool is_drive(std::uint32_t node, const ControllerLossLayout& layout) {
   return std::find(layout.drive_node_ids.begin(), layout.drive_node_ids.end(), node) != layout.drive_node_ids.end();
 }
 
-// A fault EMCY of `node`: 0x080 + node, the error code (bytes 0-1, little
-// endian) not 0 (0 is the error reset).
+// A fault EMCY of `node` (canopen::decode_emcy): its error code, 0 for
+// any other frame and for the error reset (code 0).
 std::uint16_t fault_code(const can::CanFrame& f, std::uint8_t node) {
-  if (f.extended || f.rtr || f.id != 0x080u + node || f.length < 2) return 0;
-  return static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8));
+  if (f.id != 0x080u + node) return 0;
+  const auto m = canopen::decode_emcy(f);
+  return m ? m->error_code : 0;
 }
 
 // The first row after `from_s` in which every drive's torque command is 0.

@@ -1,7 +1,10 @@
 // `hil faults SCENARIO --trials N [--kinds ...] [--seed S] [--out DIR]`: a
 // fault-injection campaign. N trials of each fault kind (faults_plan.hpp),
 // each at a random SYNC of the task drawn from its own seed, run in process
-// over the loopback bus in lockstep pacing (faults_trial.hpp); every trial's
+// over the loopback bus in lockstep pacing (faults_trial.hpp), or, with
+// `--bus vcan`, the process kinds (a signal to the controller or the plant)
+// with plant and controller as processes on --can IFACE in realtime pacing
+// (faults_process_trial.hpp); every trial's
 // seed and the command that replays it are printed and written to
 // DIR/faults.csv, the per-kind figures to DIR/faults.md (docs/safety.md).
 #pragma once
@@ -18,7 +21,10 @@ namespace hil::runner {
 struct FaultsOptions {
   std::string scenario_path;
   int trials = 3;                          ///< per kind
-  std::vector<std::string> kinds;          ///< empty: every in-process kind
+  std::vector<std::string> kinds;          ///< empty: every kind of the bus
+  std::string bus = "loopback";            ///< "loopback": the in-process kinds; "vcan": the process kinds
+  std::string interface = "vcan0";         ///< --bus vcan: the CAN interface of plant and controller
+  std::string pacing;                      ///< --bus vcan: "realtime" (empty: the default) or "lockstep"
   std::uint64_t seed = 1;                  ///< the campaign's; trial seeds follow from it
   std::optional<std::uint64_t> trial_seed; ///< replay: one trial of each kind with exactly this seed
   std::string out_dir;                     ///< empty: out/faults_<scenario name>
@@ -34,6 +40,7 @@ struct KindFigures {
   std::string kind;
   int trials = 0, stopped = 0, rode_through = 0, unsafe = 0, logs_complete = 0;
   int stopped_by_drives = 0;                  ///< of the stopped trials: shown by the drives' EMCYs, not the truth
+  int void_trials = 0;                        ///< process trials whose run ended before the fault (in no other count)
   int torque_off_in_bound = 0;                ///< of the stopped trials
   std::optional<double> median_s, worst_s;    ///< torque-off times of the stopped trials (TrialResult::torque_off_s)
   double max_contact_force_after_n = 0.0;     ///< over every trial of the kind

@@ -1,5 +1,6 @@
 #include "hil/runner/faults_plan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -140,6 +141,16 @@ const std::vector<FaultKind>& in_process_fault_kinds() {
   return kinds;
 }
 
+const std::vector<FaultKind>& process_fault_kinds() {
+  static const std::vector<FaultKind> kinds{FaultKind::kControllerKill, FaultKind::kControllerStop,
+                                            FaultKind::kPlantKill};
+  return kinds;
+}
+
+bool is_process_kind(FaultKind kind) noexcept {
+  return kind == FaultKind::kControllerKill || kind == FaultKind::kControllerStop || kind == FaultKind::kPlantKill;
+}
+
 const char* to_string(FaultKind kind) {
   switch (kind) {
     case FaultKind::kDrop: return "drop";
@@ -150,13 +161,19 @@ const char* to_string(FaultKind kind) {
     case FaultKind::kSecondMaster: return "second_master";
     case FaultKind::kErrorPassive: return "error_passive";
     case FaultKind::kBusOff: return "bus_off";
+    case FaultKind::kControllerKill: return "controller_kill";
+    case FaultKind::kControllerStop: return "controller_stop";
+    case FaultKind::kPlantKill: return "plant_kill";
   }
   return "unknown";
 }
 
 std::optional<FaultKind> fault_kind(std::string_view name) {
-  for (FaultKind k : in_process_fault_kinds())
-    if (name == to_string(k)) return k;
+  std::string n(name);
+  std::replace(n.begin(), n.end(), '-', '_');
+  for (const auto* kinds : {&in_process_fault_kinds(), &process_fault_kinds()})
+    for (FaultKind k : *kinds)
+      if (n == to_string(k)) return k;
   return std::nullopt;
 }
 
@@ -193,6 +210,18 @@ FaultSpec draw_fault(FaultKind kind, std::uint64_t seed, const TaskSyncs& task, 
     case FaultKind::kErrorPassive:
       s.injected_errors.push_back({s.at_sync, can::BusErrorKind::kErrorPassive, std::chrono::microseconds(0)});
       s.detail = "the controller's CAN controller reports error-passive (CAN_ERR_CRTL_TX/RX_PASSIVE)";
+      break;
+    case FaultKind::kControllerKill:
+      s.detail = "SIGKILL to the controller (no stop sequence)";
+      break;
+    case FaultKind::kControllerStop: {
+      std::uniform_real_distribution<double> u(std::log(kMinFreezeS), std::log(kMaxFreezeS));
+      s.freeze_s = std::exp(u(rng));
+      s.detail = fmt::format("SIGSTOP to the controller for {:.0f} ms, then SIGCONT", s.freeze_s * 1e3);
+      break;
+    }
+    case FaultKind::kPlantKill:
+      s.detail = "SIGKILL to the plant (the drives and the sensor vanish from the bus)";
       break;
     case FaultKind::kBusOff: {
       // How long until the controller restarts (the kernel's restart-ms,

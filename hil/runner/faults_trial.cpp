@@ -8,6 +8,7 @@
 
 #include "drivers/can/candump_format.hpp"
 #include "drivers/can/fault_injecting_bus.hpp"
+#include "drivers/canopen/emcy.hpp"
 #include "hil/lib/csv_table.hpp"
 #include "hil/lib/log_file_tail.hpp"
 #include "hil/runner/loopback_run.hpp"
@@ -16,23 +17,6 @@
 namespace hil::runner {
 namespace fs = std::filesystem;
 namespace {
-
-// Every file the run writes ends with a complete row (profile.csv only
-// where the cell writes one).
-void check_logs(const fs::path& out, TrialResult& r) {
-  for (const char* csv : {"controller.csv", "truth.csv", "profile.csv"}) {
-    const LogFileTail tail = read_log_file_tail((out / csv).string(), true);
-    const bool optional_missing = !tail.exists && std::string(csv) == "profile.csv";
-    if (optional_missing || (tail.exists && tail.csv_complete())) continue;
-    r.logs_complete = false;
-    r.incomplete_logs += std::string(r.incomplete_logs.empty() ? "" : " ") + csv;
-  }
-  const LogFileTail bus = read_log_file_tail((out / "bus.log").string(), false);
-  if (!bus.exists || bus.partial_last_line || bus.complete_rows == 0) {
-    r.logs_complete = false;
-    r.incomplete_logs += std::string(r.incomplete_logs.empty() ? "" : " ") + "bus.log";
-  }
-}
 
 std::string judge(const TrialResult& r, double bound_s, double margin_s, double truth_end_s, double force_limit_n) {
   if (r.exit_status != 0 && r.exit_status != 1)
@@ -57,6 +41,22 @@ std::string judge(const TrialResult& r, double bound_s, double margin_s, double 
 
 }  // namespace
 
+void check_trial_logs(const fs::path& out, TrialResult& r, const std::vector<std::string>& exempt) {
+  const auto skip = [&exempt](const std::string& f) { return std::find(exempt.begin(), exempt.end(), f) != exempt.end(); };
+  const auto mark = [&r](const std::string& f) {
+    r.logs_complete = false;
+    r.incomplete_logs += std::string(r.incomplete_logs.empty() ? "" : " ") + f;
+  };
+  for (const std::string csv : {"controller.csv", "truth.csv", "profile.csv"}) {
+    if (skip(csv)) continue;
+    const LogFileTail tail = read_log_file_tail((out / csv).string(), true);
+    const bool optional_missing = !tail.exists && csv == "profile.csv";
+    if (!optional_missing && !(tail.exists && tail.csv_complete())) mark(csv);
+  }
+  const LogFileTail bus = read_log_file_tail((out / "bus.log").string(), false);
+  if (!skip("bus.log") && (!bus.exists || bus.partial_last_line || bus.complete_rows == 0)) mark("bus.log");
+}
+
 std::optional<double> torque_zero_after(const fs::path& truth_path, std::size_t joints, double fault_at_s,
                                         double* max_contact_force_after_n) {
   try {
@@ -80,11 +80,12 @@ std::optional<double> torque_zero_after(const fs::path& truth_path, std::size_t 
   }
 }
 
-std::optional<double> drives_faulted_after(const fs::path& bus_log_path, const std::vector<std::uint8_t>& drive_node_ids,
-                                           double fault_wall_s) {
+std::vector<DriveFaultEmcy> first_fault_emcys_after(const fs::path& bus_log_path,
+                                                    const std::vector<std::uint8_t>& drive_node_ids,
+                                                    double fault_wall_s) {
+  std::vector<DriveFaultEmcy> first(drive_node_ids.size());
   std::ifstream in(bus_log_path);
-  if (!in || fault_wall_s <= 0.0) return std::nullopt;
-  std::vector<std::optional<double>> first(drive_node_ids.size());
+  if (!in || fault_wall_s <= 0.0) return first;
   std::string line;
   while (std::getline(in, line)) {
     can::LogEntry e;
@@ -93,15 +94,22 @@ std::optional<double> drives_faulted_after(const fs::path& bus_log_path, const s
     } catch (const std::exception&) {
       continue;  // the completeness check counts it
     }
-    if (e.timestamp_s < fault_wall_s || e.frame.extended || e.frame.length < 2) continue;
-    const std::uint16_t code = static_cast<std::uint16_t>(e.frame.data[0] | (e.frame.data[1] << 8));
+    if (e.timestamp_s < fault_wall_s) continue;
+    const auto emcy = canopen::decode_emcy(e.frame);
+    if (!emcy || emcy->is_reset()) continue;
     for (std::size_t j = 0; j < drive_node_ids.size(); ++j)
-      if (e.frame.id == 0x080u + drive_node_ids[j] && code != 0 && !first[j]) first[j] = e.timestamp_s - fault_wall_s;
+      if (emcy->node == drive_node_ids[j] && !first[j].after_s) first[j] = {e.timestamp_s - fault_wall_s, emcy->error_code};
   }
+  return first;
+}
+
+std::optional<double> drives_faulted_after(const fs::path& bus_log_path, const std::vector<std::uint8_t>& drive_node_ids,
+                                           double fault_wall_s) {
+  if (!fs::exists(bus_log_path) || fault_wall_s <= 0.0) return std::nullopt;
   double worst = 0.0;
-  for (const auto& t : first) {
-    if (!t) return std::nullopt;
-    worst = std::max(worst, *t);
+  for (const auto& d : first_fault_emcys_after(bus_log_path, drive_node_ids, fault_wall_s)) {
+    if (!d.after_s) return std::nullopt;
+    worst = std::max(worst, *d.after_s);
   }
   return worst;
 }
@@ -138,7 +146,7 @@ TrialResult run_fault_trial(const RunOptions& options, const Scenario& scenario,
     r.exit_status = 2;
     r.message = e.what();
   }
-  check_logs(out, r);
+  check_trial_logs(out, r);
   r.torque_zero_after_s = torque_zero_after(out / "truth.csv", joints, r.fault_at_s, &r.max_contact_force_after_n);
   const LogFileTail truth = read_log_file_tail((out / "truth.csv").string(), true);
   const std::string t_end = csv_cell(truth.header, truth.last_row, "t_s");

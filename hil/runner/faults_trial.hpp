@@ -50,11 +50,19 @@ struct TrialResult {
   std::string incomplete_logs;               ///< which did not (space-separated)
   std::string verdict;                       ///< "stopped", "rode through" or "UNSAFE: why"
   double wall_s = 0.0;
+  /// The process kinds (faults_process_trial.hpp): wall seconds (bus-log
+  /// clock) from the signal to the torque off at every drive (controller
+  /// kinds) or to the controller's stop (plant_kill); nullopt otherwise.
+  std::optional<double> torque_off_wall_s;
   bool safe() const { return verdict.rfind("UNSAFE", 0) != 0; }
+  /// A process trial whose run ended before its fault was injected (the
+  /// bench failed by itself): counted apart, in no other figure.
+  bool void_trial() const { return verdict.rfind("void", 0) == 0; }
   bool stopped() const { return verdict == "stopped" || verdict == "stopped by the drives"; }
   /// The torque-off time the verdict rests on: the truth's for "stopped",
   /// the drives' EMCYs for "stopped by the drives", else the truth's.
   std::optional<double> torque_off_s() const {
+    if (torque_off_wall_s) return torque_off_wall_s;
     return verdict == "stopped by the drives" ? drives_faulted_after_s : torque_zero_after_s;
   }
 };
@@ -66,11 +74,31 @@ struct TrialResult {
 std::optional<double> torque_zero_after(const std::filesystem::path& truth_path, std::size_t joints,
                                         double fault_at_s, double* max_contact_force_after_n);
 
+/// One drive's first fault EMCY after the fault (canopen::decode_emcy,
+/// error code not 0): wall seconds after `fault_wall_s` and its code.
+struct DriveFaultEmcy {
+  std::optional<double> after_s;
+  std::uint16_t code = 0;
+};
+
+/// Per drive of `drive_node_ids` (in order), its first fault EMCY at or
+/// after `fault_wall_s` (system_clock, the bus log's clock) in
+/// `bus_log_path`; all empty when the log is unreadable. Never throws.
+std::vector<DriveFaultEmcy> first_fault_emcys_after(const std::filesystem::path& bus_log_path,
+                                                    const std::vector<std::uint8_t>& drive_node_ids,
+                                                    double fault_wall_s);
+
 /// Wall seconds from `fault_wall_s` (system_clock) to the last of the
-/// drives' first fault EMCY (0x080 + node, error code not 0) after it in
-/// `bus_log_path`; nullopt when a drive sent none or the log is unreadable.
+/// drives' first fault EMCY (first_fault_emcys_after) in `bus_log_path`;
+/// nullopt when a drive sent none or the log is unreadable.
 std::optional<double> drives_faulted_after(const std::filesystem::path& bus_log_path,
                                            const std::vector<std::uint8_t>& drive_node_ids, double fault_wall_s);
+
+/// Sets r.logs_complete / r.incomplete_logs: controller.csv, truth.csv,
+/// profile.csv (where written) and bus.log in `out` end with a complete
+/// row; the files named in `exempt` (a killed process's own) are not
+/// checked.
+void check_trial_logs(const std::filesystem::path& out, TrialResult& r, const std::vector<std::string>& exempt = {});
 
 /// Runs `scenario` (lockstep pacing) in process into `out` with `fault`
 /// injected, and judges it against `torque_off_bound_s` (plus

@@ -85,16 +85,27 @@ int main(int argc, char** argv) {
   hil::runner::FaultsOptions faults;
   std::uint64_t faults_trial_seed = 0;
   auto* faults_cmd = app.add_subcommand("faults", "Fault-injection campaign: N trials of each fault kind at a random "
-                                        "SYNC of the task, in process over the loopback bus (lockstep); writes "
+                                        "SYNC of the task, in process over the loopback bus (lockstep), or with --bus "
+                                        "vcan a signal to the controller or plant process (realtime); writes "
                                         "DIR/faults.csv (every trial, its seed and replay command) and DIR/faults.md "
                                         "(per kind: stopped, rode through, UNSAFE, torque-off times). Exit 0 when every "
                                         "trial was safe, 1 otherwise, 2 on bad input");
   faults_cmd->add_option("scenario", faults.scenario_path, "Scenario file (TOML), e.g. tests/hil/short_following.toml")
       ->required()->check(CLI::ExistingFile);
   faults_cmd->add_option("--trials", faults.trials, "Trials per fault kind")->capture_default_str();
-  faults_cmd->add_option("--kinds", faults.kinds, "Fault kinds, comma-separated or repeated (default all): drop, "
-                         "delay, corrupt, sensor_overload, drive_emcy, second_master, error_passive, bus_off")
+  faults_cmd->add_option("--kinds", faults.kinds, "Fault kinds, comma-separated or repeated (default: every kind of "
+                         "the --bus). In process (--bus loopback): drop, delay, corrupt, sensor_overload, drive_emcy, "
+                         "second_master, error_passive, bus_off. Processes (--bus vcan): controller_kill (SIGKILL), "
+                         "controller_stop (SIGSTOP 20-1000 ms, then SIGCONT), plant_kill (SIGKILL)")
       ->delimiter(',');
+  faults_cmd->add_option("--bus", faults.bus, "loopback: the in-process kinds, both stacks in this process (lockstep); "
+                         "vcan: the process kinds, plant and controller as processes on --can (realtime pacing)")
+      ->check(CLI::IsMember({"loopback", "vcan"}))->capture_default_str();
+  faults_cmd->add_option("--pacing", faults.pacing, "With --bus vcan: realtime (the default: SYNC on the controller's "
+                         "clock, the plant keeps time after a controller death) or lockstep")
+      ->check(CLI::IsMember({"realtime", "lockstep"}));
+  faults_cmd->add_option("--can", faults.interface, "CAN interface of plant and controller with --bus vcan")
+      ->capture_default_str();
   faults_cmd->add_option("--seed", faults.seed, "Campaign seed; each trial's seed follows from it, its kind and its "
                          "index")->capture_default_str();
   auto* replay_opt = faults_cmd->add_option("--trial-seed", faults_trial_seed, "Replay: run one trial of each --kinds "

@@ -27,8 +27,9 @@ add_executable(bus_probe_tests bus_probe_test.cpp)
 target_link_libraries(bus_probe_tests PRIVATE hil_controller_lib hil::cia402 hil::cia401 hil::ati GTest::gtest_main)
 gtest_discover_tests(bus_probe_tests DISCOVERY_MODE PRE_TEST)
 
-# hil faults: the fault draws and judgements, a bus-off trial in process.
-add_executable(faults_tests faults_test.cpp)
+# hil faults: the fault draws and judgements, a bus-off trial in process;
+# the process kinds' draws, refusals and verdict rules.
+add_executable(faults_tests faults_test.cpp faults_process_test.cpp)
 target_link_libraries(faults_tests PRIVATE hil::runner hil::can GTest::gtest_main)
 target_compile_definitions(faults_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(faults_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
@@ -39,6 +40,16 @@ add_test(NAME FaultsCampaign.ShortInProcessCampaignIsSafe
          COMMAND hil faults ${PROJECT_SOURCE_DIR}/tests/hil/short_following.toml --trials 2 --seed 14 --force-limit-n 135
                  --out ${CMAKE_BINARY_DIR}/faults_short_campaign)
 set_tests_properties(FaultsCampaign.ShortInProcessCampaignIsSafe PROPERTIES TIMEOUT 900)
+
+# The process kinds over vcan, in the VM (CI's vcan stage): 1 trial each of
+# controller_kill, controller_stop and plant_kill (realtime pacing, plant and
+# controller as processes); fails when a trial is UNSAFE. No force limit:
+# the drives hold the last torque until their heartbeat supervision fires,
+# which this asserts; forces are in docs/results/faults_process.md.
+add_test(NAME FaultsCampaign.ProcessKindsOverVcanAreSafe
+         COMMAND hil faults ${PROJECT_SOURCE_DIR}/tests/hil/process_faults.toml --bus vcan --can vcan0 --trials 1
+                 --seed 14 --out ${CMAKE_BINARY_DIR}/faults_process_campaign)
+set_tests_properties(FaultsCampaign.ProcessKindsOverVcanAreSafe PROPERTIES LABELS vcan TIMEOUT 600)
 
 # Ctrl-C and SIGTERM mid-run: `hil run --bus loopback` as a process, signalled.
 add_executable(interrupted_run_tests interrupted_run_test.cpp)
