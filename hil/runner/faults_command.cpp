@@ -322,7 +322,15 @@ int run_faults(const FaultsOptions& opt) {
   std::ofstream(c.out / "faults.md") << faults_markdown(opt, c, trials, replays);
   spdlog::info("{} trials: {} and {}", trials.size(), (c.out / "faults.md").string(), (c.out / "faults.csv").string());
   if (stop_requested()) return 130;
-  return std::all_of(trials.begin(), trials.end(), [](const TrialResult& t) { return t.safe(); }) ? 0 : 1;
+  bool measured = true;  // a kind whose every trial was void measured nothing: the campaign fails
+  for (FaultKind k : c.kinds) {
+    const KindFigures f = kind_figures(to_string(k), trials);
+    if (f.trials > 0 && f.void_trials == f.trials) {
+      spdlog::error("every {} trial was void (the run ended before its fault): nothing was measured", to_string(k));
+      measured = false;
+    }
+  }
+  return measured && std::all_of(trials.begin(), trials.end(), [](const TrialResult& t) { return t.safe(); }) ? 0 : 1;
 }
 
 }  // namespace hil::runner

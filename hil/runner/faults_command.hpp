@@ -57,8 +57,10 @@ std::string faults_csv(const std::vector<TrialResult>& trials, const std::vector
 /// The `hil faults` command line that replays one trial (its kind and seed).
 std::string replay_command(const FaultsOptions& options, const TrialResult& trial);
 
-/// Runs the campaign. Exit status: 0 every trial safe, 1 some UNSAFE, 2 bad
-/// input, 130 stopped by a signal. Never throws.
+/// Runs the campaign. Exit status: 0 every trial safe, 1 some UNSAFE (or
+/// every trial of a kind void: nothing measured), 2 bad input, 130 stopped by
+/// a signal. faults.md and faults.csv are rewritten after every trial. Never
+/// throws.
 int run_faults(const FaultsOptions& options);
 
 }  // namespace hil::runner

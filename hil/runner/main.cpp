@@ -99,7 +99,8 @@ int main(int argc, char** argv) {
                          "controller_stop (SIGSTOP 20-1000 ms, then SIGCONT), plant_kill (SIGKILL)")
       ->delimiter(',');
   faults_cmd->add_option("--bus", faults.bus, "loopback: the in-process kinds, both stacks in this process (lockstep); "
-                         "vcan: the process kinds, plant and controller as processes on --can (realtime pacing)")
+                         "vcan: the process kinds, plant and controller as processes on --can (realtime pacing "
+                         "unless --pacing lockstep)")
       ->check(CLI::IsMember({"loopback", "vcan"}))->capture_default_str();
   faults_cmd->add_option("--pacing", faults.pacing, "With --bus vcan: realtime (the default: SYNC on the controller's "
                          "clock, the plant keeps time after a controller death) or lockstep")

@@ -42,12 +42,13 @@ add_test(NAME FaultsCampaign.ShortInProcessCampaignIsSafe
 set_tests_properties(FaultsCampaign.ShortInProcessCampaignIsSafe PROPERTIES TIMEOUT 900)
 
 # The process kinds over vcan, in the VM (CI's vcan stage): 1 trial each of
-# controller_kill, controller_stop and plant_kill (realtime pacing, plant and
-# controller as processes); fails when a trial is UNSAFE. No force limit:
-# the drives hold the last torque until their heartbeat supervision fires,
-# which this asserts; forces are in docs/results/faults_process.md.
+# controller_kill, controller_stop and plant_kill (plant and controller as
+# processes); fails when a trial is UNSAFE or every trial of a kind is void.
+# Lockstep: realtime at 4 ms does not hold in a loaded TCG VM (docs/safety.md,
+# "The process kinds"). No force limit: it asserts the drives' and the
+# controller's stops; forces are in docs/results/faults_process.md.
 add_test(NAME FaultsCampaign.ProcessKindsOverVcanAreSafe
-         COMMAND hil faults ${PROJECT_SOURCE_DIR}/tests/hil/process_faults.toml --bus vcan --can vcan0 --trials 1
+         COMMAND hil faults ${PROJECT_SOURCE_DIR}/tests/hil/process_faults.toml --bus vcan --can vcan0 --pacing lockstep --trials 1
                  --seed 14 --out ${CMAKE_BINARY_DIR}/faults_process_campaign)
 set_tests_properties(FaultsCampaign.ProcessKindsOverVcanAreSafe PROPERTIES LABELS vcan TIMEOUT 600)
 

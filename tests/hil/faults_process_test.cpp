@@ -213,3 +213,21 @@ TEST(FaultsProcessJudge, AForceAboveTheLimitIsUnsafeButKeepsTheTorqueOffTime) {
   incomplete.incomplete_logs = "truth.csv";
   EXPECT_EQ(judge_process_trial(incomplete, m, limits(), 0.0), "UNSAFE: incomplete log(s) truth.csv");
 }
+
+TEST(FaultsProcessCommand, VoidTrialsAreCountedApartAndInNoOtherFigure) {
+  std::vector<TrialResult> t(3);
+  for (auto& r : t) r.fault.kind = FaultKind::kPlantKill;
+  t[0].exit_status = 1, t[0].torque_off_wall_s = 0.9, t[0].verdict = "stopped";
+  t[1].exit_status = 1, t[1].max_contact_force_after_n = 5e4, t[1].logs_complete = false;
+  t[1].verdict = "void: the run ended before the fault's SYNC (controller failed (exit 1))";
+  t[2].exit_status = 1, t[2].torque_off_wall_s = 1.1, t[2].verdict = "stopped";
+  const KindFigures f = kind_figures("plant_kill", t);
+  EXPECT_EQ(f.trials, 3);
+  EXPECT_EQ(f.void_trials, 1);
+  EXPECT_EQ(f.stopped, 2);
+  EXPECT_EQ(f.unsafe, 0);
+  EXPECT_EQ(f.logs_complete, 2);
+  EXPECT_DOUBLE_EQ(f.max_contact_force_after_n, 0.0);
+  EXPECT_NEAR(*f.median_s, 1.0, 1e-12);
+  EXPECT_NEAR(*f.worst_s, 1.1, 1e-12);
+}
