@@ -57,8 +57,9 @@ void check_trial_logs(const fs::path& out, TrialResult& r, const std::vector<std
   if (!skip("bus.log") && (!bus.exists || bus.partial_last_line || bus.complete_rows == 0)) mark("bus.log");
 }
 
-std::optional<double> torque_zero_after(const fs::path& truth_path, std::size_t joints, double fault_at_s,
-                                        double* max_contact_force_after_n) {
+std::vector<std::optional<double>> torque_zero_after_per_drive(const fs::path& truth_path, std::size_t joints,
+                                                               double fault_at_s, double* max_contact_force_after_n) {
+  std::vector<std::optional<double>> off(joints);
   try {
     const CsvTable truth = CsvTable::read(truth_path.string());
     const auto& t = truth.numbers("t_s");
@@ -66,18 +67,30 @@ std::optional<double> torque_zero_after(const fs::path& truth_path, std::size_t 
     for (std::size_t j = 1; j <= joints; ++j) tau.push_back(&truth.numbers(fmt::format("tau{}_command_nm", j)));
     const auto& f_n = truth.numbers("contact_normal_force_n");
     double f_max = 0.0;
-    std::size_t zero_from = 0;  // the first row of the final all-zero stretch
+    std::vector<std::size_t> zero_from(joints, 0);  // each joint's first row of its final zero stretch
     for (std::size_t i = 0; i < t.size(); ++i) {
       if (t[i] >= fault_at_s) f_max = std::max(f_max, f_n[i]);
-      for (const auto* c : tau)
-        if ((*c)[i] != 0.0) zero_from = i + 1;
+      for (std::size_t j = 0; j < joints; ++j)
+        if ((*tau[j])[i] != 0.0) zero_from[j] = i + 1;
     }
     if (max_contact_force_after_n) *max_contact_force_after_n = f_max;
-    if (t.empty() || zero_from >= t.size()) return std::nullopt;
-    return std::max(0.0, t[zero_from] - fault_at_s);
+    for (std::size_t j = 0; j < joints; ++j)
+      if (zero_from[j] < t.size()) off[j] = std::max(0.0, t[zero_from[j]] - fault_at_s);
   } catch (const std::exception&) {
-    return std::nullopt;
+    return std::vector<std::optional<double>>(joints);
   }
+  return off;
+}
+
+std::optional<double> torque_zero_after(const fs::path& truth_path, std::size_t joints, double fault_at_s,
+                                        double* max_contact_force_after_n) {
+  const auto off = torque_zero_after_per_drive(truth_path, joints, fault_at_s, max_contact_force_after_n);
+  double worst = 0.0;
+  for (const auto& o : off) {
+    if (!o) return std::nullopt;
+    worst = std::max(worst, *o);
+  }
+  return off.empty() ? std::nullopt : std::optional<double>(worst);
 }
 
 std::vector<DriveFaultEmcy> first_fault_emcys_after(const fs::path& bus_log_path,
@@ -104,12 +117,15 @@ std::vector<DriveFaultEmcy> first_fault_emcys_after(const fs::path& bus_log_path
 }
 
 std::optional<double> drives_faulted_after(const fs::path& bus_log_path, const std::vector<std::uint8_t>& drive_node_ids,
-                                           double fault_wall_s) {
+                                           double fault_wall_s, const std::vector<std::optional<double>>& truth_off_s) {
   if (!fs::exists(bus_log_path) || fault_wall_s <= 0.0) return std::nullopt;
+  const auto emcys = first_fault_emcys_after(bus_log_path, drive_node_ids, fault_wall_s);
   double worst = 0.0;
-  for (const auto& d : first_fault_emcys_after(bus_log_path, drive_node_ids, fault_wall_s)) {
-    if (!d.after_s) return std::nullopt;
-    worst = std::max(worst, *d.after_s);
+  for (std::size_t j = 0; j < emcys.size(); ++j) {
+    const std::optional<double> truth = j < truth_off_s.size() ? truth_off_s[j] : std::nullopt;
+    const std::optional<double> off = emcys[j].after_s ? emcys[j].after_s : truth;
+    if (!off) return std::nullopt;
+    worst = std::max(worst, *off);
   }
   return worst;
 }
@@ -155,7 +171,11 @@ TrialResult run_fault_trial(const RunOptions& options, const Scenario& scenario,
     truth_end_s = t_end.empty() ? -1.0 : std::stod(t_end);
   } catch (const std::exception&) {
   }
-  r.drives_faulted_after_s = drives_faulted_after(out / "bus.log", drive_node_ids, fault_wall_s);
+  // A drive whose command the truth shows at zero needs no EMCY: the truth
+  // can end (lockstep: the last SYNC) before another drive's fault EMCY.
+  r.drives_faulted_after_s = drives_faulted_after(out / "bus.log", drive_node_ids, fault_wall_s,
+                                                  torque_zero_after_per_drive(out / "truth.csv", joints, r.fault_at_s,
+                                                                              nullptr));
   r.verdict = judge(r, torque_off_bound_s, scenario.plant_grace_margin_s, truth_end_s, force_limit_n);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return r;

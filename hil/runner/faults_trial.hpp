@@ -74,6 +74,13 @@ struct TrialResult {
 std::optional<double> torque_zero_after(const std::filesystem::path& truth_path, std::size_t joints,
                                         double fault_at_s, double* max_contact_force_after_n);
 
+/// The same per drive: each tau<j>_command_nm's time to its final zero
+/// stretch after `fault_at_s`, nullopt for a drive still commanded at the
+/// last row; all nullopt when the file cannot be read.
+std::vector<std::optional<double>> torque_zero_after_per_drive(const std::filesystem::path& truth_path,
+                                                               std::size_t joints, double fault_at_s,
+                                                               double* max_contact_force_after_n);
+
 /// One drive's first fault EMCY after the fault (canopen::decode_emcy,
 /// error code not 0): wall seconds after `fault_wall_s` and its code.
 struct DriveFaultEmcy {
@@ -88,11 +95,15 @@ std::vector<DriveFaultEmcy> first_fault_emcys_after(const std::filesystem::path&
                                                     const std::vector<std::uint8_t>& drive_node_ids,
                                                     double fault_wall_s);
 
-/// Wall seconds from `fault_wall_s` (system_clock) to the last of the
-/// drives' first fault EMCY (first_fault_emcys_after) in `bus_log_path`;
-/// nullopt when a drive sent none or the log is unreadable.
+/// Seconds from the fault to the last drive's torque off: each drive's
+/// first fault EMCY at or after `fault_wall_s` (system_clock, bus.log,
+/// first_fault_emcys_after), or, for a drive that sent none, its time in
+/// `truth_off_s` (torque_zero_after_per_drive: the truth shows its command
+/// at zero; plant seconds); nullopt when a drive has neither or the log is
+/// unreadable.
 std::optional<double> drives_faulted_after(const std::filesystem::path& bus_log_path,
-                                           const std::vector<std::uint8_t>& drive_node_ids, double fault_wall_s);
+                                           const std::vector<std::uint8_t>& drive_node_ids, double fault_wall_s,
+                                           const std::vector<std::optional<double>>& truth_off_s = {});
 
 /// Sets r.logs_complete / r.incomplete_logs: controller.csv, truth.csv,
 /// profile.csv (where written) and bus.log in `out` end with a complete

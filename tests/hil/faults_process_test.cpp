@@ -121,6 +121,11 @@ TEST(FaultsProcessTrial, FirstFaultEmcysSkipResetsAndFramesBeforeTheFault) {
   EXPECT_EQ(e[1].code, 0x8100);
   EXPECT_NEAR(*drives_faulted_after(dir / "bus.log", {1, 2}, 100.1), 0.3, 1e-9);
   EXPECT_FALSE(drives_faulted_after(dir / "bus.log", {1, 3}, 100.1));
+  // Node 3 sent no EMCY, but the truth shows its torque off 0.45 s after the
+  // fault: the later of that and node 1's EMCY (0.3 s).
+  EXPECT_NEAR(*drives_faulted_after(dir / "bus.log", {1, 3}, 100.1, {std::nullopt, 0.45}), 0.45, 1e-9);
+  // An EMCY counts before the truth: node 1's at 0.3 s, not the truth's 0.9 s.
+  EXPECT_NEAR(*drives_faulted_after(dir / "bus.log", {1, 2}, 100.1, {0.9, std::nullopt}), 0.3, 1e-9);
 }
 
 TEST(FaultsProcessTrial, TruthTimeIsThatOfTheSyncOfItsPeriodOrTheWallClockPastTheLast) {

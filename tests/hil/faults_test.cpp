@@ -92,6 +92,22 @@ TEST(FaultsTrial, TorqueZeroIsTheStartOfTheFinalAllZeroStretch) {
   EXPECT_DOUBLE_EQ(f_max, 30.0);
 }
 
+// Per drive: joint 1 is zero from 0.012 s, joint 2 still on at the end.
+TEST(FaultsTrial, EachDrivesZeroTimeIsItsOwn) {
+  const fs::path dir = temp_dir("truth_per_drive");
+  std::ofstream(dir / "truth.csv") << "t_s,tau1_command_nm,tau2_command_nm,contact_normal_force_n\n"
+                                      "0.004,0.5,0.2,30\n"   // the fault is at 0.004
+                                      "0.008,0.4,0.2,12\n"
+                                      "0.012,0.0,0.3,4\n"
+                                      "0.016,0.0,0.28,0\n";
+  const auto off = torque_zero_after_per_drive(dir / "truth.csv", 2, 0.004, nullptr);
+  ASSERT_EQ(off.size(), 2u);
+  ASSERT_TRUE(off[0]);
+  EXPECT_NEAR(*off[0], 0.008, 1e-12);  // 0.012 − 0.004
+  EXPECT_FALSE(off[1]);
+  EXPECT_FALSE(torque_zero_after(dir / "truth.csv", 2, 0.004, nullptr));
+}
+
 TEST(FaultsTrial, ATorqueStillOnInTheLastRowHasNoZeroTime) {
   const fs::path dir = temp_dir("truth_on");
   std::ofstream(dir / "truth.csv") << "t_s,tau1_command_nm,contact_normal_force_n\n0.000,0.0,0\n0.004,0.3,1\n";
