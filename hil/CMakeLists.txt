@@ -23,6 +23,7 @@ add_library(hil_runner
   runner/progress_display.cpp
   runner/run_command.cpp
   runner/run_steps.cpp
+  runner/cycle_timing.cpp
   runner/sweep_command.cpp
   runner/sweep_dask.cpp
   runner/sweep_local_pool.cpp

@@ -139,7 +139,6 @@ bool ControlLoop::run_cycle(long k, CycleState& s, LoopResult& result, CycleLog*
   if (cfg_.pacing.realtime) std::this_thread::sleep_until(s.next_sync);
   s.sync_time = Clock::now();
   if (!accept_read(k, hardware_->read(s.sync_time + s.feedback_budget, s.m), s, result)) return false;
-  const auto compute_start = Clock::now();
   const bool tare = k < s.tare_cycles;
   s.m.period_s = T;
   s.m.t_s = tare ? 0.0 : static_cast<double>(k - s.tare_cycles) * T;
@@ -152,9 +151,13 @@ bool ControlLoop::run_cycle(long k, CycleState& s, LoopResult& result, CycleLog*
   // While the sensor is tared the arm is held still (CellLaw::hold) and the
   // law does not step: its state (integrals, saturation count) starts with
   // the task. The tare rows log zero signals.
+  // compute_us is the law alone (hold or step), timed on the steady clock:
+  // the split of a cycle into compute and communication (docs/performance.md).
   hil::control::CellCommand cmd;
+  const auto compute_start = Clock::now();
   if (tare) law_->hold(s.m, std::span(s.hold_torque_nm.data(), hardware_->joint_count()));
   else cmd = law_->step(s.m);
+  const auto compute_end = Clock::now();
   // The law stopped the task (sustained saturation): zero torque, then the
   // run ends as a fault after this cycle's row.
   const bool law_stop = cmd.status == hil::control::LawStatus::kSaturationStop;
@@ -191,7 +194,7 @@ bool ControlLoop::run_cycle(long k, CycleState& s, LoopResult& result, CycleLog*
   r.torque_nm = torque_nm;
   r.signal_count = law_->signals().size();
   r.signals = cmd.signals;
-  r.compute_us = std::chrono::duration<double, std::micro>(done - compute_start).count();
+  r.compute_us = std::chrono::duration<double, std::micro>(compute_end - compute_start).count();
   r.cycle_us = std::chrono::duration<double, std::micro>(done - s.sync_time).count();
   r.overrun = overrun;
   r.wall_s = std::chrono::duration<double>(done - s.start).count();

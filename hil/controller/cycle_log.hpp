@@ -4,7 +4,8 @@
 //   time of the sample), phase, segment, q1_rad..qN_rad, dq1_rad_s..dqN_rad_s
 //   (N = the cell's drives), the law's signals (control::CellLaw::signals(),
 //   e.g. Pagilla's qd1_rad .. xi_hat), tau1_nm..tauN_nm (commanded),
-//   compute_us (law time), cycle_us (SYNC to RPDO written), overrun (1 when
+//   compute_us (the law alone: CellLaw::step, or hold in the tare), cycle_us
+//   (SYNC sent to RPDO written), overrun (1 when
 //   the realtime deadline was missed or feedback was late), wall_s (since
 //   the first SYNC of the task).
 // The cycle only queues the record (hil::rt::BackgroundWriter, no I/O, no

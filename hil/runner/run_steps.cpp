@@ -1,6 +1,7 @@
 #include "hil/runner/run_steps.hpp"
 
 #include <fstream>
+#include <iterator>
 #include <optional>
 
 #include <spdlog/spdlog.h>
@@ -9,10 +10,21 @@
 #include "drivers/process/child_process.hpp"
 #include "hil/controller/elastic_law_config.hpp"
 #include "hil/lib/csv_table.hpp"
+#include "hil/runner/cycle_timing.hpp"
 #include "hil/runner/elastic_gain_tools.hpp"
 
 namespace hil::runner {
 namespace fs = std::filesystem;
+
+namespace {
+
+// The whole file, or "" when it cannot be read (a run without plant.log).
+std::string file_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
 
 std::pair<std::string, std::string> parse_override(const std::string& text) {
   const auto eq = text.find('=');
@@ -80,7 +92,7 @@ Summary collect_metrics(const fs::path& out, const Scenario& scenario, double wa
   summary.pacing = scenario.pacing;
   summary.wall_s = wall_s;
   summary.bus_load = compute_bus_load(frames, scenario.period_s, scenario.measure.bitrate_bps);
-  std::ofstream(out / "summary.json") << summary.to_json();
+  std::ofstream(out / "summary.json") << with_cycle_timing(summary.to_json(), cycle_timing(ctl, file_text(out / "plant.log")));
   spdlog::info("{} cycles, {:.2f} s simulated in {:.2f} s wall ({:.1f}x real time), {} frames, {} overruns",
                summary.cycles, summary.sim_s, wall_s, summary.sim_s / wall_s, frames.size(), summary.overruns);
   spdlog::info("peak f_n {:.1f} N, bounces {}, steady f_n {:.2f} N (RMS error {:.2f} N), xi_hat {:.3f}",

@@ -54,7 +54,8 @@ std::string prepare_output(const std::filesystem::path& out, const Scenario& sce
 std::vector<std::string> vcan_rerun_argv(const RunOptions& options);
 
 /// Reads out/controller.csv, truth.csv and (if present) profile.csv, computes
-/// the summary with `wall_s` and the bus load of `frames`, writes
+/// the summary with `wall_s` and the bus load of `frames`, adds the cycle
+/// split of controller.csv and plant.log (cycle_timing.hpp), writes
 /// out/summary.json and logs the headline figures. Throws std::runtime_error
 /// naming a missing file or column.
 Summary collect_metrics(const std::filesystem::path& out, const Scenario& scenario, double wall_s,

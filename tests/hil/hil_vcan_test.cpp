@@ -91,6 +91,7 @@ std::string physics_only(std::string json) {
   json = std::regex_replace(json, std::regex("\"max_cycle_compute_us\": [^\n]*\n"), "");
   json = std::regex_replace(json, std::regex("\"overruns\": [^\n]*\n"), "");
   json = std::regex_replace(json, std::regex("\"bus_load_worst_case\": [^\n]*\n"), "");
+  json = std::regex_replace(json, std::regex(",?\n *\"cycle_timing\": [^\n]*"), "");
   return json;
 }
 

@@ -235,6 +235,7 @@ TEST(LoopbackRun, TheElasticCellOnCanFdHasTheSamePhysicsAsOnClassicCan) {
   auto physics = [](std::string json) {
     for (const char* key : {"wall_s", "max_cycle_compute_us", "overruns", "bus_load_worst_case"})
       json = std::regex_replace(json, std::regex(std::string("\"") + key + "\": [^\n]*\n"), "");
+    json = std::regex_replace(json, std::regex(",?\n *\"cycle_timing\": [^\n]*"), "");
     return json;
   };
   const std::string jc = read_file(classic / "summary.json"), jf = read_file(fd / "summary.json");
