@@ -18,8 +18,9 @@ For each --bus (default: loopback), one after the other:
 3. the bare cycle again; its figure is the mean of both.
 The ratio communication / bare (goal: within 2x) and wall / bare are of the
 same run on the same machine. Over vcan run it in the VM, where one boot
-runs everything: tools/vcan-vm --ifaces vcan0 -- /usr/bin/python3
-tools/cycle_split.py --bus vcan --bus loopback.
+runs everything, with the host's load average passed in:
+  HIL_HOST_LOADAVG="$(cut -d' ' -f1-3 /proc/loadavg)" tools/vcan-vm --ifaces vcan0 --
+  /usr/bin/python3 tools/cycle_split.py --bus vcan --bus loopback
 
 Writes --results (markdown): every run's row is kept (the before and after
 of a change, labelled with --label and the git commit), the newest run's
@@ -41,7 +42,8 @@ BENCH = {"loopback": "BM_BareLockstepCycleLoopback", "vcan": "BM_BareLockstepCyc
 ROWS_BEGIN, ROWS_END = "<!-- runs: kept by tools/cycle_split.py -->", "<!-- end of runs -->"
 COLUMNS = ["date (UTC)", "label", "commit", "machine", "bus", "load avg", "cycles", "wall / cycle [us]",
            "physics [us]", "law [us]", "communication [us]", "bare cycle [us]", "bare + listener [us]",
-           "communication / bare", "wall / bare"]
+           "communication / bare", "wall / bare", "run CPU / cycle [us]", "communication CPU [us]",
+           "bare CPU [us]", "communication CPU / bare CPU"]
 
 
 def machine():
@@ -54,22 +56,27 @@ def machine():
 
 
 def load_average():
-    return "{:.2f} {:.2f} {:.2f}".format(*os.getloadavg())
+    """This machine's load average; in the VM also the host's, when the caller
+    passed it as HIL_HOST_LOADAVG (tools/vcan-vm passes HIL_* variables)."""
+    here = "{:.2f} {:.2f} {:.2f}".format(*os.getloadavg())
+    host = os.environ.get("HIL_HOST_LOADAVG", "").strip()
+    return f"{here} (host {host})" if host and machine() != "native" else here
 
 
 def commit():
     try:
-        out = subprocess.run(["git", "-C", SRC, "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
-        dirty = subprocess.run(["git", "-C", SRC, "status", "--porcelain", "--untracked-files=no"],
+        out = subprocess.run(["git", "-c", "safe.directory=*", "-C", SRC, "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+        dirty = subprocess.run(["git", "-c", "safe.directory=*", "-C", SRC, "status", "--porcelain", "--untracked-files=no"],
                                capture_output=True, text=True).stdout.strip()
-        return out.stdout.strip() + ("+" if dirty else "")
+        return (out.stdout.strip() or "?") + ("+" if dirty else "")
     except OSError:
         return "?"
 
 
-def bare_cycle_us(bench, bus):
-    """{listener: real time per cycle [us]} of the bare-cycle benchmark; raises on failure."""
-    cmd = [bench, f"--benchmark_filter=^{BENCH[bus]}/", "--benchmark_format=json", "--benchmark_min_time=1"]
+def bare_cycle_us(bench, bus, min_time_s):
+    """{listener: (real time, process CPU time) per cycle [us]} of the bare-cycle benchmark; raises on failure."""
+    cmd = [bench, f"--benchmark_filter=^{BENCH[bus]}/", "--benchmark_format=json",
+           f"--benchmark_min_time={min_time_s:g}"]
     run = subprocess.run(cmd, capture_output=True, text=True)
     if run.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({run.returncode}):\n{run.stderr[-2000:]}")
@@ -79,7 +86,7 @@ def bare_cycle_us(bench, bus):
             raise RuntimeError(f"{b['name']}: {b.get('error_message')}")
         if b.get("time_unit") != "us":
             raise RuntimeError(f"{b['name']}: time unit {b.get('time_unit')}, expected us")
-        result[int(b["name"].split("listener:")[1].split("/")[0])] = float(b["real_time"])
+        result[int(b["name"].split("listener:")[1].split("/")[0])] = (float(b["real_time"]), float(b["cpu_time"]))
     if set(result) != {0, 1}:
         raise RuntimeError(f"{' '.join(cmd)}: expected listener:0 and listener:1, got {sorted(result)}")
     return result
@@ -90,14 +97,18 @@ def hil_run(hil, scenario, bus, out):
     cmd = [hil, "run", scenario, "--bus", bus, "--out", out, "--no-report", "--no-progress"]
     if bus == "vcan":
         cmd += ["--can", "vcan0"]
+    used = os.times()
     run = subprocess.run(cmd, capture_output=True, text=True)
     if run.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({run.returncode}):\n{run.stderr[-2000:]}")
+    done = os.times()  # the run's CPU time: hil and every process it waited for (plant, controller)
+    cpu_s = (done.children_user - used.children_user) + (done.children_system - used.children_system)
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
     timing = summary.get("cycle_timing")
     if not timing or timing.get("communication_per_cycle_us") is None:
         raise RuntimeError(f"{out}/summary.json has no complete cycle_timing: {timing}")
+    timing["cpu_per_cycle_us"] = cpu_s * 1e6 / timing["cycles_timed"]
     return timing, cmd
 
 
@@ -105,17 +116,20 @@ def measure(args, bus, tmp):
     """One bus: bare, run, bare; returns the row's values and the details."""
     started = datetime.datetime.now(datetime.timezone.utc)
     load = load_average()
-    before = bare_cycle_us(args.bench, bus)
+    before = bare_cycle_us(args.bench, bus, args.bench_min_time)
     timing, cmd = hil_run(args.hil, args.scenario, bus, os.path.join(tmp, bus))
-    after = bare_cycle_us(args.bench, bus)
-    bare = {k: (before[k] + after[k]) / 2 for k in (0, 1)}
+    after = bare_cycle_us(args.bench, bus, args.bench_min_time)
+    bare = {k: (before[k][0] + after[k][0]) / 2 for k in (0, 1)}
+    bare_cpu = (before[0][1] + after[0][1]) / 2
     comm = timing["communication_per_cycle_us"]
+    comm_cpu = timing["cpu_per_cycle_us"] - timing["plant_physics_per_cycle_us"] - timing["law_per_cycle_us"]
     row = [started.strftime("%Y-%m-%d %H:%M"), args.label, commit(), machine(), bus, load,
            str(timing["cycles_timed"]), f"{timing['wall_per_cycle_us']:.1f}",
            f"{timing['plant_physics_per_cycle_us']:.1f}", f"{timing['law_per_cycle_us']:.1f}", f"{comm:.1f}",
-           f"{bare[0]:.1f}", f"{bare[1]:.1f}", f"{comm / bare[0]:.2f}", f"{timing['wall_per_cycle_us'] / bare[0]:.2f}"]
-    details = [f"- `{bus}`: bare cycle {before[0]:.1f} us before the run, {after[0]:.1f} us after "
-               f"(with the listener {before[1]:.1f} / {after[1]:.1f} us); `hil run` "
+           f"{bare[0]:.1f}", f"{bare[1]:.1f}", f"{comm / bare[0]:.2f}", f"{timing['wall_per_cycle_us'] / bare[0]:.2f}",
+           f"{timing['cpu_per_cycle_us']:.1f}", f"{comm_cpu:.1f}", f"{bare_cpu:.1f}", f"{comm_cpu / bare_cpu:.2f}"]
+    details = [f"- `{bus}`: bare cycle {before[0][0]:.1f} us before the run, {after[0][0]:.1f} us after "
+               f"(with the listener {before[1][0]:.1f} / {after[1][0]:.1f} us); `hil run` "
                f"SYNC to RPDO written {timing['sync_to_rpdo_us']:.1f} us of the "
                f"{timing['wall_per_cycle_us']:.1f} us cycle; command `{' '.join(os.path.relpath(c, SRC) if c.startswith(SRC) else c for c in cmd)}`"]
     return row, details
@@ -144,7 +158,10 @@ def write_results(path, rows, details, args):
              "cycle (summary.json's cycle_timing); bare = the ten frames of the cycle between two threads",
              "with no computation; bare + listener adds a third endpoint drained by a thread (the recorder",
              "without its file). The machine is shared with other builds: the load average is at the start",
-             "of the row; compare ratios within a row, not absolute times across rows.",
+             "of the row; compare ratios within a row, not absolute times across rows. The CPU columns are",
+             "less hurt by the load: run CPU = the user + system time of the whole `hil run` (plant,",
+             "controller, recorder, bring-up and files included) per cycle, communication CPU = run CPU -",
+             "physics - law, bare CPU = the benchmark process's CPU time per cycle (both threads).",
              "",
              ROWS_BEGIN,
              "| " + " | ".join(COLUMNS) + " |",
@@ -161,6 +178,8 @@ def main():
     p.add_argument("--label", default="", help="what this run measures, e.g. 'before' or the change (kept in its row)")
     p.add_argument("--scenario", default=os.path.join(SRC, "tests/hil/short_following.toml"), help="lockstep scenario")
     p.add_argument("--build", default=os.path.join(SRC, "build"), help="build folder (bin/hil, bin/bench_socketcan)")
+    p.add_argument("--bench-min-time", type=float, default=1.0,
+                   help="seconds each bare-cycle benchmark runs at least (--benchmark_min_time)")
     p.add_argument("--results", default=os.path.join(SRC, "docs/results/cycle_split.md"), help="markdown to write")
     args = p.parse_args()
     args.hil = os.path.join(args.build, "bin", "hil")

@@ -26,8 +26,10 @@ void LoopbackNetwork::detach(LoopbackBus* bus) {
 
 void LoopbackNetwork::broadcast(const LoopbackBus* sender, const CanFrame& frame) {
   std::lock_guard lock(mutex_);
-  history_.push_back(frame);
-  if (history_.size() > history_limit_) history_.pop_front();
+  if (history_limit_ > 0) {  // 0: no history (a long run's frames are recorded elsewhere)
+    history_.push_back(frame);
+    if (history_.size() > history_limit_) history_.pop_front();
+  }
   const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::system_clock::now().time_since_epoch());
   for (auto* ep : endpoints_) {

@@ -413,18 +413,10 @@ void SocketCanBus::send(const CanFrame& frame) {
 std::optional<BusEvent> SocketCanBus::receive(microseconds timeout) {
   require_open();
   const auto deadline = steady_clock::now() + timeout;
+  // Read first, wait only when nothing is queued: a frame already there (the
+  // rest of a burst, what a batching reader finds) costs one recvmsg, not a
+  // ppoll and a recvmsg (docs/performance.md, "A lockstep cycle").
   for (;;) {
-    pollfd p{fd_, POLLIN, 0};
-    const auto left = std::max(microseconds(0), duration_cast<microseconds>(deadline - steady_clock::now()));
-    const timespec ts = to_timespec(left);
-    const int ready = ::ppoll(&p, 1, &ts, nullptr);
-    if (ready < 0) {
-      if (errno == EINTR) continue;
-      throw CanBusError("waiting for frames on " + interface_ + " failed: " + errno_text(errno));
-    }
-    if (ready == 0) return std::nullopt;
-    if (p.revents & POLLNVAL) throw CanBusError("CAN socket of " + interface_ + " is closed");
-
     canfd_frame buf{};
     iovec iov{&buf, sizeof buf};
     alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(timeval)) +
@@ -440,10 +432,20 @@ std::optional<BusEvent> SocketCanBus::receive(microseconds timeout) {
     const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
     if (n < 0) {
       const int err = errno;
-      if (err == EINTR || err == EAGAIN) {
-        if (steady_clock::now() >= deadline) return std::nullopt;
+      if (err == EINTR) continue;
+      if (err == EAGAIN) {
+        const auto left = duration_cast<microseconds>(deadline - steady_clock::now());
+        if (left <= microseconds(0)) return std::nullopt;
+        pollfd p{fd_, POLLIN, 0};
+        const timespec ts = to_timespec(left);
+        const int ready = ::ppoll(&p, 1, &ts, nullptr);
+        if (ready < 0 && errno != EINTR)
+          throw CanBusError("waiting for frames on " + interface_ + " failed: " + errno_text(errno));
+        if (ready > 0 && (p.revents & POLLNVAL)) throw CanBusError("CAN socket of " + interface_ + " is closed");
+        if (ready == 0) return std::nullopt;
         continue;
       }
+      if (err == EBADF) throw CanBusError("CAN socket of " + interface_ + " is closed");
       if (err == ENETDOWN)
         throw CanBusError("CAN interface " + interface_ + " went down; bring it up with " +
                           bring_up_command(interface_));

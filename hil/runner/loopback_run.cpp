@@ -233,7 +233,7 @@ RunOutcome run_in_process(const RunOptions& opt, const Scenario& scenario, const
       outcome.status = supervise(opt, scenario, cell, log, deadline, outcome.error);
     }
     outcome.status = stop_cell(cell, outcome.status, log, outcome.error);
-    outcome.frames = cell.recorder->frames();
+    outcome.frames = cell.recorder->take_frames();
   } catch (const std::exception& e) {
     spdlog::error("cannot run in process: {}", e.what());
     outcome.status = 1;

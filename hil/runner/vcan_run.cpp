@@ -204,7 +204,7 @@ RunOutcome supervise_vcan_run(const RunOptions& opt, const Scenario& scenario, V
     outcome.status = 1;
   }
   run.recorder->stop();
-  outcome.frames = run.recorder->frames();
+  outcome.frames = run.recorder->take_frames();
   return outcome;
 }
 

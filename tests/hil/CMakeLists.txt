@@ -3,7 +3,8 @@ add_executable(hil_unit_tests bus_load_test.cpp metrics_test.cpp scenario_test.c
                               paper_tables_test.cpp controller_loss_test.cpp log_file_tail_test.cpp
                               drive_supervision_test.cpp incomplete_run_test.cpp
                               json_text_test.cpp sweep_progress_test.cpp sweep_resume_test.cpp
-                              sweep_statistics_test.cpp cycle_timing_test.cpp)
+                              sweep_statistics_test.cpp cycle_timing_test.cpp
+                              bus_recorder_test.cpp)
 target_link_libraries(hil_unit_tests PRIVATE hil::runner GTest::gtest_main)
 target_compile_definitions(hil_unit_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hil_unit_tests DISCOVERY_MODE PRE_TEST)

@@ -51,3 +51,12 @@ if(TARGET hil)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/perf_runs_test.py $<TARGET_FILE:hil> ${PROJECT_SOURCE_DIR})
   set_tests_properties(tools.perf_runs.quick_run_writes_the_table PROPERTIES TIMEOUT 120)
 endif()
+
+# tools/cycle_split.py briefly on the in-process bus: its table's columns,
+# each row's ratios its own columns' quotients, earlier rows kept, --bus vcan
+# without vcan0 failing with the benchmark's message.
+if(TARGET hil AND TARGET bench_socketcan)
+  add_test(NAME tools.cycle_split.loopback_rows_and_ratios
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cycle_split_test.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tools.cycle_split.loopback_rows_and_ratios PROPERTIES TIMEOUT 240)
+endif()

@@ -15,7 +15,8 @@
 //       and takes the RPDOs. Over vcan each side has its own socket; in
 //       process each its LoopbackNetwork endpoint. listener:1 adds a third
 //       socket / endpoint drained by a thread that only counts (the bus
-//       recorder without its file). One iteration = one cycle (10 frames).
+//       recorder without its file). One iteration = one cycle (10 frames);
+//       its CPU time is the process's (all threads).
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -168,7 +169,8 @@ void BM_BareLockstepCycleVcan(benchmark::State& state) {
     state.SkipWithError(e.what());
   }
 }
-BENCHMARK(BM_BareLockstepCycleVcan)->ArgName("listener")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BareLockstepCycleVcan)
+    ->ArgName("listener")->Arg(0)->Arg(1)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMicrosecond);
 
 void BM_BareLockstepCycleLoopback(benchmark::State& state) {
   auto net = LoopbackNetwork::create("bench");
@@ -178,7 +180,8 @@ void BM_BareLockstepCycleLoopback(benchmark::State& state) {
   if (state.range(0)) listener = net->endpoint();
   run_bare_cycles(state, *master, *device, listener.get());
 }
-BENCHMARK(BM_BareLockstepCycleLoopback)->ArgName("listener")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BareLockstepCycleLoopback)
+    ->ArgName("listener")->Arg(0)->Arg(1)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
