@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "drivers/can/loopback_bus.hpp"
 #include "drivers/canopen/wall_clock.hpp"
 
 namespace hil::plant {
@@ -11,6 +12,7 @@ PhysicsTiming serve_bus(PlantHost& host, can::CanBus& bus, const std::atomic<boo
                         const PlantLoopOptions& options) {
   canopen::WallClock clock;
   PhysicsTiming timing;
+  auto* const loopback = dynamic_cast<can::LoopbackBus*>(&bus);  // in process: its sends in bursts
   host.start(clock.now_us());
   bool seen_operational = false;
   while (!stop.load(std::memory_order_relaxed)) {
@@ -30,9 +32,13 @@ PhysicsTiming serve_bus(PlantHost& host, can::CanBus& bus, const std::atomic<boo
     const std::chrono::microseconds timeout(std::min<std::uint64_t>(1000, host.us_until_due(clock.now_us())));
     can::BusErrorEvent error;
     const auto rf = bus.receive_frame(timeout, &error);
-    if (rf) host.handle(rf->frame, clock.now_us());
+    {
+      // The frames a SYNC or a READ_SG triggers wake the controller once.
+      can::SendBurst burst(loopback);
+      if (rf) host.handle(rf->frame, clock.now_us());
+      host.process(clock.now_us());
+    }
     if (!error.description.empty() && timing.bus_errors++ == 0) timing.first_bus_error = error.description;
-    host.process(clock.now_us());
     if (host.drive(0).nmt_state() == canopen::NmtState::kOperational) seen_operational = true;
     if (options.exit_on_nmt_stop && seen_operational && host.drives_stopped()) {
       timing.ended_on_nmt_stop = true;

@@ -34,8 +34,13 @@ void LoopbackNetwork::broadcast(const LoopbackBus* sender, const CanFrame& frame
       std::chrono::system_clock::now().time_since_epoch());
   for (auto* ep : endpoints_) {
     if (ep == sender && !ep->receive_own_) continue;
-    ep->deliver(ReceivedFrame{frame, now});
+    ep->deliver(ReceivedFrame{frame, now}, !sender->in_burst_);
   }
+}
+
+void LoopbackNetwork::wake_due() {
+  std::lock_guard lock(mutex_);
+  for (auto* ep : endpoints_) ep->wake_if_due();
 }
 
 void LoopbackNetwork::inject_error(const BusErrorEvent& event) {
@@ -69,7 +74,22 @@ std::error_code LoopbackBus::try_send(const CanFrame& frame) noexcept {
   // grows; std::bad_alloc there ends the process (noexcept), as it would
   // anywhere else in the cycle.
   network_->broadcast(this, frame);
+  if (in_burst_) burst_sent_ = true;
   return {};
+}
+
+void LoopbackBus::end_burst() noexcept {
+  in_burst_ = false;
+  if (!burst_sent_) return;
+  burst_sent_ = false;
+  network_->wake_due();
+}
+
+void LoopbackBus::wake_if_due() {
+  std::lock_guard lock(mutex_);
+  if (!wake_due_) return;
+  wake_due_ = false;
+  cv_.notify_one();
 }
 
 void LoopbackBus::fail_sends(std::error_code status) noexcept {
@@ -77,7 +97,7 @@ void LoopbackBus::fail_sends(std::error_code status) noexcept {
   send_failure_ = status;
 }
 
-void LoopbackBus::deliver(const BusEvent& event) {
+void LoopbackBus::deliver(const BusEvent& event, bool wake) {
   std::lock_guard lock(mutex_);
   if (const auto* rf = std::get_if<ReceivedFrame>(&event)) {
     if (!accept_all_ &&
@@ -86,10 +106,12 @@ void LoopbackBus::deliver(const BusEvent& event) {
       return;
   }
   queue_.push_back(event);
-  cv_.notify_one();
+  if (wake) cv_.notify_one();
+  else wake_due_ = true;
 }
 
 std::optional<BusEvent> LoopbackBus::receive(std::chrono::microseconds timeout) {
+  if (in_burst_) end_burst();
   std::unique_lock lock(mutex_);
   if (!cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); })) return std::nullopt;
   BusEvent e = std::move(queue_.front());

@@ -41,6 +41,7 @@ class LoopbackNetwork : public std::enable_shared_from_this<LoopbackNetwork> {
   void attach(LoopbackBus* bus);
   void detach(LoopbackBus* bus);
   void broadcast(const LoopbackBus* sender, const CanFrame& frame);
+  void wake_due();
 
   std::string name_;
   mutable std::mutex mutex_;
@@ -64,6 +65,18 @@ class LoopbackBus final : public CanBus {
   /// Frames waiting to be received (tests).
   std::size_t pending() const;
 
+  /// A burst of sends (the TPDOs a SYNC triggers, the sensor's two replies):
+  /// between begin_burst() and end_burst() the frames are queued at the
+  /// receivers at once, in order, but their receivers are woken once, by
+  /// end_burst(), not once per frame (a woken receiver that preempts the
+  /// sender per frame costs two context switches a frame on a loaded
+  /// machine; docs/performance.md, "A lockstep cycle"). What a receiver gets
+  /// and in what order does not change. A receive() on the endpoint ends
+  /// its burst first, so no thread waits with wake-ups held back. One thread
+  /// sends on an endpoint; bursts do not nest. Never throws.
+  void begin_burst() noexcept { in_burst_ = true; }
+  void end_burst() noexcept;
+
   /// Test double of a failing transmitter: while `status` is non-zero
   /// (e.g. SendErrc::kQueueFull, kInterfaceDown) every try_send of this
   /// endpoint returns it and sends nothing; {} restores normal sending.
@@ -72,7 +85,9 @@ class LoopbackBus final : public CanBus {
  private:
   friend class LoopbackNetwork;
   LoopbackBus(std::shared_ptr<LoopbackNetwork> network, bool receive_own);
-  void deliver(const BusEvent& event);  // called with the network locked
+  // Called with the network locked; `wake` false: only marks the wake-up due.
+  void deliver(const BusEvent& event, bool wake = true);
+  void wake_if_due();  // called with the network locked
 
   std::shared_ptr<LoopbackNetwork> network_;
   bool receive_own_;
@@ -82,6 +97,26 @@ class LoopbackBus final : public CanBus {
   std::vector<CanFilter> filters_;
   bool accept_all_ = true;
   std::error_code send_failure_;  // guarded by mutex_
+  bool wake_due_ = false;         // guarded by mutex_: a frame came in a sender's burst
+  bool in_burst_ = false;         // this endpoint's sending thread only
+  bool burst_sent_ = false;       // this endpoint's sending thread only
+};
+
+/// begin_burst() / end_burst() of `bus` if it is a LoopbackBus (else
+/// nothing), for the scope of this object.
+class SendBurst {
+ public:
+  explicit SendBurst(LoopbackBus* bus) noexcept : bus_(bus) {
+    if (bus_) bus_->begin_burst();
+  }
+  ~SendBurst() {
+    if (bus_) bus_->end_burst();
+  }
+  SendBurst(const SendBurst&) = delete;
+  SendBurst& operator=(const SendBurst&) = delete;
+
+ private:
+  LoopbackBus* bus_;
 };
 
 }  // namespace hil::can

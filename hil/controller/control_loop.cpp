@@ -7,6 +7,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "drivers/can/loopback_bus.hpp"
 #include "hil/controller/bus_setup.hpp"
 
 namespace hil::controller {
@@ -40,7 +41,8 @@ ControlLoop::ControlLoop(can::CanBus& bus, const ControllerProgramConfig& cfg, s
 
 ControlLoop::ControlLoop(can::CanBus& bus, const ControllerProgramConfig& cfg, std::string interface_name,
                          std::unique_ptr<hil::control::CellLaw> law)
-    : cfg_(cfg), interface_(std::move(interface_name)), law_(std::move(law)) {
+    : cfg_(cfg), interface_(std::move(interface_name)), law_(std::move(law)),
+      loopback_(dynamic_cast<can::LoopbackBus*>(&bus)) {
   if (!law_) throw ControllerConfigError("internal: ControlLoop without a law");
   hardware_ = std::make_unique<CellHardware>(bus, hardware_config(cfg));
   require_law_fits_devices(*law_, cfg);
@@ -162,7 +164,11 @@ bool ControlLoop::run_cycle(long k, CycleState& s, LoopResult& result, CycleLog*
   // run ends as a fault after this cycle's row.
   const bool law_stop = cmd.status == hil::control::LawStatus::kSaturationStop;
   const auto& torque_nm = law_stop ? s.zero_torque_nm : tare ? s.hold_torque_nm : cmd.torque_nm;
-  const HardwareResult written = hardware_->write(std::span(torque_nm.data(), hardware_->joint_count()));
+  HardwareResult written;
+  {
+    can::SendBurst burst(loopback_);  // the RPDOs wake the plant once (in process)
+    written = hardware_->write(std::span(torque_nm.data(), hardware_->joint_count()));
+  }
   if (written.status == HardwareStatus::kError) {
     fail(result, written.fault, hardware_->describe(written.fault) + " on " + interface_);
     return false;

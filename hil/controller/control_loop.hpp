@@ -23,6 +23,7 @@
 
 #include "control/cell_law.hpp"
 #include "drivers/can/can_bus.hpp"
+#include "drivers/can/loopback_bus.hpp"
 #include "hil/controller/cell_hardware.hpp"
 #include "hil/controller/controller_config.hpp"
 #include "hil/controller/cycle_log.hpp"
@@ -107,6 +108,7 @@ class ControlLoop {
   std::string interface_;
   std::unique_ptr<hil::control::CellLaw> law_;
   std::unique_ptr<CellHardware> hardware_;
+  can::LoopbackBus* loopback_ = nullptr;  // the bus, when in process (its sends in bursts)
 };
 
 }  // namespace hil::controller

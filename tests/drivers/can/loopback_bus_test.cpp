@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <thread>
 
 using namespace hil::can;
@@ -142,4 +143,45 @@ TEST(LoopbackBus, FailedSendsReturnTheInjectedStatusUntilCleared) {
   a->fail_sends({});
   EXPECT_FALSE(a->try_send(CanFrame::classic(0x4, {4})));
   EXPECT_EQ(net->history().size(), 2u);  // 0x2 and 0x4
+}
+
+TEST(LoopbackBus, ABurstQueuesEachFrameAtOnceAndInOrder) {
+  auto net = LoopbackNetwork::create();
+  auto plant = net->endpoint(), master = net->endpoint(), recorder = net->endpoint();
+  {
+    SendBurst burst(plant.get());
+    plant->send(CanFrame::classic(0x181, {1}));
+    plant->send(CanFrame::classic(0x281, {2}));
+    // Queued already (only the wake-up waits for the burst's end).
+    EXPECT_EQ(master->pending(), 2u);
+    EXPECT_EQ(recorder->pending(), 2u);
+    plant->send(CanFrame::classic(0x182, {3}));
+  }
+  for (std::uint32_t id : {0x181u, 0x281u, 0x182u}) {
+    const auto rf = master->receive_frame(0us);
+    ASSERT_TRUE(rf);
+    EXPECT_EQ(rf->frame.id, id);
+  }
+  EXPECT_EQ(recorder->pending(), 3u);
+  EXPECT_EQ(plant->pending(), 0u) << "a burst does not send to its own endpoint";
+}
+
+TEST(LoopbackBus, AReceiverWaitingThroughABurstGetsItsFrames) {
+  auto net = LoopbackNetwork::create();
+  auto plant = net->endpoint(), master = net->endpoint();
+  std::optional<ReceivedFrame> first, second;
+  std::thread waiter([&] {
+    first = master->receive_frame(5s);
+    second = master->receive_frame(5s);
+  });
+  {
+    SendBurst burst(plant.get());
+    plant->send(CanFrame::classic(0x181, {1}));
+    plant->send(CanFrame::classic(0x182, {2}));
+  }
+  waiter.join();
+  ASSERT_TRUE(first && second);
+  EXPECT_EQ(first->frame.id, 0x181u);
+  EXPECT_EQ(second->frame.id, 0x182u);
+  SendBurst none(nullptr);  // another bus: nothing to do
 }
