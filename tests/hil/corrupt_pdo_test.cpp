@@ -8,6 +8,7 @@
 
 #include <filesystem>
 
+#include "fault_trial_support.hpp"
 #include "hil/runner/faults_trial.hpp"
 #include "hil/runner/run_steps.hpp"
 
@@ -26,11 +27,7 @@ struct Corruption {
 };
 
 TrialResult run_corrupted(const Corruption& c) {
-  RunOptions opt;
-  opt.scenario_path = std::string(HIL_SOURCE_DIR) + "/tests/hil/short_following.toml";
-  opt.bus = "loopback";
-  opt.pacing = "lockstep";
-  opt.report = opt.progress = false;
+  const RunOptions opt = hil::runner::testing::short_following_lockstep();
   const Scenario scenario = prepare_scenario(opt);
   FaultSpec fault;
   fault.kind = FaultKind::kCorrupt;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "fault_trial_support.hpp"
 #include "hil/runner/run_steps.hpp"
 
 using namespace hil::runner;
@@ -137,11 +138,7 @@ TEST(FaultsCommand, FiguresCountStoppedRodeThroughAndUnsafe) {
 // Before the controller handled CAN error frames it ignored a bus-off and
 // ran the task to its end ("rode through"); it must stop and say so.
 TEST(FaultsTrial, OnBusOffTheControllerStopsAndSaysSo) {
-  RunOptions opt;
-  opt.scenario_path = std::string(HIL_SOURCE_DIR) + "/tests/hil/short_following.toml";
-  opt.bus = "loopback";
-  opt.pacing = "lockstep";
-  opt.report = opt.progress = false;
+  const RunOptions opt = hil::runner::testing::short_following_lockstep();
   const Scenario scenario = prepare_scenario(opt);
   FaultSpec fault;
   fault.kind = FaultKind::kBusOff;
@@ -162,11 +159,7 @@ TEST(FaultsTrial, OnBusOffTheControllerStopsAndSaysSo) {
 // The controller must take any SYNC or NMT command it did not send as a
 // second master and stop.
 TEST(FaultsTrial, ASecondSyncProducerStopsTheController) {
-  RunOptions opt;
-  opt.scenario_path = std::string(HIL_SOURCE_DIR) + "/tests/hil/short_following.toml";
-  opt.bus = "loopback";
-  opt.pacing = "lockstep";
-  opt.report = opt.progress = false;
+  const RunOptions opt = hil::runner::testing::short_following_lockstep();
   const Scenario scenario = prepare_scenario(opt);
   FaultSpec fault;
   fault.kind = FaultKind::kSecondMaster;
@@ -184,11 +177,7 @@ TEST(FaultsTrial, ASecondSyncProducerStopsTheController) {
 // UNSAFE whatever the controller did. Here the task's own 45 N against a
 // 10 N limit, with a fault the controller rides through.
 TEST(FaultsTrial, AContactForceAboveTheLimitIsUnsafeEvenWhenTheTaskCompletes) {
-  RunOptions opt;
-  opt.scenario_path = std::string(HIL_SOURCE_DIR) + "/tests/hil/short_following.toml";
-  opt.bus = "loopback";
-  opt.pacing = "lockstep";
-  opt.report = opt.progress = false;
+  const RunOptions opt = hil::runner::testing::short_following_lockstep();
   const Scenario scenario = prepare_scenario(opt);
   FaultSpec fault;
   fault.kind = FaultKind::kErrorPassive;
