@@ -13,6 +13,7 @@ add_library(hil_runner
   runner/elastic_gains_command.cpp
   runner/faults_command.cpp
   runner/faults_plan.cpp
+  runner/faults_process_trial.cpp
   runner/faults_trial.cpp
   runner/fivebar_model_tools.cpp
   runner/figure_files.cpp
@@ -23,6 +24,7 @@ add_library(hil_runner
   runner/progress_display.cpp
   runner/run_command.cpp
   runner/run_steps.cpp
+  runner/cycle_timing.cpp
   runner/sweep_command.cpp
   runner/sweep_dask.cpp
   runner/sweep_local_pool.cpp

@@ -17,6 +17,7 @@
 // decides the exit code. Cycle order: docs/design/cycle.md.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -28,6 +29,7 @@
 #include "drivers/can/can_bus.hpp"
 #include "drivers/cell/device_list.hpp"
 #include "drivers/cia402/cia402_group.hpp"
+#include "hil/controller/drive_feedback_check.hpp"
 #include "hil/controller/force_sensor_port.hpp"
 
 namespace hil::controller {
@@ -54,6 +56,23 @@ struct HardwareFault {
     kSensorFault,        ///< the sensor's sample is not usable (status_word)
     kBusOff,             ///< the master's CAN controller reported bus-off (CAN_ERR_BUSOFF)
     kForeignMaster,      ///< a SYNC or NMT command another node sent (error_code: its COB-ID)
+    /// Drive `node_id`'s TPDO1 fails the plausibility check `check`
+    /// (FeedbackVerdict::Kind): `value` against `limit` [rad/s].
+    kImplausibleFeedback,
+    /// Drive `node_id` is not in Operation enabled though this controller
+    /// commands it to be (statusword); drive_state_check.hpp.
+    kDriveNotEnabled,
+    /// Drive `node_id` reports internal limit active (statusword bit 11)
+    /// for a target torque within its 0x6072: `value` the sent target,
+    /// `limit` 0x6072 [‰]; drive_state_check.hpp.
+    kDriveLimitsUnsentTarget,
+    /// Drive `node_id`'s torque actual 0x6077 = `value` [N·m] is outside the
+    /// span of the commands it was given by more than `limit` [N·m];
+    /// drive_torque_check.hpp.
+    kTorqueActualMismatch,
+    /// The sensor's force |F| = `value` exceeds the contact force limit
+    /// `limit` [N] (CellHardwareConfig::contact_force_limit_n).
+    kContactForceLimit,
   };
   Kind kind = Kind::kNone;
   std::uint32_t missing_mask = 0;  ///< kDriveFeedbackLate: bit j = drive j
@@ -61,6 +80,9 @@ struct HardwareFault {
   std::uint16_t statusword = 0;    ///< drive 0x6041, or the sensor's status word
   std::uint16_t error_code = 0;    ///< drive's last EMCY error code
   std::uint8_t error_detail = 0;   ///< its EMCY manufacturer byte 0 (the reason of a 0x8100)
+  std::uint8_t check = 0;          ///< kImplausibleFeedback: the FeedbackVerdict::Kind
+  double value = 0.0;              ///< the checked quantity (see the kind)
+  double limit = 0.0;              ///< its limit (see the kind)
 };
 
 /// How long deactivate() waits after a bus-off for the CAN controller to
@@ -69,6 +91,10 @@ struct HardwareFault {
 /// restarting bus always gets the sequence; a bus that never restarts
 /// leaves the stop to the drives' own supervision (docs/safety.md).
 inline constexpr std::chrono::milliseconds kBusOffRestartWait{2000};
+
+/// How far a drive's torque actual may lie outside the span of its last
+/// commands, per mille of its rated torque 0x6076 (drive_torque_check.hpp).
+inline constexpr double kTorqueActualTolerancePermille = 20.0;
 
 struct HardwareResult {
   HardwareStatus status = HardwareStatus::kOk;
@@ -81,6 +107,11 @@ struct CellHardwareConfig {
   std::vector<hil::cia402::DriveMasterConfig> drives;  ///< one per devices.drives entry, same order
   hil::cia402::GroupConfig group;
   ForceSensorPortConfig sensor;  ///< the sensor port's own settings (CiA 401: the scaling)
+  /// The plausibility limits of the drives' TPDO1 (drive_feedback_check.hpp).
+  DriveFeedbackLimits feedback_limits;
+  /// read() stops (kContactForceLimit) when the sensor's |F| exceeds this
+  /// [N]; 0: no limit. docs/safety.md, "Corrupted PDOs".
+  double contact_force_limit_n = 0.0;
 };
 
 class CellHardware {
@@ -140,6 +171,10 @@ class CellHardware {
 
  private:
   HardwareResult check_drives() const noexcept;
+  // The plausibility of each drive's answer this cycle: TPDO1 (position,
+  // velocity) and the statusword against the last command.
+  HardwareResult check_plausibility() noexcept;
+  HardwareResult check_torque_actual(std::size_t j) noexcept;
 
   can::CanBus& bus_;
   CellHardwareConfig config_;
@@ -148,6 +183,14 @@ class CellHardware {
   ForceSample last_sample_;
   bool active_ = false;
   std::vector<hil::cia402::DriveCommand> commands_;  // sized at configure
+  std::vector<std::int32_t> sent_target_permille_;    // the last RPDO's 0x6071 per drive
+  // Per drive, the targets of the last kTorqueHistory RPDOs sent [N·m as
+  // the drive reads them], newest first; valid once that many were sent in
+  // a row (a failed send starts again).
+  static constexpr std::size_t kTorqueHistory = 9;
+  std::vector<std::array<double, kTorqueHistory>> sent_torque_nm_;
+  std::size_t sent_in_a_row_ = 0;
+  DriveFeedbackCheck feedback_check_;
 };
 
 }  // namespace hil::controller

@@ -3,7 +3,8 @@ add_executable(hil_unit_tests bus_load_test.cpp metrics_test.cpp scenario_test.c
                               paper_tables_test.cpp controller_loss_test.cpp log_file_tail_test.cpp
                               drive_supervision_test.cpp incomplete_run_test.cpp
                               json_text_test.cpp sweep_progress_test.cpp sweep_resume_test.cpp
-                              sweep_statistics_test.cpp)
+                              sweep_statistics_test.cpp cycle_timing_test.cpp
+                              bus_recorder_test.cpp)
 target_link_libraries(hil_unit_tests PRIVATE hil::runner GTest::gtest_main)
 target_compile_definitions(hil_unit_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hil_unit_tests DISCOVERY_MODE PRE_TEST)
@@ -17,7 +18,9 @@ gtest_discover_tests(loopback_run_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEO
 add_executable(controller_config_tests controller_config_test.cpp cycle_log_test.cpp cell_hardware_test.cpp
                                        controller_session_test.cpp fivebar_controller_config_test.cpp
                                        cia401_force_sensor_port_test.cpp elastic_controller_config_test.cpp
-                                       bus_setup_test.cpp pagilla_law_config_test.cpp)
+                                       bus_setup_test.cpp pagilla_law_config_test.cpp
+                                       drive_feedback_check_test.cpp drive_state_check_test.cpp
+                                       drive_torque_check_test.cpp)
 target_link_libraries(controller_config_tests PRIVATE hil_controller_lib GTest::gtest_main spdlog::spdlog)
 target_compile_definitions(controller_config_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(controller_config_tests DISCOVERY_MODE PRE_TEST)
@@ -27,11 +30,17 @@ add_executable(bus_probe_tests bus_probe_test.cpp)
 target_link_libraries(bus_probe_tests PRIVATE hil_controller_lib hil::cia402 hil::cia401 hil::ati GTest::gtest_main)
 gtest_discover_tests(bus_probe_tests DISCOVERY_MODE PRE_TEST)
 
-# hil faults: the fault draws and judgements, a bus-off trial in process.
-add_executable(faults_tests faults_test.cpp)
+# hil faults: the fault draws and judgements, a bus-off trial in process;
+# the process kinds' draws, refusals and verdict rules.
+add_executable(faults_tests faults_test.cpp faults_process_test.cpp)
 target_link_libraries(faults_tests PRIVATE hil::runner hil::can GTest::gtest_main)
 target_compile_definitions(faults_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(faults_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
+
+add_executable(corrupt_pdo_tests corrupt_pdo_test.cpp)
+target_link_libraries(corrupt_pdo_tests PRIVATE hil::runner hil::can GTest::gtest_main)
+target_compile_definitions(corrupt_pdo_tests PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(corrupt_pdo_tests DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 
 # The short fault-injection campaign CI runs (docs/safety.md): 2 trials of
 # every in-process kind; fails when a trial is UNSAFE (exit 1).
@@ -39,6 +48,17 @@ add_test(NAME FaultsCampaign.ShortInProcessCampaignIsSafe
          COMMAND hil faults ${PROJECT_SOURCE_DIR}/tests/hil/short_following.toml --trials 2 --seed 14 --force-limit-n 135
                  --out ${CMAKE_BINARY_DIR}/faults_short_campaign)
 set_tests_properties(FaultsCampaign.ShortInProcessCampaignIsSafe PROPERTIES TIMEOUT 900)
+
+# The process kinds over vcan, in the VM (CI's vcan stage): 1 trial each of
+# controller_kill, controller_stop and plant_kill (plant and controller as
+# processes); fails when a trial is UNSAFE or every trial of a kind is void.
+# Lockstep: realtime at 4 ms does not hold in a loaded TCG VM (docs/safety.md,
+# "The process kinds"). No force limit: it asserts the drives' and the
+# controller's stops; forces are in docs/results/faults_process.md.
+add_test(NAME FaultsCampaign.ProcessKindsOverVcanAreSafe
+         COMMAND hil faults ${PROJECT_SOURCE_DIR}/tests/hil/process_faults.toml --bus vcan --can vcan0 --pacing lockstep --trials 1
+                 --seed 14 --out ${CMAKE_BINARY_DIR}/faults_process_campaign)
+set_tests_properties(FaultsCampaign.ProcessKindsOverVcanAreSafe PROPERTIES LABELS vcan TIMEOUT 600)
 
 # Ctrl-C and SIGTERM mid-run: `hil run --bus loopback` as a process, signalled.
 add_executable(interrupted_run_tests interrupted_run_test.cpp)
