@@ -172,7 +172,10 @@ HardwareResult CellHardware::check_plausibility() noexcept {
     HardwareResult r{HardwareStatus::kError, {}};
     r.fault.node_id = config_.devices.drives[j].node_id;
     r.fault.statusword = s.statusword;
-    if (s.fresh) {
+    // Lockstep only: under realtime pacing the drive integrates the time that
+    // really passed between SYNCs, which jitters (20-40 % in the VM), so the
+    // position difference over the nominal period is not the velocity.
+    if (s.fresh && group_->config().lockstep) {
       const FeedbackVerdict v = feedback_check_.check(j, group_->cycle(), s.position_rad, s.velocity_rad_s, period_s);
       if (!v.plausible()) {
         r.fault.kind = Kind::kImplausibleFeedback;
