@@ -190,6 +190,7 @@ void Cell::sub_step(double h) noexcept {
     tau = w.torque_about_tool_W;
   }
   const Eigen::Matrix3d R_WS = sensor_frame_W();
+  R_WS_last_ = R_WS;
   const Eigen::Vector3d F_S = R_WS.transpose() * F, tau_S = R_WS.transpose() * tau;
   sensor_.accumulate({F_S.x(), F_S.y(), F_S.z(), tau_S.x(), tau_S.y(), tau_S.z()}, h);
   // truth window
@@ -209,7 +210,7 @@ Eigen::Matrix3d Cell::sensor_frame_W() const noexcept {
 
 double Cell::sensor_output_normal_force_n() const noexcept {
   const auto& w = sensor_.latest().wrench;
-  return (sensor_frame_W() * Eigen::Vector3d(w[0], w[1], w[2])).dot(n_W_);
+  return (R_WS_last_ * Eigen::Vector3d(w[0], w[1], w[2])).dot(n_W_);
 }
 
 TruthSample Cell::truth_now() const noexcept {

@@ -128,7 +128,8 @@ class Cell {
   /// The sensor frame S in W now (the tool's S turned by the mount angle).
   Eigen::Matrix3d sensor_frame_W() const noexcept;
   /// The latest F/T output's force projected on the workpiece normal n [N]
-  /// (what a sensor log at its own rate shows of f_n).
+  /// (what a sensor log at its own rate shows of f_n), with S as the last
+  /// sub-step left it (R_WS_last_: no second kinematics per output).
   double sensor_output_normal_force_n() const noexcept;
   static MaterialProfile make_profile(const ProcessConfig& p);
   static std::vector<DrivePhysics> make_drives(const PlantConfig& c);
@@ -158,6 +159,7 @@ class Cell {
   double win_max_fn_ = 0.0;
   double win_max_pen_ = -1e9;
   bool win_contact_ = false;
+  Eigen::Matrix3d R_WS_last_ = Eigen::Matrix3d::Identity();  // S in W after the last sub-step
   double win_max_sensor_fn_ = -1e300;  // largest sensor output's f_n in the window (none yet: -1e300)
   TruthSink* sink_ = nullptr;
 };
